@@ -1,0 +1,39 @@
+# spbd: programming by demonstration for mobile robots.
+cmake_minimum_required(VERSION 3.25)
+project(spbd VERSION 0.1.0 DESCRIPTION "Programming by demonstration for mobile robots" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(SPBD_WERROR "Treat compiler warnings as errors" OFF)
+option(SPBD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SPBD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(SPBD_BENCH "Build the benchmarks" ON)
+
+add_library(spbd_warnings INTERFACE)
+target_compile_options(spbd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                               -Wno-sign-conversion)
+if(SPBD_WERROR)
+  target_compile_options(spbd_warnings INTERFACE -Werror)
+endif()
+if(SPBD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+enable_testing()
+find_package(GTest REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+include(GoogleTest)
+
+add_subdirectory(stdlib)
+add_subdirectory(interpreter)
+add_subdirectory(tests)
+if(SPBD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,612 @@
+// The recursive-descent parser. Each function carries its grammar rule (grammar/spbd.ebnf).
+// Trivia and bad tokens are passed through into whichever node is open; errors become
+// diagnostics and Error nodes; nesting is bounded by kMaxNesting.
+#include "spbd/syntax/parser.h"
+
+#include <algorithm>
+#include <cctype>
+#include <optional>
+
+#include "syntax/builder.h"
+#include "syntax/token_check.h"
+
+namespace spbd::syntax {
+namespace {
+
+using K = TokenKind;
+
+class Parser {
+ public:
+  Parser(std::string_view text, const std::vector<Token>& tokens, std::vector<Diagnostic>& diags)
+      : text_(text), toks_(tokens), diags_(diags) {
+    advance();
+  }
+
+  TreeBuilder& builder() { return b_; }
+
+  // file -> { task }
+  void parse_file() {
+    b_.start(NodeKind::File, 0);
+    while (!at(K::Eof)) {
+      if (at(K::KwTask)) parse_task();
+      else if (at(K::RBrace)) stray_close();
+      else top_level_junk();
+    }
+    flush_trivia();
+    b_.token(cur_);  // the Eof token, so that every token is in the tree
+    b_.finish(cur_ + 1);
+  }
+
+ private:
+  // ---- the cursor over significant tokens ----
+  K peek() const { return toks_[cur_].kind; }
+  bool at(K k) const { return peek() == k; }
+  K peek_second() const {
+    uint32_t i = cur_ + 1;
+    while (i < toks_.size() && skippable(toks_[i].kind)) ++i;
+    return i < toks_.size() ? toks_[i].kind : K::Eof;
+  }
+  static bool skippable(K k) { return is_trivia(k) || k == K::Error; }
+  std::string_view text_of(uint32_t t) const {
+    return text_.substr(toks_[t].offset, toks_[t + 1].offset - toks_[t].offset);
+  }
+  std::string_view cur_text() const { return text_of(cur_); }
+
+  void advance() {
+    cur_ = pos_;
+    newline_before_ = false;
+    while (skippable(toks_[cur_].kind)) {
+      if (toks_[cur_].kind == K::Newline) newline_before_ = true;
+      ++cur_;
+    }
+  }
+  void flush_trivia() {
+    for (; pos_ < cur_; ++pos_) b_.token(pos_);
+  }
+  void bump() {
+    flush_trivia();
+    b_.token(cur_);
+    prev_end_ = toks_[cur_ + 1].offset;
+    pos_ = cur_ + 1;
+    advance();
+  }
+  bool eat(K k) {
+    if (!at(k)) return false;
+    bump();
+    return true;
+  }
+  void start(NodeKind kind) {
+    flush_trivia();
+    b_.start(kind, cur_);
+  }
+  TreeBuilder::Checkpoint checkpoint() {
+    flush_trivia();
+    return b_.checkpoint(cur_);
+  }
+  void finish() { b_.finish(pos_); }
+
+  // ---- diagnostics ----
+  void error_at(uint32_t begin, uint32_t end, std::string message,
+                std::vector<Diagnostic::Note> notes = {}) {
+    failed_step_ = true;
+    if (diags_.size() > 4 * kMaxDiagnostics) return;  // parse() keeps the first ones in order
+    diags_.push_back({Severity::Error, begin, end, std::move(message), std::move(notes)});
+  }
+  // An error about the current token, or, when it starts a new line, about the place
+  // right after the previous line's last token (where the missing piece belongs).
+  void error_here(std::string message, std::vector<Diagnostic::Note> notes = {}) {
+    if (newline_before_ || at(K::Eof)) error_at(prev_end_, prev_end_, std::move(message), std::move(notes));
+    else error_at(toks_[cur_].offset, toks_[cur_ + 1].offset, std::move(message), std::move(notes));
+  }
+  void error_token(std::string message) {
+    error_at(toks_[cur_].offset, toks_[cur_ + 1].offset, std::move(message));
+  }
+  std::string found() const {
+    if (newline_before_) return "the end of the line";
+    if (at(K::Ident) || at(K::Number)) {
+      std::string_view t = cur_text();
+      return "'" + std::string(t.substr(0, 40)) + (t.size() > 40 ? "...'" : "'");
+    }
+    return std::string(describe(peek()));
+  }
+  std::string where(uint32_t offset) {
+    if (!lines_) lines_.emplace("", text_);
+    LineCol lc = lines_->locate(offset);
+    return std::to_string(lc.line) + ":" + std::to_string(lc.column);
+  }
+
+  // ---- recovery ----
+  enum class Stop { StepEnd, NextTask };
+  // Skips to the end of the current step (or to the next task), balancing braces,
+  // into one Error node. Iterative, so that deeply nested junk costs no stack.
+  void recover(Stop stop) {
+    start(NodeKind::Error);
+    int braces = 0;
+    bool first = true;
+    while (!at(K::Eof)) {
+      bool line_start = newline_before_ && !first;
+      if (braces == 0 && stop == Stop::StepEnd &&
+          (line_start || at(K::Semicolon) || at(K::RBrace)))
+        break;
+      if (braces == 0 && at(K::KwTask) && (line_start || stop == Stop::NextTask) && !first) break;
+      if (at(K::LBrace)) ++braces;
+      if (at(K::RBrace)) --braces;
+      bump();
+      first = false;
+    }
+    finish();
+  }
+  void stray_close() {
+    error_token("this '}' closes nothing: there is no open task or block here");
+    start(NodeKind::Error);
+    bump();
+    finish();
+  }
+  void top_level_junk() {
+    error_here("expected 'task' to begin a task, as in: task patrol { ... }; found " + found());
+    recover(Stop::NextTask);
+  }
+  bool too_deep() {
+    if (depth_ < kMaxNesting) return false;
+    error_here("blocks or conditions are nested more than " + std::to_string(kMaxNesting) +
+               " deep here; spbd reads at most that many levels");
+    recover(Stop::StepEnd);
+    return true;
+  }
+
+  // ---- tasks ----
+  // task -> "task" NAME [ params ] [ "from" STRING ] body
+  void parse_task() {
+    uint32_t opened = toks_[cur_].offset;
+    start(NodeKind::Task);
+    bump();
+    std::string name = parse_task_name();
+    if (at(K::LParen)) parse_params(name);
+    if (eat(K::KwFrom) && !eat(K::String))
+      error_here("expected the recording's file name in quotes after 'from', as in: "
+                 "from \"demos/demo_1.json\"");
+    std::string what = "task '" + name + "'";
+    if (at(K::LBrace)) parse_body(what, opened);
+    else {
+      error_here("expected '{' to begin the steps of " + what + "; found " + found());
+      recover(Stop::NextTask);
+    }
+    finish();
+  }
+
+  std::string parse_task_name() {
+    if (at(K::Ident)) {
+      std::string name(cur_text());
+      bump();
+      return name;
+    }
+    if (!spelling(peek()).empty() && std::isalpha(static_cast<unsigned char>(spelling(peek())[0]))) {
+      std::string word(cur_text());
+      error_here("'" + word + "' is a word of the language and cannot name a task");
+      bump();
+      return word;
+    }
+    error_here("expected the task's name after 'task', as in: task patrol { ... }");
+    return "?";
+  }
+
+  // params -> "(" [ param { "," param } ] ")"
+  void parse_params(const std::string& task) {
+    start(NodeKind::ParamList);
+    bump();
+    parse_comma_list("the parameters of task '" + task + "'", [&] { parse_param(); });
+    finish();
+  }
+
+  // param -> NAME [ "=" value ]
+  void parse_param() {
+    if (!at(K::Ident)) {
+      error_here("expected a parameter name, as in: task square(side = 1.0); found " + found());
+      return;
+    }
+    start(NodeKind::Param);
+    std::string name(cur_text());
+    bump();
+    if (eat(K::Equals) && !parse_value())
+      error_here("expected a value for parameter '" + name + "' after '=', as in: " + name + " = 1.0");
+    finish();
+  }
+
+  // Items separated by ',' up to ')'; the '(' was just bumped by the caller.
+  template <class Item>
+  void parse_comma_list(const std::string& what, Item item) {
+    uint32_t open = prev_end_ - 1;
+    while (!at(K::RParen) && !at(K::Eof) && !at(K::LBrace) && !at(K::RBrace)) {
+      size_t before = cur_;
+      item();
+      if (eat(K::Comma)) continue;
+      if (cur_ == before && !at(K::RParen)) bump();  // never stall on a token no item takes
+      else if (!at(K::RParen)) break;
+    }
+    if (eat(K::RParen)) return;
+    bool item_follows = !newline_before_ && (at(K::Number) || at(K::Ident) || at(K::Underscore));
+    if (item_follows) error_here("expected ',' between " + what + "; found " + found());
+    else error_here("expected ')' to close " + what + ", opened at " + where(open) + "; found " + found());
+  }
+
+  // value -> NUMBER | NAME | "_"
+  bool parse_value() {
+    if (!at(K::Number) && !at(K::Ident) && !at(K::Underscore)) return false;
+    start(NodeKind::Value);
+    bump();
+    finish();
+    return true;
+  }
+
+  // ---- bodies and steps ----
+  // body -> "{" [ item ] { sep [ item ] } "}"      sep -> NEWLINE | ";"
+  void parse_body(const std::string& what, uint32_t opened) {
+    start(NodeKind::Body);
+    bump();
+    while (true) {
+      if (eat(K::RBrace)) break;
+      if (at(K::Eof) || (at(K::KwTask) && newline_before_)) {
+        error_here("'}' expected to close " + what + " opened at " + where(opened),
+                   {{opened, what + " begins here"}});
+        break;
+      }
+      if (eat(K::Semicolon)) continue;
+      failed_step_ = false;
+      parse_item();
+      end_of_step();
+    }
+    finish();
+  }
+
+  // After a step: a new line, ';' or '}' must follow. After a broken step, skip quietly.
+  void end_of_step() {
+    if (at(K::Semicolon) || at(K::RBrace) || at(K::Eof) || newline_before_) return;
+    if (!failed_step_)
+      error_here("expected the end of the step, found " + found() +
+                 "; put each step on its own line or separate steps with ';'");
+    recover(Stop::StepEnd);
+  }
+
+  // item -> step | break | branch
+  void parse_item() {
+    if (at(K::KwBreak)) return parse_break();
+    if (at(K::KwOn)) return parse_branch();
+    parse_step();
+  }
+
+  // step -> motor_step | achieve_step | command_step | call_step | block
+  void parse_step() {
+    switch (peek()) {
+      case K::Ident: return parse_named_step();
+      case K::KwAchieve: return parse_achieve();
+      case K::KwAnd:
+      case K::KwOr:
+      case K::KwLoop: return parse_block();
+      case K::KwUntil:
+        error_here("'until' needs a motor state before it, as in: forward until movedBy(1.0)");
+        return recover(Stop::StepEnd);
+      default:
+        error_here("expected a step: a motor state (forward, turn_left, ...), 'achieve', a command "
+                   "(goto, turn_to, move_by, turn_by), a task to call or a block; found " + found());
+        return recover(Stop::StepEnd);
+    }
+  }
+
+  void parse_named_step() {
+    std::string_view word = cur_text();
+    if (is_motor_state(word)) return parse_motor_step();
+    if (find_command(word)) return parse_command_step();
+    if (peek_second() == K::KwUntil) return parse_unknown_motor_state();
+    parse_call();
+  }
+
+  // motor_step -> MOTOR [ "until" guard ] [ provenance ]
+  void parse_motor_step() {
+    start(NodeKind::MotorStep);
+    bump();
+    if (eat(K::KwUntil)) parse_guard_after("'until'");
+    parse_provenance();
+    finish();
+  }
+
+  void parse_unknown_motor_state() {
+    std::string word(cur_text());
+    std::vector<std::string_view> states(std::begin(kMotorStates), std::end(kMotorStates));
+    std::string_view near = closest_word(word, states);
+    std::string msg = "unknown motor state '" + word + "'";
+    msg += near.empty() ? "; the motor states are neutral, forward, backward, turn_left and turn_right"
+                        : "; did you mean '" + std::string(near) + "'?";
+    error_token(msg);
+    failed_step_ = false;  // the rest of the step is still read
+    parse_motor_step();
+    failed_step_ = true;
+  }
+
+  // command_step -> COMMAND "(" [ value { "," value } ] ")" [ provenance ]
+  void parse_command_step() {
+    std::string name(cur_text());
+    start(NodeKind::CommandStep);
+    bump();
+    if (at(K::LParen) && !newline_before_) parse_value_list("the arguments of '" + name + "'");
+    else error_here("expected '(' and the arguments of '" + name + "', as in: " + command_example(name));
+    parse_provenance();
+    finish();
+  }
+
+  static std::string command_example(const std::string& name) {
+    if (name == "goto") return "goto(1.5, 2.0)";
+    if (name == "move_by") return "move_by(0.5)";
+    return name + "(90)";
+  }
+
+  // achieve_step -> "achieve" atom [ provenance ]
+  void parse_achieve() {
+    start(NodeKind::AchieveStep);
+    bump();
+    if (at(K::Ident)) parse_atom();
+    else error_here("expected what to achieve after 'achieve', as in: achieve at(0, 0); found " + found());
+    parse_provenance();
+    finish();
+  }
+
+  // call_step -> NAME [ "(" [ arg { "," arg } ] ")" ]
+  void parse_call() {
+    std::string name(cur_text());
+    start(NodeKind::CallStep);
+    bump();
+    if (at(K::LParen) && !newline_before_) {
+      start(NodeKind::ArgList);
+      bump();
+      parse_comma_list("the arguments of '" + name + "'", [&] { parse_arg(name); });
+      finish();
+    }
+    finish();
+  }
+
+  // arg -> NAME "=" value
+  void parse_arg(const std::string& task) {
+    start(NodeKind::Arg);
+    if (at(K::Ident) && peek_second() == K::Equals) {
+      std::string name(cur_text());
+      bump();
+      bump();
+      if (!parse_value()) error_here("expected a value for '" + name + "' after '='");
+    } else if (parse_value()) {
+      error_at(prev_token_offset(), prev_end_,
+               "give the arguments of '" + task + "' by name, as in: " + task + "(side = 2.5)");
+    } else {
+      error_here("expected an argument, as in: " + task + "(side = 2.5); found " + found());
+    }
+    finish();
+  }
+  uint32_t prev_token_offset() const {
+    uint32_t t = pos_ - 1;
+    return toks_[t].offset;
+  }
+
+  // block -> ( "and" | "or" | "loop" [ count ] ) body      count -> NUMBER | NAME
+  void parse_block() {
+    if (too_deep()) return;
+    uint32_t opened = toks_[cur_].offset;
+    std::string what = "the '" + std::string(cur_text()) + "' block";
+    bool is_loop = at(K::KwLoop);
+    start(NodeKind::Block);
+    bump();
+    if (is_loop && !at(K::LBrace)) parse_value();
+    ++depth_;
+    if (at(K::LBrace)) parse_body(what, opened);
+    else error_here("expected '{' to begin " + what + "; found " + found());
+    --depth_;
+    finish();
+  }
+
+  // break -> "break" "when" guard
+  void parse_break() {
+    start(NodeKind::Break);
+    bump();
+    if (!eat(K::KwWhen))
+      error_here("expected 'when' after 'break', as in: break when adjacent(front)");
+    parse_guard_after("'break when'");
+    finish();
+  }
+
+  // branch -> "on" guard "->" step
+  void parse_branch() {
+    start(NodeKind::Branch);
+    bump();
+    parse_guard_after("'on'");
+    if (eat(K::Arrow)) {
+      if (!too_deep()) {
+        ++depth_;
+        parse_step();
+        --depth_;
+      }
+    } else if (!failed_step_) {
+      error_here("expected '->' and what to do instead, as in: on adjacent(front) -> back_off; found " +
+                 found());
+    }
+    finish();
+  }
+
+  // ---- guards ----
+  void parse_guard_after(const std::string& keyword) {
+    bool starts = at(K::Ident) || at(K::KwNot) || at(K::LParen);
+    if (starts && (!newline_before_ || parens_ > 0)) return parse_or();
+    error_here("expected a condition after " + keyword + ", such as movedBy(0.5) or clear(front); found " +
+               found());
+  }
+
+  // An operator continues the guard only on the same line (or inside parentheses):
+  // at the start of a line, 'and' / 'or' begin a block.
+  bool at_operator(K k) const { return at(k) && (parens_ > 0 || !newline_before_); }
+
+  // guard -> conj { "or" conj }
+  void parse_or() {
+    auto cp = checkpoint();
+    parse_and();
+    while (at_operator(K::KwOr)) {
+      b_.start_at(cp, NodeKind::OrGuard);
+      bump();
+      parse_operand_of("'or'", [&] { parse_and(); });
+      finish();
+    }
+  }
+
+  // conj -> neg { "and" neg }
+  void parse_and() {
+    auto cp = checkpoint();
+    parse_not();
+    while (at_operator(K::KwAnd)) {
+      b_.start_at(cp, NodeKind::AndGuard);
+      bump();
+      parse_operand_of("'and'", [&] { parse_not(); });
+      finish();
+    }
+  }
+
+  template <class Operand>
+  void parse_operand_of(const std::string& op, Operand operand) {
+    if (at(K::Ident) || at(K::KwNot) || at(K::LParen)) return operand();
+    error_here("expected a condition after " + op + "; found " + found());
+  }
+
+  // neg -> "not" neg | primary
+  void parse_not() {
+    if (!at(K::KwNot)) return parse_primary();
+    if (too_deep()) return;
+    start(NodeKind::NotGuard);
+    bump();
+    ++depth_;
+    parse_operand_of("'not'", [&] { parse_not(); });
+    --depth_;
+    finish();
+  }
+
+  // primary -> atom | "(" guard ")"
+  void parse_primary() {
+    if (at(K::Ident)) return parse_atom();
+    if (!at(K::LParen)) {
+      error_here("expected a condition, such as movedBy(0.5) or clear(front); found " + found());
+      return;
+    }
+    if (too_deep()) return;
+    uint32_t open = toks_[cur_].offset;
+    start(NodeKind::ParenGuard);
+    bump();
+    ++depth_, ++parens_;
+    if (at(K::Ident) || at(K::KwNot) || at(K::LParen)) parse_or();
+    else error_here("expected a condition inside '('; found " + found());
+    --depth_, --parens_;
+    if (!eat(K::RParen) && !failed_step_)
+      error_here("expected ')' to close the '(' at " + where(open) + "; found " + found());
+    finish();
+  }
+
+  // atom -> NAME [ "(" [ value { "," value } ] ")" ]
+  void parse_atom() {
+    std::string name(cur_text());
+    start(NodeKind::Atom);
+    bump();
+    if (at(K::LParen) && !newline_before_) parse_value_list("the arguments of '" + name + "'");
+    finish();
+  }
+
+  // "(" [ value { "," value } ] ")"
+  void parse_value_list(const std::string& what) {
+    start(NodeKind::ValueList);
+    bump();
+    parse_comma_list(what, [&] { parse_plain_value(); });
+    finish();
+  }
+
+  void parse_plain_value() {
+    if (at(K::Ident) && peek_second() == K::Equals) {
+      error_here("write plain values here, in order, without 'name ='");
+      start(NodeKind::Error);
+      bump();
+      bump();
+      finish();
+    }
+    if (!parse_value()) error_here("expected a value (a number or a name); found " + found());
+  }
+
+  // ---- provenance ----
+  // provenance -> [ pose ] [ seen ]
+  void parse_provenance() {
+    if (!at(K::At) && !at(K::KwSeen)) return;
+    start(NodeKind::Provenance);
+    if (at(K::At)) parse_pose();
+    if (at(K::KwSeen)) parse_seen();
+    finish();
+  }
+
+  // pose -> "@" "(" NUMBER "," NUMBER "," NUMBER ")"
+  void parse_pose() {
+    start(NodeKind::Pose);
+    bump();
+    if (at(K::LParen)) parse_value_list("the pose");
+    else error_here("expected '(' after '@': a pose is written @(x, y, angle)");
+    finish();
+  }
+
+  // seen -> "seen" "{" { atom } "}"
+  void parse_seen() {
+    uint32_t opened = toks_[cur_].offset;
+    start(NodeKind::Seen);
+    bump();
+    if (!eat(K::LBrace)) {
+      error_here("expected '{' after 'seen', as in: seen { clear(front) }");
+      return finish();
+    }
+    while (at(K::Ident)) parse_atom();
+    if (!eat(K::RBrace))
+      error_here("expected '}' to close 'seen' opened at " + where(opened) +
+                 " (it lists only predicates, such as clear(front)); found " + found());
+    finish();
+  }
+
+  std::string_view text_;
+  const std::vector<Token>& toks_;
+  std::vector<Diagnostic>& diags_;
+  TreeBuilder b_;
+  uint32_t pos_ = 0;  // next token to put in the tree (may be trivia)
+  uint32_t cur_ = 0;  // next significant token
+  bool newline_before_ = false;  // a line ends between the previous significant token and cur_
+  uint32_t prev_end_ = 0;        // end offset of the last significant token
+  int depth_ = 0;
+  int parens_ = 0;
+  bool failed_step_ = false;  // an error was reported in the current step
+  std::optional<SourceText> lines_;
+};
+
+// Token checks and the parser report separately; the reader wants them by place.
+void keep_first_in_order(std::vector<Diagnostic>& ds) {
+  std::stable_sort(ds.begin(), ds.end(),
+                   [](const Diagnostic& a, const Diagnostic& b) { return a.begin < b.begin; });
+  if (ds.size() <= kMaxDiagnostics) return;
+  uint32_t at = ds[kMaxDiagnostics].begin;
+  ds.resize(kMaxDiagnostics);
+  ds.push_back({Severity::Error, at, at, "too many errors; fix the ones above first", {}});
+}
+
+}  // namespace
+
+ParseResult parse(std::string text) {
+  ParseResult r;
+  if (text.size() >= kMaxTextBytes) {
+    r.diagnostics.push_back({Severity::Error, 0, 0,
+                             "this file is too large to read (" + std::to_string(text.size() >> 20) +
+                                 " MiB; at most " + std::to_string(kMaxTextBytes >> 20) + " MiB)",
+                             {}});
+    text.clear();
+  }
+  std::vector<Token> tokens = lex(text);
+  check_tokens(text, tokens, r.diagnostics);
+  Parser p(text, tokens, r.diagnostics);
+  p.parse_file();
+  r.tree = std::make_shared<const SyntaxTree>(p.builder().build(std::move(text), std::move(tokens)));
+  keep_first_in_order(r.diagnostics);
+  return r;
+}
+
+}  // namespace spbd::syntax

@@ -1,0 +1,6 @@
+# Language tests (golden), grammar agreement, fuzz corpus and bad-input tests.
+foreach(dir golden grammar fuzz)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
