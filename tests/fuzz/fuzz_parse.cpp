@@ -1,0 +1,181 @@
+// libFuzzer target for the syntax module: any bytes must parse losslessly, render their
+// diagnostics, survive every typed view, and (when clean) format idempotently.
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "spbd/syntax/diagnostic.h"
+#include "spbd/syntax/format.h"
+#include "spbd/syntax/parser.h"
+#include "spbd/syntax/tree.h"
+#include "spbd/syntax/views.h"
+
+namespace {
+
+using namespace spbd::syntax;
+
+void check(bool ok, const char* what) {
+  if (ok) return;
+  std::fprintf(stderr, "fuzz_parse: check failed: %s\n", what);
+  std::abort();
+}
+
+struct SignificantToken {
+  TokenKind kind;
+  std::string_view text;
+  bool operator==(const SignificantToken&) const = default;
+};
+
+// The empty '()' after a task call says nothing; the formatter drops it.
+bool is_empty_call_paren(const SyntaxTree& t, uint32_t parent, TokenKind k) {
+  if (k != TokenKind::LParen && k != TokenKind::RParen) return false;
+  if (t.node_data(parent).kind != NodeKind::ArgList) return false;
+  return !Node(&t, parent).child(NodeKind::Arg);
+}
+
+// The tokens the formatter must keep, in order: all but trivia, ';' and empty call parens.
+std::vector<SignificantToken> significant_tokens(const SyntaxTree& t) {
+  std::vector<SignificantToken> out;
+  struct Frame {
+    uint32_t node;
+    size_t next;
+  };
+  std::vector<Frame> stack{{t.root().index(), 0}};
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    auto kids = t.children_of(f.node);
+    if (f.next == kids.size()) {
+      stack.pop_back();
+      continue;
+    }
+    Element e = kids[f.next++];
+    if (e.is_node()) {
+      stack.push_back({e.index(), 0});
+      continue;
+    }
+    TokenKind k = t.token_kind(e.index());
+    if (is_trivia(k) || k == TokenKind::Eof || k == TokenKind::Semicolon) continue;
+    if (is_empty_call_paren(t, f.node, k)) continue;
+    out.push_back({k, t.token_text(e.index())});
+  }
+  return out;
+}
+
+void check_span(const SyntaxTree& t, Span s) {
+  check(s.begin <= s.end && s.end <= t.text().size(), "a view's span lies inside the text");
+}
+
+void touch_values(const SyntaxTree& t, const std::vector<ValueView>& values) {
+  for (const ValueView& v : values) {
+    check_span(t, v.span());
+    (void)v.kind();
+    (void)v.text();
+    (void)v.number();
+  }
+}
+
+void touch_atom(const SyntaxTree& t, AtomView a) {
+  check_span(t, a.name_span());
+  (void)a.name();
+  (void)a.has_parens();
+  touch_values(t, a.args());
+}
+
+void touch_guard(const SyntaxTree& t, GuardView g) {
+  (void)g.kind();
+  check_span(t, g.span());
+  for (GuardView o : g.operands()) (void)o.kind();
+  if (g.kind() == GuardView::Kind::Atom) touch_atom(t, g.atom());
+}
+
+void touch_step(const SyntaxTree& t, StepView s) {
+  (void)s.kind();
+  (void)s.word();
+  check_span(t, s.word_span());
+  touch_guard(t, s.guard());
+  touch_atom(t, s.goal());
+  touch_values(t, s.values());
+  (void)s.has_arg_parens();
+  ProvenanceView p = s.provenance();
+  (void)p.has_pose();
+  touch_values(t, p.pose());
+  check_span(t, p.pose_span());
+  for (AtomView a : p.seen()) touch_atom(t, a);
+  for (ArgView a : CallView(s.node()).args()) {
+    (void)a.name();
+    check_span(t, a.name_span());
+    if (a.value()) touch_values(t, {a.value()});
+  }
+  BlockView b(s.node());
+  (void)b.block_kind();
+  check_span(t, b.keyword_span());
+  if (b.count()) touch_values(t, {b.count()});
+  (void)b.body().items();
+}
+
+// Every typed view over every node of its kind: none may crash or point outside the text.
+void touch_views(const SyntaxTree& t) {
+  for (uint32_t i = 0; i < t.node_count(); ++i) {
+    Node n(&t, i);
+    NodeKind k = n.kind();
+    if (is_step_kind(k)) touch_step(t, StepView(n));
+    if (is_guard_kind(k)) touch_guard(t, GuardView(n));
+    if (k == NodeKind::Break) touch_guard(t, BreakView(n).guard());
+    if (k == NodeKind::Branch) {
+      touch_guard(t, BranchView(n).guard());
+      if (StepView h = BranchView(n).handler()) touch_step(t, h);
+    }
+    if (k == NodeKind::Body) (void)BodyView(n).open_offset();
+  }
+  for (TaskView task : FileView(t).tasks()) {
+    (void)task.name();
+    check_span(t, task.name_span());
+    (void)task.recording();
+    for (ParamView p : task.params()) {
+      (void)p.name();
+      if (p.default_value()) touch_values(t, {p.default_value()});
+    }
+    (void)task.body().items();
+  }
+}
+
+void check_diagnostics(const ParseResult& r, std::string_view text) {
+  check(r.diagnostics.size() <= kMaxDiagnostics + 1, "diagnostics are capped");
+  for (const Diagnostic& d : r.diagnostics) {
+    check(d.begin <= d.end && d.end <= text.size(), "a diagnostic lies inside the text");
+    check(!d.message.empty(), "a diagnostic says something");
+  }
+  SourceText source("input.task", text);
+  std::string rendered = render_all(r.diagnostics, source);
+  check(r.diagnostics.empty() || rendered.rfind("input.task:", 0) == 0, "rendering names the file");
+}
+
+// A clean file formats; the result parses clean, formats to itself, and keeps every
+// significant token. A broken file may be refused, but output, if any, is a fixed point.
+void check_format(const ParseResult& r) {
+  std::optional<std::string> once = format(*r.tree);
+  if (!r.ok() && !once) return;
+  check(once.has_value(), "a clean file formats");
+  ParseResult again = parse(*once);
+  std::optional<std::string> twice = format(*again.tree);
+  check(twice.has_value() && *twice == *once, "formatting is idempotent");
+  if (!r.ok()) return;
+  check(again.ok(), "formatted text parses clean");
+  check(significant_tokens(*r.tree) == significant_tokens(*again.tree),
+        "formatting keeps the significant tokens");
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  std::string text(reinterpret_cast<const char*>(data), size);
+  ParseResult r = parse(text);
+  check(print(*r.tree) == text, "print(parse(text)) == text");
+  check_diagnostics(r, text);
+  touch_views(*r.tree);
+  check_format(r);
+  return 0;
+}
