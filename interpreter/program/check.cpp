@@ -84,7 +84,10 @@ class Checker {
     for (TaskView tv : file.tasks()) declare_task(tv);
     for (size_t i = 0; i < views_.size(); ++i) build_task(views_[i], program_.tasks[i]);
     for (size_t i = 0; i < program_.tasks.size(); ++i) check_defaults(program_.tasks[i], uses_[i]);
-    for (auto& t : program_.tasks) walk_steps(t.body, [&](Step& s) { if (s.kind == Step::Kind::Call) check_call(s); });
+    for (auto& t : program_.tasks) {
+      task_ = &t;  // the caller: its parameters may be passed on
+      walk_steps(t.body, [&](Step& s) { if (s.kind == Step::Kind::Call) check_call(s); });
+    }
     check_recursion();
     return std::move(program_);
   }
@@ -146,13 +149,16 @@ class Checker {
       warning(range(tv.name_span()), "task '" + t.name + "' has no steps; it ends at once");
   }
 
-  void check_defaults(const Task& t, const std::map<std::string, ParamUse>& uses) {
+  void check_defaults(Task& t, const std::map<std::string, ParamUse>& uses) {
+    task_ = &t;
+    params_allowed_ = false;  // a default is a plain value
     for (const Param& p : t.params) {
       auto it = uses.find(p.name);
       if (it == uses.end() || !p.default_value) continue;
       Value v = *p.default_value;
       check_kind(v, it->second.kind, "the default of '" + p.name + "'");
     }
+    params_allowed_ = true;
   }
 
   // ---- blocks and steps ----
@@ -506,8 +512,10 @@ class Checker {
     if (is_numeric(kind)) {
       std::vector<std::string_view> params;
       for (const auto& p : task_->params) params.push_back(p.name);
-      error(v.where, "'" + v.text + "' is not a number or a parameter of task '" + task_->name + "'; " + what +
-                         " is a " + std::string(arg_kind_name(kind)) + did_you_mean(v.text, params));
+      std::string not_a = params_allowed_ ? "' is not a number or a parameter of task '" + task_->name + "'; "
+                                          : "' is not a number; ";
+      error(v.where, "'" + v.text + not_a + what + " is a " + std::string(arg_kind_name(kind)) +
+                         (params_allowed_ ? did_you_mean(v.text, params) : ""));
       return false;
     }
     error(v.where, "'" + v.text + "' is not a " + std::string(arg_kind_name(kind)) + "; " + what + " is one of " +
@@ -595,7 +603,8 @@ class Checker {
   Program program_;
   std::vector<TaskView> views_;
   std::vector<std::map<std::string, ParamUse>> uses_;
-  Task* task_ = nullptr;
+  Task* task_ = nullptr;  // the task whose body is being read
+  bool params_allowed_ = true;  // may a name stand for a parameter of task_?
   std::map<std::string, ParamUse>* use_ = nullptr;
   std::optional<SourceText> lines_;
 };
@@ -614,14 +623,19 @@ CheckResult check(std::shared_ptr<const SyntaxTree> tree, const Catalog& catalog
   return r;
 }
 
+// The checks of meaning run once the text parses: on broken text they would only
+// repeat the parser's complaints in other words.
 CheckResult check_text(std::string text, const Catalog& catalog) {
   ParseResult parsed = parse(std::move(text));
+  if (!parsed.ok()) {
+    CheckResult r;
+    r.program.tree = parsed.tree;
+    r.diagnostics = std::move(parsed.diagnostics);
+    return r;
+  }
   CheckResult r = check(parsed.tree, catalog);
-  bool parsed_ok = parsed.ok();
-  if (parsed_ok && r.program.tasks.empty())
+  if (r.program.tasks.empty())
     r.diagnostics.push_back({Severity::Error, 0, 0, "this file has no tasks; write one as: task NAME { ... }", {}});
-  r.diagnostics.insert(r.diagnostics.begin(), parsed.diagnostics.begin(), parsed.diagnostics.end());
-  sort_by_place(r.diagnostics);
   return r;
 }
 

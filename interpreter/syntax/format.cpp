@@ -112,7 +112,7 @@ class Formatter {
     out_ += text;
     newlines_ = 0;
     after_task_ = false;
-    just_opened_ = false;
+    just_opened_ = just_opened_ && !own_line;  // "{ # why" still counts as just opened
     // What follows a comment must start a new line; inside a step, as a continuation.
     request(Break::Line);
     line_indent_ = indent_ + 2;

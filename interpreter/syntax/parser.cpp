@@ -28,6 +28,7 @@ class Parser {
   void parse_file() {
     b_.start(NodeKind::File, 0);
     while (!at(K::Eof)) {
+      failed_step_ = false;
       if (at(K::KwTask)) parse_task();
       else if (at(K::RBrace)) stray_close();
       else top_level_junk();
@@ -86,8 +87,11 @@ class Parser {
   void finish() { b_.finish(pos_); }
 
   // ---- diagnostics ----
+  // One diagnostic per step (or task header): what follows a first mistake in the
+  // same step is almost always a consequence of it.
   void error_at(uint32_t begin, uint32_t end, std::string message,
                 std::vector<Diagnostic::Note> notes = {}) {
+    if (failed_step_) return;
     failed_step_ = true;
     if (diags_.size() > 4 * kMaxDiagnostics) return;  // parse() keeps the first ones in order
     diags_.push_back({Severity::Error, begin, end, std::move(message), std::move(notes)});
@@ -101,8 +105,10 @@ class Parser {
   void error_token(std::string message) {
     error_at(toks_[cur_].offset, toks_[cur_ + 1].offset, std::move(message));
   }
-  std::string found() const {
-    if (newline_before_) return "the end of the line";
+  // What stands where something else was expected: the line's end if the next token
+  // is on a later line (unless `token_itself`), else the token.
+  std::string found(bool token_itself = false) const {
+    if (newline_before_ && !token_itself) return "the end of the line";
     if (at(K::Ident) || at(K::Number)) {
       std::string_view t = cur_text();
       return "'" + std::string(t.substr(0, 40)) + (t.size() > 40 ? "...'" : "'");
@@ -130,7 +136,7 @@ class Parser {
         break;
       if (braces == 0 && at(K::KwTask) && (line_start || stop == Stop::NextTask) && !first) break;
       if (at(K::LBrace)) ++braces;
-      if (at(K::RBrace)) --braces;
+      if (at(K::RBrace) && braces > 0) --braces;
       bump();
       first = false;
     }
@@ -143,7 +149,7 @@ class Parser {
     finish();
   }
   void top_level_junk() {
-    error_here("expected 'task' to begin a task, as in: task patrol { ... }; found " + found());
+    error_token("expected 'task' to begin a task, as in: task patrol { ... }; found " + found(true));
     recover(Stop::NextTask);
   }
   bool too_deep() {
@@ -157,6 +163,7 @@ class Parser {
   // ---- tasks ----
   // task -> "task" NAME [ params ] [ "from" STRING ] body
   void parse_task() {
+    failed_step_ = false;
     uint32_t opened = toks_[cur_].offset;
     start(NodeKind::Task);
     bump();
@@ -219,7 +226,10 @@ class Parser {
     while (!at(K::RParen) && !at(K::Eof) && !at(K::LBrace) && !at(K::RBrace)) {
       size_t before = cur_;
       item();
-      if (eat(K::Comma)) continue;
+      if (eat(K::Comma)) {
+        if (at(K::RParen)) error_here("expected a value after ',' (or remove the ',')");
+        continue;
+      }
       if (cur_ == before && !at(K::RParen)) bump();  // never stall on a token no item takes
       else if (!at(K::RParen)) break;
     }
@@ -246,6 +256,7 @@ class Parser {
     while (true) {
       if (eat(K::RBrace)) break;
       if (at(K::Eof) || (at(K::KwTask) && newline_before_)) {
+        failed_step_ = false;
         error_here("'}' expected to close " + what + " opened at " + where(opened),
                    {{opened, what + " begins here"}});
         break;
@@ -261,9 +272,8 @@ class Parser {
   // After a step: a new line, ';' or '}' must follow. After a broken step, skip quietly.
   void end_of_step() {
     if (at(K::Semicolon) || at(K::RBrace) || at(K::Eof) || newline_before_) return;
-    if (!failed_step_)
-      error_here("expected the end of the step, found " + found() +
-                 "; put each step on its own line or separate steps with ';'");
+    error_here("expected the end of the step, found " + found() +
+               "; put each step on its own line or separate steps with ';'");
     recover(Stop::StepEnd);
   }
 
@@ -283,11 +293,11 @@ class Parser {
       case K::KwOr:
       case K::KwLoop: return parse_block();
       case K::KwUntil:
-        error_here("'until' needs a motor state before it, as in: forward until movedBy(1.0)");
+        error_token("'until' needs a motor state before it, as in: forward until movedBy(1.0)");
         return recover(Stop::StepEnd);
       default:
-        error_here("expected a step: a motor state (forward, turn_left, ...), 'achieve', a command "
-                   "(goto, turn_to, move_by, turn_by), a task to call or a block; found " + found());
+        error_token("expected a step: a motor state (forward, turn_left, ...), 'achieve', a command "
+                   "(goto, turn_to, move_by, turn_by), a task to call or a block; found " + found(true));
         return recover(Stop::StepEnd);
     }
   }
@@ -317,9 +327,7 @@ class Parser {
     msg += near.empty() ? "; the motor states are neutral, forward, backward, turn_left and turn_right"
                         : "; did you mean '" + std::string(near) + "'?";
     error_token(msg);
-    failed_step_ = false;  // the rest of the step is still read
-    parse_motor_step();
-    failed_step_ = true;
+    parse_motor_step();  // the rest of the step is still read
   }
 
   // command_step -> COMMAND "(" [ value { "," value } ] ")" [ provenance ]
@@ -392,7 +400,7 @@ class Parser {
     bool is_loop = at(K::KwLoop);
     start(NodeKind::Block);
     bump();
-    if (is_loop && !at(K::LBrace)) parse_value();
+    if (is_loop && (at(K::Number) || (at(K::Ident) && peek_second() == K::LBrace))) parse_value();
     ++depth_;
     if (at(K::LBrace)) parse_body(what, opened);
     else error_here("expected '{' to begin " + what + "; found " + found());
@@ -436,8 +444,8 @@ class Parser {
                found());
   }
 
-  // An operator continues the guard only on the same line (or inside parentheses):
-  // at the start of a line, 'and' / 'or' begin a block.
+  // A guard is written on one line; inside parentheses it may span lines. So at the
+  // start of a line, 'and' / 'or' begin a block.
   bool at_operator(K k) const { return at(k) && (parens_ > 0 || !newline_before_); }
 
   // guard -> conj { "or" conj }
@@ -466,7 +474,8 @@ class Parser {
 
   template <class Operand>
   void parse_operand_of(const std::string& op, Operand operand) {
-    if (at(K::Ident) || at(K::KwNot) || at(K::LParen)) return operand();
+    bool starts = at(K::Ident) || at(K::KwNot) || at(K::LParen);
+    if (starts && (!newline_before_ || parens_ > 0)) return operand();
     error_here("expected a condition after " + op + "; found " + found());
   }
 

@@ -63,10 +63,15 @@ size_t SyntaxTree::memory_bytes() const {
          sizeof(*this);
 }
 
-NodeKind Node::kind() const { return tree_->node_data(index_).kind; }
-std::span<const Element> Node::children() const { return tree_->children_of(index_); }
+// An empty Node (a view's missing part) answers as an Error node without children, so
+// that accessors of empty views return empty results instead of dereferencing null.
+NodeKind Node::kind() const { return tree_ ? tree_->node_data(index_).kind : NodeKind::Error; }
+std::span<const Element> Node::children() const {
+  return tree_ ? tree_->children_of(index_) : std::span<const Element>();
+}
 
 Node Node::parent() const {
+  if (!tree_) return Node();
   uint32_t p = tree_->node_data(index_).parent;
   return p == index_ ? Node() : Node(tree_, p);
 }
@@ -90,16 +95,22 @@ uint32_t Node::child_token(TokenKind kind) const {
   return UINT32_MAX;
 }
 
-uint32_t Node::begin() const { return tree_->token_offset(tree_->node_data(index_).first_token); }
+uint32_t Node::begin() const {
+  return tree_ ? tree_->token_offset(tree_->node_data(index_).first_token) : 0;
+}
 
 uint32_t Node::end() const {
+  if (!tree_) return 0;
   const NodeData& d = tree_->node_data(index_);
   return d.end_token == d.first_token ? begin() : tree_->token_end(d.end_token - 1);
 }
 
-std::string_view Node::text() const { return tree_->text().substr(begin(), end() - begin()); }
+std::string_view Node::text() const {
+  return tree_ ? tree_->text().substr(begin(), end() - begin()) : std::string_view();
+}
 
 uint32_t Node::first_significant_token() const {
+  if (!tree_) return UINT32_MAX;
   const NodeData& d = tree_->node_data(index_);
   for (uint32_t t = d.first_token; t < d.end_token; ++t)
     if (!is_trivia(tree_->token_kind(t))) return t;

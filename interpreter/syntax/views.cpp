@@ -32,6 +32,7 @@ Span View::token_span(TokenKind kind) const {
 
 ValueView::Kind ValueView::kind() const {
   uint32_t t = n_.first_significant_token();
+  if (t == UINT32_MAX) return Kind::Name;  // an empty view: no value written
   switch (n_.tree().token_kind(t)) {
     case TokenKind::Number: return Kind::Number;
     case TokenKind::Underscore: return Kind::Any;
@@ -134,7 +135,9 @@ std::vector<ArgView> CallView::args() const {
 }
 
 BlockView::Kind BlockView::block_kind() const {
-  switch (n_.tree().token_kind(n_.first_significant_token())) {
+  uint32_t t = n_.first_significant_token();
+  if (t == UINT32_MAX) return Kind::And;  // an empty view
+  switch (n_.tree().token_kind(t)) {
     case TokenKind::KwOr: return Kind::Or;
     case TokenKind::KwLoop: return Kind::Loop;
     default: return Kind::And;
@@ -143,6 +146,7 @@ BlockView::Kind BlockView::block_kind() const {
 
 Span BlockView::keyword_span() const {
   uint32_t t = n_.first_significant_token();
+  if (t == UINT32_MAX) return span();
   return {n_.tree().token_offset(t), n_.tree().token_end(t)};
 }
 

@@ -118,7 +118,7 @@ struct CheckResult {
 CheckResult check(std::shared_ptr<const syntax::SyntaxTree> tree,
                   const Catalog& catalog = Catalog::standard());
 
-// Parse, then check: the diagnostics of both, in order.
+// Parse, then (if the text parsed cleanly) check; an empty file is an error too.
 CheckResult check_text(std::string text, const Catalog& catalog = Catalog::standard());
 
 }  // namespace spbd::program
