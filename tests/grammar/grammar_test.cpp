@@ -198,9 +198,12 @@ TEST(Grammar, RulesAreDefinedAndReachableFromFile) {
 
 // ---- Sentences generated from the grammar ----
 
+// The IDENTs of generated sentences: none is a keyword, motor state or command.
+const std::vector<std::string> kNames = {"patrol", "side", "target", "front", "center", "x1", "Obj_2", "_any"};
+
 // Random sentences from `file`. Past kDeep rule expansions it takes the alternative of
-// least derivation height and no optional parts, so every sentence is finite. NEWLINE
-// comes only from `sep`, so the layout rules hold for what it writes.
+// least derivation height and no optional parts, so every sentence is finite. The grammar
+// has NEWLINE only in `sep`, so the sentences keep the layout rules.
 class Generator {
  public:
   static constexpr int kDeep = 14;
@@ -248,10 +251,11 @@ class Generator {
   }
   void sample(const std::string& rule_name) {
     static const std::map<std::string, std::vector<std::string>> samples{
-        {"IDENT", {"patrol", "side", "target", "front", "center", "x1", "Obj_2", "_any"}},
+        {"IDENT", kNames},
         {"NUMBER", {"1", "-0.5", "2.25", ".5", "1e3"}},
         {"STRING", {"\"demos/d1.json\"", "\"demos/a \\\" b.json\""}},
-        {"NEWLINE", {"\n"}},
+        // Trivia the grammar allows at a line end, too: CR LF, a comment, a blank line.
+        {"NEWLINE", {"\n", "\r\n", "# note\n", "\n\n"}},
     };
     auto it = samples.find(rule_name);
     ASSERT_NE(it, samples.end()) << "no samples for lexical rule " << rule_name;
@@ -273,7 +277,7 @@ class Generator {
       case Expr::Seq: for (const Expr& p : e.parts) gen(p, depth); return;
       case Expr::Alt: return gen(deep ? lowest(e) : e.parts[pick(e.parts.size())], depth);
       case Expr::Opt: if (!deep && pick(2)) gen(e.parts[0], depth); return;
-      case Expr::Rep: for (size_t n = deep ? 0 : pick(4); n > 0; --n) gen(e.parts[0], depth); return;
+      case Expr::Rep: for (size_t n = deep ? 0 : pick(3); n > 0; --n) gen(e.parts[0], depth); return;
     }
   }
 
@@ -306,7 +310,7 @@ testing::AssertionResult agrees_with_parser(const std::string& text) {
 }
 
 TEST(Grammar, SampleNamesAreIdents) {
-  for (std::string name : {"patrol", "side", "target", "front", "center", "x1", "Obj_2", "_any"}) {
+  for (const std::string& name : kNames) {
     std::vector<Token> toks = lex(name);
     ASSERT_EQ(toks.size(), 2u) << name;
     EXPECT_EQ(toks[0].kind, TokenKind::Ident) << name;
@@ -316,7 +320,7 @@ TEST(Grammar, SampleNamesAreIdents) {
 
 TEST(Grammar, GeneratedSentencesParseRoundTripAndFormat) {
   Generator gen(grammar());
-  for (int i = 0; i < 3000; ++i) {
+  for (int i = 0; i < 5000; ++i) {
     std::string s = gen.sentence();
     ASSERT_TRUE(agrees_with_parser(s)) << "sentence #" << i;
   }
@@ -325,6 +329,27 @@ TEST(Grammar, GeneratedSentencesParseRoundTripAndFormat) {
   std::set<std::string> all;
   for (const auto& [name, e] : grammar()) all.merge(terminals(e));
   for (const auto& t : all) EXPECT_TRUE(gen.terminals_used.count(t)) << "never generated: \"" << t << "\"";
+}
+
+// Text the grammar does not derive, which the parser must reject too.
+TEST(Grammar, ParserRejectsTextOutsideTheGrammar) {
+  const char* tasks[] = {"task {}",      "task _ {}",       "task loop {}",  "task t from demo {}",
+                         "task t(1) {}", "task t(x = ) {}", "task t(x,) {}", "task t",
+                         "forward"};
+  for (const char* text : tasks) EXPECT_FALSE(parse(text).ok()) << text;
+  const char* bodies[] = {
+      "on a -> on b -> c",   "on a -> break when b", "forward(1)",          "patrol(1)",
+      "goto(x = 1)",         "achieve",              "achieve 1",           "forward until 1",
+      "forward until a b",   "forward seen { 1 }",   "loop 1 2 { }",        "and 3 { }",
+      "break a",             "break when",           "on a",                "on a ->",
+      "forward until a seen { b } @(1, 2, 3)",       "forward @(1, 2, 3) @(1, 2, 3)",
+      "until a",             "{ forward }",          "forward until (a",    "forward until a)",
+      "loop _ { }",          "patrol(side = 1,)",    "goto(1,)",            "forward until at(0,)",
+  };
+  for (const char* body : bodies) {
+    std::string text = std::string("task t {\n") + body + "\n}\n";
+    EXPECT_FALSE(parse(text).ok()) << text;
+  }
 }
 
 // ---- The layout rules stated in the grammar's comments ----
@@ -345,8 +370,9 @@ TEST(Grammar, LayoutRules) {
       {"forward\nuntil clear(front)", true}, {"forward until a\n@(1, 2, 3)\nseen { b }", true},
       {"break\nwhen a", true}, {"on a\n->\nback_off", true}, {"loop\n3\n{ forward }", true},
       {"achieve\nat(0, 0)", true}, {"patrol @(1, 2, 3)", false},
-      // 2. 'and' / 'or' continue a guard on the same line or inside parentheses.
-      {"forward until a and\nb", true}, {"forward until (a\nor b)", true},
+      // 2. A guard is on one line, but inside parentheses.
+      {"forward until a and\nb", false}, {"forward until not\na", false},
+      {"forward until (a\nor b)", true}, {"forward until (not\na and\nb)", true},
       {"forward until a\nand b", false}, {"forward until a\nor { b }", true},
       // 3. The guard after 'until', 'when', 'on' starts on the keyword's line.
       {"forward until\na", false}, {"break when\na", false}, {"on\na -> b", false},

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# setup.sh: install what spbd needs (Debian 12), build it, and run one of its jobs.
+#
+#   ./setup.sh main   build, then spbd's main job: check and format the examples
+#   ./setup.sh test   build with warnings as errors and run every test; then build
+#                     with AddressSanitizer + UndefinedBehaviorSanitizer and run them again
+#   ./setup.sh build  install and build only
+#
+# Missing Debian packages are installed with apt-get (as root, or through sudo).
+# Idempotent: when everything is installed and built, it only runs the job.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(
+  cmake ninja-build g++ pkg-config   # the toolchain
+  libgtest-dev libgmock-dev          # unit and golden tests
+  libbenchmark-dev                   # bench/
+  libcli11-dev                       # the spbd command line
+  lua5.4                             # bench/ compares the parser with luac5.4 -p
+)
+JOBS=2  # the machines have 2 cores
+
+log() { printf '== %s\n' "$*" >&2; }
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { log "missing packages: ${missing[*]}; run as root to install them"; exit 2; }
+    sudo=(sudo)
+  fi
+  log "installing ${missing[*]}"
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+# build DIR [cmake options...]
+build() {
+  local dir=$1; shift
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >/dev/null
+  ninja -C "$dir" -j "$JOBS" --quiet
+}
+
+main_job() {
+  local spbd=build/interpreter/spbd
+  log "spbd check examples/*.task"
+  "$spbd" check examples/*.task
+  log "spbd fmt --check examples/*.task"
+  "$spbd" fmt --check examples/*.task
+  for f in examples/*.task; do
+    log "spbd fmt $f"
+    "$spbd" fmt "$f"
+  done
+  log "the examples are checked and in the canonical layout"
+}
+
+test_job() {
+  log "tests (warnings as errors)"
+  ctest --test-dir build -j "$JOBS" --output-on-failure --timeout 120
+  log "build with AddressSanitizer + UndefinedBehaviorSanitizer"
+  build build-asan -DSPBD_WERROR=ON -DSPBD_SANITIZE=ON -DSPBD_BENCH=OFF
+  log "tests under the sanitizers"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan -j "$JOBS" --output-on-failure --timeout 300
+}
+
+job=${1:-main}
+case "$job" in
+  main|test|build) ;;
+  *) echo "usage: ./setup.sh main|test|build" >&2; exit 2 ;;
+esac
+install_missing
+log "build"
+build build -DSPBD_WERROR=ON
+case "$job" in
+  main) main_job ;;
+  test) test_job ;;
+esac
