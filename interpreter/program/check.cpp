@@ -110,6 +110,12 @@ class Checker {
   void declare_task(TaskView tv) {
     std::string name(tv.name());
     if (name.empty()) return;
+    if (is_motor_state(name) || find_command(name)) {
+      // A step that starts with this word is a motor state or a command, never a call.
+      error(range(tv.name_span()), "a task cannot be named '" + name + "': it is a " +
+                                       (is_motor_state(name) ? "motor state" : "command") + " of the language");
+      return;
+    }
     for (size_t i = 0; i < program_.tasks.size(); ++i)
       if (program_.tasks[i].name == name) {
         uint32_t first = program_.tasks[i].where.begin;
