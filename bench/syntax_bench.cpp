@@ -411,8 +411,10 @@ void BM_Format(benchmark::State& state) {
   state.counters["output_per_input_byte"] = static_cast<double>(out_size) / static_cast<double>(text.size());
 }
 
+// Rates use the thread's CPU time (Google Benchmark's default), which counts the page faults
+// the thread takes but not the time other jobs on a shared machine hold the cores.
 void configure(benchmark::internal::Benchmark* b) {
-  b->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime()->Unit(benchmark::kMillisecond);
+  b->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
 }
 BENCHMARK(BM_Lex)->Apply(configure);
 BENCHMARK(BM_Parse)->Apply(configure);
