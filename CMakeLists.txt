@@ -29,6 +29,7 @@ endif()
 enable_testing()
 find_package(GTest REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs aruco)
 include(GoogleTest)
 
 add_subdirectory(stdlib)

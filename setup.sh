@@ -16,6 +16,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev          # unit and golden tests
   libbenchmark-dev                   # bench/
   libcli11-dev                       # the spbd command line
+  libopencv-dev libopencv-contrib-dev  # world bitmaps, the overhead view, ArUco markers
+  libeigen3-dev                      # geometry
   lua5.4                             # bench/ compares the parser with luac5.4 -p
 )
 JOBS=2  # the machines have 2 cores

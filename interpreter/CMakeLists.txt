@@ -1,18 +1,13 @@
 # The interpreter library (syntax, program, ...) and the spbd executable.
-add_library(spbd_interpreter STATIC
-  syntax/lexer.cpp
-  syntax/token_check.cpp
-  syntax/builder.cpp
-  syntax/tree.cpp
-  syntax/parser.cpp
-  syntax/diagnostic.cpp
-  syntax/views.cpp
-  syntax/format.cpp
-  program/catalog.cpp
-  program/check.cpp
-  storage/files.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/standard_predicates.cpp
-)
+# Every .cpp of the library's parts, less the unit tests beside them.
+set(SPBD_PARTS syntax program storage world)
+set(SPBD_SOURCES)
+foreach(part ${SPBD_PARTS})
+  file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
+  list(FILTER part_sources EXCLUDE REGEX "_test\\.cpp$")
+  list(APPEND SPBD_SOURCES ${part_sources})
+endforeach()
+add_library(spbd_interpreter STATIC ${SPBD_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/standard_predicates.cpp)
 # stdlib/predicates.txt is built into the library, so that spbd needs no files at run time.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SPBD_STDLIB_DIR}/predicates.txt)
 file(READ ${SPBD_STDLIB_DIR}/predicates.txt SPBD_PREDICATES_HEX HEX)
@@ -22,7 +17,8 @@ configure_file(program/standard_predicates.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/st
 target_include_directories(spbd_interpreter
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(spbd_interpreter PRIVATE spbd_warnings)
+target_link_libraries(spbd_interpreter PRIVATE spbd_warnings ${OpenCV_LIBS})
+target_include_directories(spbd_interpreter SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # Unit tests sit beside the code they test: every *_test.cpp under interpreter/.
 file(GLOB_RECURSE SPBD_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)

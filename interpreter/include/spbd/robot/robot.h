@@ -1,0 +1,101 @@
+// The Robot interface: what playback, the REPL and the studio know of a robot.
+// SI units and REP-103 axes: x forward, y left, yaw counter-clockwise, in radians.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace spbd::robot {
+
+struct Pose2D {
+  double x = 0;
+  double y = 0;
+  double yaw = 0;  // radians, counter-clockwise from the x axis
+};
+
+struct Point2D {
+  double x = 0;
+  double y = 0;
+};
+
+struct Velocity {
+  double linear = 0;   // m/s, forward positive
+  double angular = 0;  // rad/s, counter-clockwise positive
+};
+
+// One sweep of a range sensor (a laser, or one sonar transducer's cone).
+struct RangeScan {
+  std::string sensor;         // the sensor's name ("laser", "sonar:3")
+  Pose2D mount;               // the sensor's pose on the robot
+  double angle_min = 0;       // bearing of the first sample, radians, in the sensor frame
+  double angle_increment = 0; // between samples (0 for a single sample)
+  double range_min = 0;       // metres
+  double range_max = 0;
+  std::vector<float> ranges;  // metres; range_max where nothing was hit
+};
+
+// A fiducial seen by a fiducial finder (Stage's "fiducial" model).
+struct FiducialDetection {
+  int id = 0;            // the fiducial_return of what was seen
+  double range = 0;      // metres from the robot's centre
+  double bearing = 0;    // radians, counter-clockwise from the robot's heading
+};
+
+struct Bumpers {
+  bool front = false, back = false, left = false, right = false;
+  bool any() const { return front || back || left || right; }
+};
+
+// What the robot senses at one instant.
+struct SensorFrame {
+  double time = 0;                  // robot time, seconds
+  Pose2D odometry;                  // dead reckoning, with the backend's error model
+  std::optional<Pose2D> true_pose;  // when the backend knows it (simulator, overhead camera)
+  Velocity velocity;                // as measured
+  std::vector<RangeScan> scans;
+  std::vector<FiducialDetection> fiducials;
+  Bumpers bumpers;
+  bool stalled = false;             // the last step ended in a collision
+};
+
+struct MotionLimits {
+  double max_linear = 0.5;        // m/s
+  double max_angular = 1.75;      // rad/s
+  double max_linear_accel = 1.0;  // m/s^2
+  double max_angular_accel = 3.5; // rad/s^2
+};
+
+struct SensorDescription {
+  enum class Kind { Laser, Sonar, Fiducial, Bumper };
+  Kind kind = Kind::Laser;
+  std::string name;
+  Pose2D mount;
+  double range_min = 0, range_max = 0;  // metres
+  double fov = 0;                       // radians
+  int samples = 0;
+};
+
+struct RobotDescription {
+  std::string name;
+  std::vector<Point2D> footprint;  // polygon in the robot frame, counter-clockwise
+  double radius = 0;               // of the smallest circle about the origin holding the footprint
+  MotionLimits limits;
+  std::vector<SensorDescription> sensors;
+};
+
+class Robot {
+ public:
+  virtual ~Robot() = default;
+  virtual const RobotDescription& description() const = 0;
+  // The latest sensor frame.
+  virtual SensorFrame sense() = 0;
+  // Commands a velocity; the backend holds it within the robot's limits until the next call.
+  virtual void act(Velocity command) = 0;
+  // Lets `seconds` of robot time pass: the simulator steps its world, a real robot sleeps.
+  virtual void wait(double seconds) = 0;
+  // Commands zero velocity. Every way playback ends calls this.
+  virtual void stop() { act({0, 0}); }
+};
+
+}  // namespace spbd::robot

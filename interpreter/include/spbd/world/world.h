@@ -1,0 +1,62 @@
+// The simulated world: a static occupancy grid, objects (some moving), and robots.
+// Built from a Stage worldfile or a ROS map (world/loader), or in code for tests.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spbd/robot/robot.h"
+#include "spbd/world/occupancy_grid.h"
+
+namespace spbd::world {
+
+using robot::Point2D;
+using robot::Pose2D;
+
+// An spbd extension of Stage models: an object that moves along waypoints.
+struct Motion {
+  std::vector<Point2D> waypoints;  // world coordinates
+  double speed = 0.3;              // m/s
+  bool repeat = true;              // loop, or stop at the last waypoint
+};
+
+// A model that is not a robot: a box, a table, a target, an intruder.
+struct WorldObject {
+  std::string name;
+  Pose2D pose;                                // of its origin
+  std::vector<std::vector<Point2D>> shapes;   // polygons in the object's frame
+  int fiducial_return = 0;                    // the id a fiducial finder reads (0: none)
+  bool obstacle_return = true;                // robots collide with it
+  bool ranger_return = true;                  // rangers see it
+  std::string color = "black";
+  std::optional<Motion> motion;
+};
+
+// Stage's odometry error: the fraction of each motion that dead reckoning gets wrong.
+struct OdometryError {
+  double x = 0.03, y = 0.03, yaw = 0.05;  // pioneer.inc: odom_error [0.03 0.03 0.00 0.05]
+};
+
+struct RobotSpec {
+  robot::RobotDescription description;
+  Pose2D start;
+  OdometryError odometry_error;
+  bool ground_truth = true;       // Stage's localization "gps": the true pose is reported
+  int fiducial_return = 0;        // robots can carry markers too
+  std::string color = "red";
+};
+
+struct World {
+  std::string name;
+  double step = 0.1;              // seconds per simulation step (Stage's interval_sim)
+  OccupancyGrid grid;             // floorplans and ROS maps, rasterised
+  std::vector<WorldObject> objects;
+  std::vector<RobotSpec> robots;
+};
+
+// A Pioneer 3-DX as spbd simulates it by default: footprint, limits, a SICK LMS200
+// (180 degrees, 180 samples, 8 m) and a fiducial finder.
+robot::RobotDescription pioneer3dx(const std::string& name);
+
+}  // namespace spbd::world

@@ -1,0 +1,210 @@
+// Unit tests of the simulator against closed forms: kinematics, limits, collisions,
+// rangers, fiducials, odometry error, moving objects, determinism.
+#include "spbd/world/simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace spbd::world {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+// An empty 20 m x 20 m room centred on the origin, walls one cell thick.
+World room(double resolution = 0.05) {
+  World w;
+  int n = static_cast<int>(std::lround(20 / resolution));
+  w.grid = OccupancyGrid(n, n, resolution, -10, -10);
+  for (int i = 0; i < n; ++i) {
+    w.grid.set_occupied(i, 0, true), w.grid.set_occupied(i, n - 1, true);
+    w.grid.set_occupied(0, i, true), w.grid.set_occupied(n - 1, i, true);
+  }
+  return w;
+}
+
+RobotSpec pioneer_at(Pose2D start, bool noiseless = true) {
+  RobotSpec r;
+  r.description = pioneer3dx("r0");
+  r.start = start;
+  if (noiseless) r.odometry_error = {0, 0, 0};
+  return r;
+}
+
+// Unlimited acceleration, so that motion is the closed form from the first step.
+RobotSpec instant(RobotSpec r) {
+  r.description.limits.max_linear_accel = 1e9;
+  r.description.limits.max_angular_accel = 1e9;
+  return r;
+}
+
+TEST(Simulator, OneMetreAtHalfAMetrePerSecondTakesTwoSeconds) {
+  World w = room();
+  w.robots.push_back(instant(pioneer_at({0, 0, 0})));
+  Simulator sim(w, 1);
+  robot::Robot& r = sim.robot(0);
+  r.act({0.5, 0});
+  r.wait(2.0);
+  robot::SensorFrame f = r.sense();
+  EXPECT_NEAR(f.time, 2.0, 1e-12);
+  ASSERT_TRUE(f.true_pose.has_value());
+  EXPECT_NEAR(f.true_pose->x, 1.0, 1e-3);
+  EXPECT_NEAR(f.true_pose->y, 0.0, 1e-3);
+  EXPECT_NEAR(f.odometry.x, 1.0, 1e-3);  // no odometry error configured
+}
+
+TEST(Simulator, TurningFollowsTheArcExactly) {
+  World w = room();
+  w.robots.push_back(instant(pioneer_at({0, 0, 0})));
+  Simulator sim(w, 1);
+  robot::Robot& r = sim.robot(0);
+  r.act({std::numbers::pi / 8, std::numbers::pi / 8});  // a quarter circle of radius 1 m in 4 s
+  r.wait(4.0);
+  Pose2D p = *r.sense().true_pose;
+  EXPECT_NEAR(p.x, 1.0, 1e-6);
+  EXPECT_NEAR(p.y, 1.0, 1e-6);
+  EXPECT_NEAR(p.yaw, 90 * kDeg, 1e-6);
+}
+
+TEST(Simulator, VelocityAndAccelerationStayWithinTheLimits) {
+  World w = room();
+  w.robots.push_back(pioneer_at({0, 0, 0}));  // 0.5 m/s, 0.5 m/s^2
+  Simulator sim(w, 1);
+  robot::Robot& r = sim.robot(0);
+  r.act({3.0, 0});
+  r.wait(0.5);
+  EXPECT_NEAR(r.sense().velocity.linear, 0.25, 1e-9);
+  r.wait(1.5);
+  EXPECT_NEAR(r.sense().velocity.linear, 0.5, 1e-9);
+  r.act({0, 10});
+  r.wait(5);
+  EXPECT_NEAR(r.sense().velocity.angular, 90 * kDeg, 1e-9);
+}
+
+TEST(Simulator, ACollisionStopsTheRobotAndPressesTheFrontBumper) {
+  World w = room();
+  w.robots.push_back(instant(pioneer_at({8, 0, 0})));  // the wall is at x = 9.95
+  Simulator sim(w, 1);
+  robot::Robot& r = sim.robot(0);
+  r.act({0.5, 0});
+  r.wait(6);
+  robot::SensorFrame f = r.sense();
+  EXPECT_TRUE(f.stalled);
+  EXPECT_TRUE(f.bumpers.front);
+  EXPECT_FALSE(f.bumpers.back);
+  EXPECT_LT(f.true_pose->x + 0.1875, 9.95);  // the front edge stopped short of the wall
+  EXPECT_GT(f.true_pose->x + 0.1875, 9.95 - 0.06);
+  ASSERT_EQ(sim.collisions().size(), 1u);
+  EXPECT_EQ(sim.collisions()[0].with, "wall");
+  r.act({-0.5, 0});  // backing away frees it
+  r.wait(1);
+  EXPECT_FALSE(r.sense().stalled);
+  EXPECT_FALSE(r.sense().bumpers.any());
+}
+
+TEST(Simulator, LaserRangesMatchTheGeometryOfTheRoom) {
+  World w = room(0.02);
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  w.robots[0].description.sensors[0].range_max = 20;
+  Simulator sim(w, 1);
+  robot::RangeScan s = sim.robot(0).sense().scans.at(0);
+  ASSERT_EQ(s.ranges.size(), 180u);
+  EXPECT_NEAR(s.angle_min, -90 * kDeg, 1e-12);
+  // The inner face of the wall ahead is at x = 9.98; at bearing b the range is 9.98 / cos(b).
+  for (size_t k = 0; k < s.ranges.size(); ++k) {
+    double b = s.angle_min + static_cast<double>(k) * s.angle_increment;
+    double expected = std::abs(b) < 45 * kDeg ? 9.98 / std::cos(b) : 9.98 / std::abs(std::sin(b));
+    EXPECT_NEAR(s.ranges[k], expected, 0.001) << "beam " << k;
+  }
+}
+
+TEST(Simulator, LaserSeesObjectsAndReportsMaxRangeWhenNothingIsNear) {
+  World w = room();
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  WorldObject box;
+  box.name = "box";
+  box.pose = {2, 0, 0};
+  box.shapes = {{{-0.25, -0.25}, {0.25, -0.25}, {0.25, 0.25}, {-0.25, 0.25}}};
+  w.objects.push_back(box);
+  Simulator sim(w, 1);
+  robot::RangeScan s = sim.robot(0).sense().scans.at(0);
+  double b = s.angle_min + 90 * s.angle_increment;  // beam 90 is half a degree left of ahead
+  EXPECT_NEAR(s.ranges[90], 1.75 / std::cos(b), 1e-6);  // the box's near face
+  EXPECT_FLOAT_EQ(s.ranges[0], 8.0f);          // to the right: the wall is 10 m away, beyond 8 m
+}
+
+TEST(Simulator, FiducialsWithinRangeAndFieldOfViewAreSeenUnlessOccluded) {
+  World w = room();
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  auto marker = [](const char* name, double x, double y, int id) {
+    WorldObject o;
+    o.name = name;
+    o.pose = {x, y, 0};
+    o.shapes = {{{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}}};
+    o.fiducial_return = id;
+    return o;
+  };
+  w.objects.push_back(marker("ahead", 3, 1, 7));
+  w.objects.push_back(marker("behind", -3, 0, 8));  // outside the 180 degree field of view
+  w.objects.push_back(marker("hidden", 6, 0, 9));   // behind the wall below
+  w.objects.push_back(marker("far", 0, 9, 10));     // beyond 8 m
+  for (int y = 190; y < 210; ++y) w.grid.set_occupied(300, y, true);  // a wall at x = 5
+  Simulator sim(w, 1);
+  auto seen = sim.robot(0).sense().fiducials;
+  ASSERT_EQ(seen.size(), 1u);
+  EXPECT_EQ(seen[0].id, 7);
+  EXPECT_NEAR(seen[0].range, std::hypot(3, 1), 1e-9);
+  EXPECT_NEAR(seen[0].bearing, std::atan2(1, 3), 1e-9);
+}
+
+TEST(Simulator, ObjectsMoveAlongTheirWaypoints) {
+  World w = room();
+  WorldObject o;
+  o.name = "intruder";
+  o.shapes = {{{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}}};
+  o.motion = Motion{{{0, 0}, {1, 0}, {1, 1}}, 0.5, false};
+  w.objects.push_back(o);
+  w.robots.push_back(pioneer_at({-5, -5, 0}));
+  Simulator sim(w, 1);
+  sim.robot(0).wait(3.0);  // 1.5 m along the path
+  EXPECT_NEAR(sim.object_pose(0).x, 1.0, 1e-9);
+  EXPECT_NEAR(sim.object_pose(0).y, 0.5, 1e-9);
+  sim.robot(0).wait(10.0);  // stops at the last waypoint
+  EXPECT_NEAR(sim.object_pose(0).y, 1.0, 1e-9);
+}
+
+TEST(Simulator, OdometryDriftsByTheDrawnErrorButTheTruePoseDoesNot) {
+  World w = room();
+  w.robots.push_back(instant(pioneer_at({0, 0, 0}, false)));  // odom_error 3 % in x
+  Simulator sim(w, 42);
+  robot::Robot& r = sim.robot(0);
+  r.act({0.5, 0});
+  r.wait(4);
+  robot::SensorFrame f = r.sense();
+  EXPECT_NEAR(f.true_pose->x, 2.0, 1e-3);
+  EXPECT_NE(f.odometry.x, f.true_pose->x);
+  EXPECT_NEAR(f.odometry.x, 2.0, 2.0 * 0.03 + 1e-3);
+}
+
+TEST(Simulator, TheSameSeedGivesTheSameFramesBitForBit) {
+  auto run = [](uint64_t seed) {
+    World w = room();
+    w.robots.push_back(pioneer_at({0, 0, 0}, false));
+    Simulator sim(w, seed);
+    robot::Robot& r = sim.robot(0);
+    std::vector<double> trace;
+    for (int i = 0; i < 50; ++i) {
+      r.act({0.4, 0.3 * std::sin(i * 0.1)});
+      r.wait(0.1);
+      robot::SensorFrame f = r.sense();
+      trace.insert(trace.end(), {f.odometry.x, f.odometry.y, f.odometry.yaw, f.true_pose->x, f.scans[0].ranges[90]});
+    }
+    return trace;
+  };
+  EXPECT_EQ(run(7), run(7));
+  EXPECT_NE(run(7), run(8));
+}
+
+}  // namespace
+}  // namespace spbd::world
