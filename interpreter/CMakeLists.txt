@@ -1,6 +1,6 @@
 # The interpreter library (syntax, program, ...) and the spbd executable.
 # Every .cpp of the library's parts, less the unit tests beside them.
-set(SPBD_PARTS syntax program storage world)
+set(SPBD_PARTS syntax program storage robot world)
 set(SPBD_SOURCES)
 foreach(part ${SPBD_PARTS})
   file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)

@@ -40,6 +40,9 @@ class Simulator {
   // Where each object is now (moving objects move).
   Pose2D object_pose(size_t object_index) const;
 
+  // What robot `index` senses now (the same frame its Robot::sense() gives).
+  robot::SensorFrame frame(size_t index) const { return sense(index); }
+
   // Collisions since the start, in order.
   const std::vector<CollisionEvent>& collisions() const { return collisions_; }
 
