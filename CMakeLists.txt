@@ -26,6 +26,9 @@ if(SPBD_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Programs load only the shared libraries they use (Debian's linker does not by default).
+add_link_options(-Wl,--as-needed)
+
 enable_testing()
 find_package(GTest REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

@@ -2,6 +2,9 @@
 #include "spbd/syntax/diagnostic.h"
 
 #include <algorithm>
+#include <cstring>
+
+#include "syntax/token_check.h"
 
 namespace spbd::syntax {
 
@@ -13,19 +16,35 @@ bool has_errors(const std::vector<Diagnostic>& diagnostics) {
 SourceText::SourceText(std::string name, std::string_view text)
     : name_(std::move(name)), text_(text) {
   line_starts_.push_back(0);
-  for (size_t i = 0; i < text.size(); ++i)
-    if (text[i] == '\n') line_starts_.push_back(static_cast<uint32_t>(i + 1));
+  for (size_t i = text.find('\n'); i != std::string_view::npos; i = text.find('\n', i + 1))
+    line_starts_.push_back(static_cast<uint32_t>(i + 1));
 }
 
 namespace {
 
-bool is_continuation(unsigned char c) { return (c & 0xC0) == 0x80; }
+// Bytes in the character at s[i]: a well-formed UTF-8 sequence, or one bad byte (a stray
+// continuation byte included), which is shown as '?' and so takes a column too.
+size_t char_length(std::string_view s, size_t i) {
+  unsigned char c = static_cast<unsigned char>(s[i]);
+  if (c < 0x80) return 1;
+  size_t len = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : 2;
+  if (c < 0xC2 || c > 0xF4 || i + len > s.size()) return 1;
+  return find_invalid_utf8(s.substr(i, len)) == std::string_view::npos ? len : 1;
+}
 
-// Characters in text[begin, end): UTF-8 lead bytes and stray bytes count, continuations do not.
+bool eight_ascii_bytes(const char* p) {
+  uint64_t w;
+  std::memcpy(&w, p, sizeof w);
+  return (w & 0x8080808080808080u) == 0;
+}
+
+// Characters in text[begin, end), eight at a time where they are ASCII (lines may be long).
 uint32_t count_chars(std::string_view text, uint32_t begin, uint32_t end) {
   uint32_t n = 0;
-  for (uint32_t i = begin; i < end; ++i)
-    if (!is_continuation(static_cast<unsigned char>(text[i]))) ++n;
+  for (size_t i = begin; i < end; ++n) {
+    if (i + 8 <= end && eight_ascii_bytes(text.data() + i)) i += 8, n += 7;
+    else i += char_length(text, i);
+  }
   return n;
 }
 
@@ -52,32 +71,29 @@ namespace {
 
 constexpr uint32_t kShownColumns = 100;  // long lines are shown as a window around the caret
 
-// The source line as it is safe to print: control bytes and non-UTF-8 bytes become '?'.
+// The source line as it is safe to print: one column per character, control bytes and
+// bytes that are not UTF-8 shown as '?'.
 std::string printable(std::string_view line) {
   std::string out;
   out.reserve(line.size());
-  for (size_t i = 0; i < line.size(); ++i) {
+  for (size_t i = 0, len; i < line.size(); i += len) {
+    len = char_length(line, i);
     unsigned char c = static_cast<unsigned char>(line[i]);
-    if (c == '\t' || (c >= 0x20 && c < 0x7F)) out += static_cast<char>(c);
-    else if (c >= 0xC2 && c <= 0xF4) {  // keep a well-formed multi-byte sequence
-      size_t len = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : 2, j = 1;
-      while (j < len && i + j < line.size() && is_continuation(static_cast<unsigned char>(line[i + j]))) ++j;
-      if (j == len) out.append(line.substr(i, len)), i += len - 1;
-      else out += '?';
-    } else out += '?';
+    if (len > 1) out.append(line.substr(i, len));  // a well-formed multi-byte character
+    else if (c == '\t' || (c >= 0x20 && c < 0x7F)) out += static_cast<char>(c);
+    else out += '?';
   }
   return out;
 }
 
 // Byte offset in `line` of character column `col` (1-based).
 size_t byte_of_column(std::string_view line, uint32_t col) {
-  uint32_t n = 1;
-  for (size_t i = 0; i < line.size(); ++i) {
-    if (is_continuation(static_cast<unsigned char>(line[i]))) continue;
-    if (n == col) return i;
-    ++n;
+  size_t i = 0;
+  for (uint32_t n = 1; n < col && i < line.size(); ++n) {
+    if (n + 8 <= col && i + 8 <= line.size() && eight_ascii_bytes(line.data() + i)) i += 8, n += 7;
+    else i += char_length(line, i);
   }
-  return line.size();
+  return std::min(i, line.size());
 }
 
 std::string caret_lines(const SourceText& src, LineCol at, uint32_t width) {
@@ -94,13 +110,12 @@ std::string caret_lines(const SourceText& src, LineCol at, uint32_t width) {
   std::string shown = printable(line.substr(from, to - from));
   std::string caret(prefix.size(), ' ');
   uint32_t col = first_col;
-  for (size_t i = from; i < line.size() && col < at.column; ++i) {
-    if (is_continuation(static_cast<unsigned char>(line[i]))) continue;
+  for (size_t i = from; i < line.size() && col < at.column; i += char_length(line, i), ++col)
     caret += line[i] == '\t' ? '\t' : ' ';
-    ++col;
-  }
   caret += '^';
-  if (width > 1) caret.append(std::min<uint32_t>(width, kShownColumns) - 1, '~');
+  // The underline stops where the shown part of the line does.
+  uint32_t room = first_col + kShownColumns - std::min(at.column, first_col + kShownColumns - 1);
+  if (width > 1) caret.append(std::min(width, room) - 1, '~');
   return "  " + prefix + shown + suffix + "\n  " + caret + "\n";
 }
 

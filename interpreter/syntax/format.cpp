@@ -8,6 +8,17 @@ namespace {
 
 using K = TokenKind;
 
+// The lexer's rule (token_check.cpp): a string is closed by a '"' that no backslash escapes.
+// An unclosed one ends at its line's end; written on one line with what follows, it would
+// take that in, so text holding one is refused like text with Error nodes.
+bool is_closed_string(std::string_view s) {
+  for (size_t i = 1; i < s.size(); ++i) {
+    if (s[i] == '\\') ++i;
+    else if (s[i] == '"') return i + 1 == s.size();
+  }
+  return false;
+}
+
 class Formatter {
  public:
   explicit Formatter(const SyntaxTree& t) : t_(t) {}
@@ -57,6 +68,7 @@ class Formatter {
       case K::Comment: return comment(parent, tok);
       case K::Eof: return;
       case K::Error: ok_ = false; return;
+      case K::String: ok_ = ok_ && is_closed_string(t_.token_text(tok)); break;
       default: break;
     }
     if (dropped(parent, k)) return;

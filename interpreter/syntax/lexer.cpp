@@ -2,6 +2,7 @@
 #include "spbd/syntax/lexer.h"
 
 #include <array>
+#include <utility>
 
 namespace spbd::syntax {
 namespace {
@@ -53,11 +54,13 @@ class Lexer {
     while (pos_ < t_.size()) {
       size_t start = pos_;
       TokenKind k = next();
-      // Runs of bad bytes make one Error token, so binary input stays small.
-      if (k == TokenKind::Error && !out.empty() && out.back().kind == TokenKind::Error &&
-          !error_closed_)
+      // Runs of bad bytes make one Error token, so binary input stays small; a stray
+      // punctuation character is an Error token of its own, merged with neither side.
+      bool alone = std::exchange(error_closed_, false);
+      if (k == TokenKind::Error && !alone && !last_alone_ && !out.empty() &&
+          out.back().kind == TokenKind::Error)
         continue;
-      error_closed_ = false;
+      last_alone_ = k == TokenKind::Error && alone;
       out.push_back({static_cast<uint32_t>(start), k});
     }
     out.push_back({static_cast<uint32_t>(t_.size()), TokenKind::Eof});
@@ -89,8 +92,16 @@ class Lexer {
     return k;
   }
 
+  // A comment runs to the line end, the '\r' of a "\r\n" left out (found with memchr:
+  // a comment may be megabytes long).
   TokenKind comment() {
-    while (pos_ < t_.size() && t_[pos_] != '\n' && !(t_[pos_] == '\r' && at(pos_ + 1) == '\n')) ++pos_;
+    size_t newline = t_.find('\n', pos_);
+    if (newline == std::string_view::npos) {
+      pos_ = t_.size();
+    } else {
+      pos_ = newline;
+      if (t_[pos_ - 1] == '\r') --pos_;  // pos_ - 1 is at least the '#'
+    }
     return TokenKind::Comment;
   }
 
@@ -155,6 +166,7 @@ class Lexer {
   std::string_view t_;
   size_t pos_ = 0;
   bool error_closed_ = false;  // the Error token just made must not swallow the next one
+  bool last_alone_ = false;    // the last token pushed is such an Error token
 };
 
 }  // namespace

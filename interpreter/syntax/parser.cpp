@@ -52,6 +52,11 @@ class Parser {
     return text_.substr(toks_[t].offset, toks_[t + 1].offset - toks_[t].offset);
   }
   std::string_view cur_text() const { return text_of(cur_); }
+  // The current word as messages quote it: a name of any length gives a short message.
+  std::string cur_name() const {
+    std::string_view t = cur_text();
+    return std::string(t.substr(0, 40)) + (t.size() > 40 ? "..." : "");
+  }
 
   void advance() {
     cur_ = pos_;
@@ -102,23 +107,37 @@ class Parser {
     if (newline_before_ || at(K::Eof)) error_at(prev_end_, prev_end_, std::move(message), std::move(notes));
     else error_at(toks_[cur_].offset, toks_[cur_ + 1].offset, std::move(message), std::move(notes));
   }
+  // An error about the current token itself (at the end of the file: after the last token).
   void error_token(std::string message) {
-    error_at(toks_[cur_].offset, toks_[cur_ + 1].offset, std::move(message));
+    if (at(K::Eof)) error_at(prev_end_, prev_end_, std::move(message));
+    else error_at(toks_[cur_].offset, toks_[cur_ + 1].offset, std::move(message));
   }
   // What stands where something else was expected: the line's end if the next token
   // is on a later line (unless `token_itself`), else the token.
   std::string found(bool token_itself = false) const {
     if (newline_before_ && !token_itself) return "the end of the line";
-    if (at(K::Ident) || at(K::Number)) {
-      std::string_view t = cur_text();
-      return "'" + std::string(t.substr(0, 40)) + (t.size() > 40 ? "...'" : "'");
-    }
+    if (at(K::Ident) || at(K::Number)) return "'" + cur_name() + "'";
     return std::string(describe(peek()));
   }
+  // Would a diagnostic made now be kept?
+  bool reporting() const { return !failed_step_ && diags_.size() <= 4 * kMaxDiagnostics; }
+  // "line:col" of an offset, for a message. Counting columns is linear in the line's
+  // length, so it is skipped for messages that will not be kept, and it goes on from
+  // the last offset asked when that is on the same line and earlier: a long line of
+  // broken steps costs one pass, not one pass per message.
   std::string where(uint32_t offset) {
+    if (!reporting()) return {};
     if (!lines_) lines_.emplace("", text_);
-    LineCol lc = lines_->locate(offset);
-    return std::to_string(lc.line) + ":" + std::to_string(lc.column);
+    Located& last = last_where_;
+    std::string_view piece;
+    if (offset >= last.offset) piece = text_.substr(last.offset, offset - last.offset);
+    if (last.at.line == 0 || offset < last.offset || piece.find('\n') != std::string_view::npos) {
+      last = {offset, lines_->locate(offset)};
+    } else {  // the piece is one line: its last column, less one, is its length in characters
+      last.at.column += SourceText("", piece).locate(static_cast<uint32_t>(piece.size())).column - 1;
+      last.offset = offset;
+    }
+    return std::to_string(last.at.line) + ":" + std::to_string(last.at.column);
   }
 
   // ---- recovery ----
@@ -154,8 +173,8 @@ class Parser {
   }
   bool too_deep() {
     if (depth_ < kMaxNesting) return false;
-    error_here("blocks or conditions are nested more than " + std::to_string(kMaxNesting) +
-               " deep here; spbd reads at most that many levels");
+    error_token("blocks or conditions are nested more than " + std::to_string(kMaxNesting) +
+                " deep here; spbd reads at most that many levels");
     recover(Stop::StepEnd);
     return true;
   }
@@ -183,7 +202,7 @@ class Parser {
 
   std::string parse_task_name() {
     if (at(K::Ident)) {
-      std::string name(cur_text());
+      std::string name = cur_name();
       bump();
       return name;
     }
@@ -212,7 +231,7 @@ class Parser {
       return;
     }
     start(NodeKind::Param);
-    std::string name(cur_text());
+    std::string name = cur_name();
     bump();
     if (eat(K::Equals) && !parse_value())
       error_here("expected a value for parameter '" + name + "' after '=', as in: " + name + " = 1.0");
@@ -223,7 +242,8 @@ class Parser {
   template <class Item>
   void parse_comma_list(const std::string& what, Item item) {
     uint32_t open = prev_end_ - 1;
-    while (!at(K::RParen) && !at(K::Eof) && !at(K::LBrace) && !at(K::RBrace)) {
+    // A list never holds '{', '}' or ';': they end the step, and the list is unclosed.
+    while (!at(K::RParen) && !at(K::Eof) && !at(K::LBrace) && !at(K::RBrace) && !at(K::Semicolon)) {
       size_t before = cur_;
       item();
       if (eat(K::Comma)) {
@@ -320,7 +340,7 @@ class Parser {
   }
 
   void parse_unknown_motor_state() {
-    std::string word(cur_text());
+    std::string word = cur_name();
     std::vector<std::string_view> states(std::begin(kMotorStates), std::end(kMotorStates));
     std::string_view near = closest_word(word, states);
     std::string msg = "unknown motor state '" + word + "'";
@@ -332,7 +352,7 @@ class Parser {
 
   // command_step -> COMMAND "(" [ value { "," value } ] ")" [ provenance ]
   void parse_command_step() {
-    std::string name(cur_text());
+    std::string name = cur_name();
     start(NodeKind::CommandStep);
     bump();
     if (at(K::LParen) && !newline_before_) parse_value_list("the arguments of '" + name + "'");
@@ -359,7 +379,7 @@ class Parser {
 
   // call_step -> NAME [ "(" [ arg { "," arg } ] ")" ]
   void parse_call() {
-    std::string name(cur_text());
+    std::string name = cur_name();
     start(NodeKind::CallStep);
     bump();
     if (at(K::LParen) && !newline_before_) {
@@ -375,7 +395,7 @@ class Parser {
   void parse_arg(const std::string& task) {
     start(NodeKind::Arg);
     if (at(K::Ident) && peek_second() == K::Equals) {
-      std::string name(cur_text());
+      std::string name = cur_name();
       bump();
       bump();
       if (!parse_value()) error_here("expected a value for '" + name + "' after '='");
@@ -449,27 +469,35 @@ class Parser {
   bool at_operator(K k) const { return at(k) && (parens_ > 0 || !newline_before_); }
 
   // guard -> conj { "or" conj }
+  // Each operator wraps all that came before it ((a or b) or c), so a chain is as deep
+  // in the tree as it is long: its operators count as levels of nesting.
   void parse_or() {
     auto cp = checkpoint();
     parse_and();
-    while (at_operator(K::KwOr)) {
+    int levels = 0;
+    while (at_operator(K::KwOr) && !too_deep()) {
       b_.start_at(cp, NodeKind::OrGuard);
       bump();
+      ++depth_, ++levels;
       parse_operand_of("'or'", [&] { parse_and(); });
       finish();
     }
+    depth_ -= levels;
   }
 
   // conj -> neg { "and" neg }
   void parse_and() {
     auto cp = checkpoint();
     parse_not();
-    while (at_operator(K::KwAnd)) {
+    int levels = 0;
+    while (at_operator(K::KwAnd) && !too_deep()) {
       b_.start_at(cp, NodeKind::AndGuard);
       bump();
+      ++depth_, ++levels;
       parse_operand_of("'and'", [&] { parse_not(); });
       finish();
     }
+    depth_ -= levels;
   }
 
   template <class Operand>
@@ -513,7 +541,7 @@ class Parser {
 
   // atom -> NAME [ "(" [ value { "," value } ] ")" ]
   void parse_atom() {
-    std::string name(cur_text());
+    std::string name = cur_name();
     start(NodeKind::Atom);
     bump();
     if (at(K::LParen) && !newline_before_) parse_value_list("the arguments of '" + name + "'");
@@ -586,6 +614,10 @@ class Parser {
   int parens_ = 0;
   bool failed_step_ = false;  // an error was reported in the current step
   std::optional<SourceText> lines_;
+  struct Located {
+    uint32_t offset = 0;
+    LineCol at{0, 0};  // line 0: nothing located yet
+  } last_where_;
 };
 
 // Token checks and the parser report separately; the reader wants them by place.

@@ -1,7 +1,9 @@
 // Token checks: each bad token gets one message a non-programmer can act on.
 #include "syntax/token_check.h"
 
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 #include "spbd/syntax/parser.h"
 
@@ -10,6 +12,11 @@ namespace spbd::syntax {
 size_t find_invalid_utf8(std::string_view s) {
   size_t i = 0, n = s.size();
   while (i < n) {
+    uint64_t eight;  // ASCII eight bytes at a time: comments and strings may be long
+    if (i + 8 <= n && (std::memcpy(&eight, s.data() + i, 8), (eight & 0x8080808080808080u) == 0)) {
+      i += 8;
+      continue;
+    }
     unsigned char c = static_cast<unsigned char>(s[i]);
     if (c < 0x80) { ++i; continue; }
     size_t len = (c >= 0xC2 && c <= 0xDF) ? 2 : (c >= 0xE0 && c <= 0xEF) ? 3 : (c >= 0xF0 && c <= 0xF4) ? 4 : 0;
@@ -74,11 +81,12 @@ std::string stray_message(std::string_view tok) {
 }
 
 std::string number_message(std::string_view tok) {
+  // However long the token, the message quotes its start.
+  std::string quoted = "'" + std::string(tok.substr(0, 40)) + (tok.size() > 40 ? "...'" : "'");
   size_t letters = tok.find_first_not_of("+-0123456789.");
   if (letters != std::string_view::npos && letters > 0 && is_well_formed_number(tok.substr(0, letters)))
-    return "'" + std::string(tok) + "' is not a number; write plain numbers, units are implied "
-           "(metres, degrees, seconds)";
-  return "'" + std::string(tok) + "' is not a number";
+    return quoted + " is not a number; write plain numbers, units are implied (metres, degrees, seconds)";
+  return quoted + " is not a number";
 }
 
 // The lexer's rule for strings, again: closed by a '"' that no backslash escapes.

@@ -42,7 +42,13 @@ SyntaxTree::SyntaxTree(std::string text, std::vector<Token> tokens, std::vector<
       tokens_(std::move(tokens)),
       nodes_(std::move(nodes)),
       children_(std::move(children)),
-      root_(root) {}
+      root_(root) {
+  // The lexer reserves for a token every few bytes and the builder grows its arrays by
+  // doubling; a tree is kept for long, so it gives back what it does not use.
+  tokens_.shrink_to_fit();
+  nodes_.shrink_to_fit();
+  children_.shrink_to_fit();
+}
 
 uint32_t SyntaxTree::token_end(uint32_t t) const {
   return t + 1 < tokens_.size() ? tokens_[t + 1].offset : tokens_[t].offset;

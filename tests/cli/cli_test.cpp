@@ -90,7 +90,7 @@ TEST_F(Cli, CheckReadsStandardInput) {
 }
 
 TEST_F(Cli, CheckOfBinaryDataExitsOne) {
-  file("junk.task", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 14));
+  file("junk.task", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 12));
   Outcome o = spbd("check junk.task");
   EXPECT_EQ(o.status, 1);
   EXPECT_NE(o.err.find("junk.task:1:1: error:"), std::string::npos) << o.err;

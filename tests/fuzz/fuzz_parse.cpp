@@ -142,6 +142,32 @@ void touch_views(const SyntaxTree& t) {
   }
 }
 
+// The tree's shape: a node's children cover its tokens exactly and in order, each child
+// knows its parent, and the whole costs memory in proportion to the text.
+void check_structure(const SyntaxTree& t) {
+  for (uint32_t i = 0; i < t.node_count(); ++i) {
+    const NodeData& d = t.node_data(i);
+    uint32_t next = d.first_token;
+    for (Element e : t.children_of(i)) {
+      if (!e.is_node()) {
+        check(e.index() == next++, "a node's tokens are its children's, in order");
+        continue;
+      }
+      const NodeData& c = t.node_data(e.index());
+      check(c.first_token == next && c.first_token <= c.end_token, "child nodes follow in order");
+      check(Node(&t, e.index()).parent() == Node(&t, i), "a child knows its parent");
+      next = c.end_token;
+    }
+    check(next == d.end_token, "a node ends with its last child");
+    Node n(&t, i);
+    check(n.text().size() == n.end() - n.begin(), "a node's text is its byte range");
+  }
+  check(!t.root().parent(), "the root has no parent");
+  check(t.root().text() == t.text(), "the root covers the whole text");
+  check(t.memory_bytes() <= 64 * t.text().size() + 4096, "memory in proportion to the text");
+  check(!dump(t).empty(), "the dump says something");
+}
+
 void check_diagnostics(const ParseResult& r, std::string_view text) {
   check(r.diagnostics.size() <= kMaxDiagnostics + 1, "diagnostics are capped");
   for (const Diagnostic& d : r.diagnostics) {
@@ -174,6 +200,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string text(reinterpret_cast<const char*>(data), size);
   ParseResult r = parse(text);
   check(print(*r.tree) == text, "print(parse(text)) == text");
+  check_structure(*r.tree);
   check_diagnostics(r, text);
   touch_views(*r.tree);
   check_format(r);
