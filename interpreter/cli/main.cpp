@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   };
   add(spbd::cli::add_check);
   add(spbd::cli::add_fmt);
+  add(spbd::cli::add_sim);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

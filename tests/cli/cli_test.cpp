@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -104,7 +105,7 @@ TEST_F(Cli, UsageErrorsExitTwo) {
 }
 
 TEST_F(Cli, HelpOnEverySubcommand) {
-  for (const char* cmd : {"--help", "check --help", "fmt --help"}) {
+  for (const char* cmd : {"--help", "check --help", "fmt --help", "sim --help"}) {
     Outcome o = spbd(cmd);
     EXPECT_EQ(o.status, 0) << cmd;
     EXPECT_NE(o.out.find("Usage"), std::string::npos) << cmd;
@@ -146,6 +147,48 @@ TEST_F(Cli, FmtRefusesBrokenTextAndLeavesTheFileAlone) {
   EXPECT_EQ(o.status, 1);
   EXPECT_EQ(slurp(p), kBroken);
   EXPECT_NE(o.err.find("a.task:2:3: error:"), std::string::npos);
+}
+
+// A 6 m room (the floorplan is drawn as blocks) with one robot 1 m from its east wall.
+const char* kRoom = R"(
+define wall model ( color "gray30" )
+wall ( name "east" pose [3 0 0 0] size [0.2 6 1] )
+wall ( name "west" pose [-3 0 0 0] size [0.2 6 1] )
+position ( name "r0" pose [1.5 0 0 0] size [0.44 0.38 0.22]
+           velocity_bounds [-0.5 0.5 0 0 0 0 -90 90] acceleration_bounds [-0.5 0.5 0 0 0 0 -90 90] )
+)";
+
+TEST_F(Cli, SimReportsTheCollisionAndWhereTheRobotEnds) {
+  file("room.world", kRoom);
+  Outcome o = spbd("sim room.world --duration 5 --drive 0.5,0");
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find("r0 collided with east"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("r0 at (2."), std::string::npos) << o.out;
+}
+
+TEST_F(Cli, SimTraceIsJsonLinesAndTheSameOnEveryRun) {
+  file("room.world", kRoom);
+  Outcome a = spbd("sim room.world --duration 1 --drive 0.3,20 --trace jsonl --seed 4");
+  Outcome b = spbd("sim room.world --duration 1 --drive 0.3,20 --trace jsonl --seed 4");
+  EXPECT_EQ(a.status, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_EQ(a.out.rfind("{\"t\":0.100,\"event\":\"pose\",\"robot\":\"r0\",\"pose\":[1.5", 0), 0u) << a.out;
+  EXPECT_EQ(std::count(a.out.begin(), a.out.end(), '\n'), 10);  // one line per step
+}
+
+TEST_F(Cli, SimOfABrokenWorldPointsAtTheMistake) {
+  file("bad.world", "position ( name \"r0\" pose [1 2 0 0 )\n");
+  Outcome o = spbd("sim bad.world");
+  EXPECT_EQ(o.status, 1);
+  EXPECT_EQ(o.err.rfind("bad.world:1:", 0), 0u) << o.err;
+}
+
+TEST_F(Cli, SimRendersTheOverheadView) {
+  file("room.world", kRoom);
+  Outcome o = spbd("sim room.world --duration 1 --render view.png");
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(slurp(dir_ / "view.png").substr(1, 3), "PNG");
+  EXPECT_EQ(spbd("sim room.world --duration 1 --render nowhere/view.png").status, 2);
 }
 
 }  // namespace

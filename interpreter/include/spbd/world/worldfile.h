@@ -3,6 +3,8 @@
 // models, [ ... ] tuples, indexed properties such as point[3], # comments, strings.)
 #pragma once
 
+#include <cstdint>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -53,6 +55,14 @@ struct Worldfile {
   std::vector<WfEntity> models;      // top-level models and sections (window, floorplan, ...)
   std::vector<std::string> files;    // the file and every file it included, in order read
   const WfProperty* global(std::string_view name) const;
+
+  // The main file's folder (read_worldfile_text: the folder given); dump() shows paths
+  // relative to it.
+  std::string folder;
+  // Where each file's lines start (byte offsets), for line_of().
+  std::map<std::string, std::vector<uint32_t>> line_starts;
+  // The 1-based line of a byte offset in one of `files`; 0 for a file not read.
+  uint32_t line_of(const std::string& file, uint32_t offset) const;
 };
 
 // Reads a worldfile and its includes (relative to the including file's folder).

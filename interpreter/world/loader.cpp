@@ -1,0 +1,337 @@
+// The loader: a resolved Stage worldfile (or a ROS map) into a World the simulator runs.
+#include "spbd/world/loader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <numbers>
+#include <set>
+
+#include "spbd/world/bitmap.h"
+#include "spbd/world/ros_map.h"
+
+namespace spbd::world {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+// Properties that only change how Stage draws or runs its GUI: skipped without a word.
+bool is_gui_only(const std::string& name) {
+  static const std::set<std::string> names = {
+      "color", "color_rgba", "gui_nose", "gui_grid", "gui_move", "gui_outline", "gui_boundary", "trail_length",
+      "trail_interval", "show_data", "scale", "center", "rotate", "size", "name", "pose", "origin", "fancy"};
+  return names.count(name) > 0 || name.rfind("gui_", 0) == 0;
+}
+
+// Sections that configure Stage's windows and plugins, not the world.
+bool is_section(const std::string& base) { return base == "window" || base == "gui_interface" || base == "plugin"; }
+
+class Builder {
+ public:
+  Builder(const Worldfile& file, WorldDiagnostics& ds) : file_(file), ds_(ds) {}
+
+  World run() {
+    world_.name = std::filesystem::path(file_.path).stem().string();
+    if (auto* r = global("resolution")) resolution_ = positive(*r, resolution_);
+    if (auto* t = global("interval_sim")) world_.step = positive(*t, 100) / 1000.0;
+    for (const WfProperty& g : file_.globals) note_global(g);
+    for (const WfEntity& e : file_.models) add_top_level(e);
+    build_grid();
+    return std::move(world_);
+  }
+
+ private:
+  // ---- properties ----
+  const WfProperty* global(const char* name) { return file_.global(name); }
+
+  double positive(const WfProperty& p, double fallback) {
+    if (p.values.empty() || p.values[0].kind != WfValue::Kind::Number || !(p.values[0].number > 0)) {
+      ds_.error(p.file, p.offset, "'" + p.name + "' must be a positive number");
+      return fallback;
+    }
+    return p.values[0].number;
+  }
+
+  void note_global(const WfProperty& g) {
+    static const std::set<std::string> known = {"resolution", "interval_sim", "quit_time", "paused", "speedup",
+                                                "threads", "interval_real", "show_clock", "show_clock_interval"};
+    if (!known.count(g.name)) unsupported(g);
+  }
+
+  void unsupported(const WfProperty& p) {
+    if (!reported_.insert({p.file, p.offset}).second) return;
+    ds_.warning(p.file, p.offset, "spbd does not simulate '" + p.name + "'; it is skipped");
+  }
+
+  void unsupported_model(const WfEntity& e) {
+    if (!reported_.insert({e.file, e.offset}).second) return;
+    ds_.warning(e.file, e.offset, "spbd does not simulate '" + e.base() + "' models ('" + e.type + "'); it is skipped");
+  }
+
+  std::vector<double> numbers(const WfEntity& e, const char* name) {
+    const WfProperty* p = e.find(name);
+    std::vector<double> out;
+    if (!p) return out;
+    used_.insert(p);
+    for (const WfValue& v : p->values) {
+      if (v.kind != WfValue::Kind::Number) {
+        ds_.error(v.file, v.offset, "'" + std::string(name) + "' takes numbers; '" + v.text + "' is not one");
+        return {};
+      }
+      out.push_back(v.number);
+    }
+    return out;
+  }
+
+  double number(const WfEntity& e, const char* name, double fallback) {
+    auto v = numbers(e, name);
+    return v.empty() ? fallback : v[0];
+  }
+
+  std::string text(const WfEntity& e, const char* name, const std::string& fallback) {
+    const WfProperty* p = e.find(name);
+    if (!p || p->values.empty()) return fallback;
+    used_.insert(p);
+    return p->values[0].text;
+  }
+
+  // Stage poses are [x y z a] (older worlds: [x y a]), angles in degrees.
+  Pose2D pose_of(const WfEntity& e, const char* name = "pose") {
+    auto v = numbers(e, name);
+    if (v.size() >= 4) return {v[0], v[1], v[3] * kDeg};
+    if (v.size() == 3) return {v[0], v[1], v[2] * kDeg};
+    if (v.size() == 2) return {v[0], v[1], 0};
+    return {};
+  }
+
+  Point2D size_of(const WfEntity& e, Point2D fallback) {
+    auto v = numbers(e, "size");
+    return v.size() >= 2 ? Point2D{v[0], v[1]} : fallback;
+  }
+
+  // ---- shapes ----
+  // Stage fits a model's blocks, all together, into a box of its size centred on its
+  // origin; a model without blocks is that box.
+  std::vector<std::vector<Point2D>> shapes_of(const WfEntity& e, Point2D size) {
+    Pose2D origin = pose_of(e, "origin");
+    std::vector<std::vector<Point2D>> blocks;
+    for (const WfEntity& c : e.children)
+      if (c.type == "block") blocks.push_back(block_points(c));
+    blocks.erase(std::remove_if(blocks.begin(), blocks.end(), [](const auto& b) { return b.size() < 3; }), blocks.end());
+    if (blocks.empty()) blocks.push_back({{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}});
+    double min_x = std::numeric_limits<double>::max(), min_y = min_x, max_x = -min_x, max_y = -min_x;
+    for (const auto& b : blocks)
+      for (Point2D p : b) min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x), min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
+    double sx = max_x > min_x ? size.x / (max_x - min_x) : 1, sy = max_y > min_y ? size.y / (max_y - min_y) : 1;
+    for (auto& b : blocks)
+      for (Point2D& p : b) p = {(p.x - min_x) * sx - size.x / 2 + origin.x, (p.y - min_y) * sy - size.y / 2 + origin.y};
+    return blocks;
+  }
+
+  std::vector<Point2D> block_points(const WfEntity& block) {
+    int n = static_cast<int>(number(block, "points", 0));
+    std::vector<Point2D> pts;
+    for (int i = 0; i < n && i < 10000; ++i) {
+      const WfProperty* p = block.find("point", i);
+      if (!p || p->values.size() < 2) {
+        ds_.error(block.file, block.offset, "block has 'points " + std::to_string(n) + "' but no point[" + std::to_string(i) + "]");
+        return {};
+      }
+      used_.insert(p);
+      pts.push_back({p->values[0].number, p->values[1].number});
+    }
+    return pts;
+  }
+
+  // ---- models ----
+  void add_top_level(const WfEntity& e) {
+    if (is_section(e.base())) return;
+    if (e.find("bitmap")) return add_floorplan(e);
+    if (e.is_a("position")) return add_robot(e);
+    if (e.base() == "model") return add_object(e);
+    unsupported_model(e);
+  }
+
+  void add_floorplan(const WfEntity& e) {
+    const WfProperty* b = e.find("bitmap");
+    std::string path = (std::filesystem::path(b->file).parent_path() / b->values.at(0).text).string();
+    Point2D size = size_of(e, {0, 0});
+    Pose2D at = pose_of(e);
+    std::optional<OccupancyGrid> g;
+    if (path.size() > 5 && path.substr(path.size() - 5) == ".yaml") {
+      if (auto m = load_ros_map(path, ds_)) g = std::move(m->grid);
+    } else {
+      g = load_stage_bitmap(path, size.x, size.y, at.x, at.y, resolution_, number(e, "boundary", 0) != 0, ds_);
+    }
+    if (g) floorplans_.push_back(std::move(*g));
+  }
+
+  void add_object(const WfEntity& e) {
+    WorldObject o;
+    o.name = text(e, "name", e.type + ":" + std::to_string(world_.objects.size()));
+    o.pose = pose_of(e);
+    o.shapes = shapes_of(e, size_of(e, {0.1, 0.1}));  // Stage's default model size
+    o.fiducial_return = static_cast<int>(number(e, "fiducial_return", 0));
+    o.obstacle_return = number(e, "obstacle_return", 1) != 0;
+    o.ranger_return = number(e, "ranger_return", number(e, "laser_return", 1)) > 0;
+    o.color = text(e, "color", "black");
+    o.motion = motion_of(e);
+    world_.objects.push_back(std::move(o));
+    report_leftovers(e);
+  }
+
+  // spbd's extension: waypoints [x0 y0 x1 y1 ...], speed (m/s), repeat 1|0.
+  std::optional<Motion> motion_of(const WfEntity& e) {
+    auto w = numbers(e, "waypoints");
+    if (w.empty()) return std::nullopt;
+    Motion m;
+    if (w.size() % 2) ds_.error(e.find("waypoints")->file, e.find("waypoints")->offset, "waypoints come in x y pairs");
+    for (size_t i = 0; i + 1 < w.size(); i += 2) m.waypoints.push_back({w[i], w[i + 1]});
+    m.speed = number(e, "speed", 0.3);
+    m.repeat = number(e, "repeat", 1) != 0;
+    return m;
+  }
+
+  void add_robot(const WfEntity& e) {
+    RobotSpec r;
+    robot::RobotDescription& d = r.description;
+    d.name = text(e, "name", "robot" + std::to_string(world_.robots.size()));
+    r.start = pose_of(e);
+    auto shapes = shapes_of(e, size_of(e, {0.44, 0.38}));
+    d.footprint = hull_box(shapes);
+    for (Point2D p : d.footprint) d.radius = std::max(d.radius, std::hypot(p.x, p.y));
+    read_limits(e, d.limits);
+    std::string drive = text(e, "drive", "diff");
+    if (drive != "diff") ds_.warning(e.find("drive")->file, e.find("drive")->offset, "spbd drives '" + drive + "' robots as differential drive");
+    r.ground_truth = text(e, "localization", "gps") == "gps";
+    if (auto v = numbers(e, "odom_error"); v.size() >= 4) r.odometry_error = {v[0], v[1], v[3]};
+    r.fiducial_return = static_cast<int>(number(e, "fiducial_return", 0));
+    r.color = text(e, "color", "red");
+    for (const WfEntity& c : e.children) add_sensor(c, {0, 0, 0}, d);
+    world_.robots.push_back(std::move(r));
+    report_leftovers(e);
+  }
+
+  // The footprint as one convex box around the blocks (enough for collisions).
+  static std::vector<Point2D> hull_box(const std::vector<std::vector<Point2D>>& shapes) {
+    double min_x = 1e9, min_y = 1e9, max_x = -1e9, max_y = -1e9;
+    for (const auto& s : shapes)
+      for (Point2D p : s) min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x), min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
+    return {{max_x, min_y}, {max_x, max_y}, {min_x, max_y}, {min_x, min_y}};
+  }
+
+  // velocity_bounds / acceleration_bounds [xmin xmax ymin ymax zmin zmax amin amax].
+  void read_limits(const WfEntity& e, robot::MotionLimits& lim) {
+    if (auto v = numbers(e, "velocity_bounds"); v.size() >= 8)
+      lim.max_linear = std::max(std::abs(v[0]), std::abs(v[1])), lim.max_angular = std::max(std::abs(v[6]), std::abs(v[7])) * kDeg;
+    if (auto v = numbers(e, "acceleration_bounds"); v.size() >= 8)
+      lim.max_linear_accel = std::max(std::abs(v[0]), std::abs(v[1])), lim.max_angular_accel = std::max(std::abs(v[6]), std::abs(v[7])) * kDeg;
+  }
+
+  void add_sensor(const WfEntity& c, Pose2D parent, robot::RobotDescription& d) {
+    Pose2D at = compose(parent, pose_of(c));
+    using K = robot::SensorDescription::Kind;
+    if (c.type == "block") return;
+    if (c.base() == "ranger" || c.base() == "laser") {
+      bool any = false;
+      for (const WfEntity& s : c.children)
+        if (s.base() == "sensor") add_range_sensor(s, at, d), any = true;
+      if (!any && c.base() == "laser") add_range_sensor(c, parent, d);
+      return;
+    }
+    if (c.base() == "fiducial") {
+      robot::SensorDescription s{K::Fiducial, "fiducial", at, number(c, "range_min", 0), number(c, "range_max", 8),
+                                 number(c, "fov", 180) * kDeg, 0};
+      d.sensors.push_back(s);
+      return;
+    }
+    unsupported_model(c);
+  }
+
+  void add_range_sensor(const WfEntity& s, Pose2D at, robot::RobotDescription& d) {
+    using K = robot::SensorDescription::Kind;
+    Pose2D mount = compose(at, pose_of(s));
+    double range_min = 0, range_max = 8, fov = number(s, "fov", 180);
+    if (auto r = numbers(s, "range"); r.size() >= 2) range_min = r[0], range_max = r[1];
+    if (auto v = numbers(s, "view"); v.size() >= 3) range_min = v[0], range_max = v[1], fov = v[2];  // older sonars
+    range_max = number(s, "range_max", range_max);
+    int samples = static_cast<int>(number(s, "samples", 1));
+    K kind = samples > 1 ? K::Laser : K::Sonar;
+    int n = 0;
+    for (const auto& x : d.sensors) n += x.kind == kind;
+    std::string name = kind == K::Laser ? (n ? "laser:" + std::to_string(n) : "laser") : "sonar:" + std::to_string(n);
+    d.sensors.push_back({kind, name, mount, range_min, range_max, fov * kDeg, samples});
+  }
+
+  void report_leftovers(const WfEntity& e) {
+    static const std::set<std::string> used_by_name = {"waypoints", "speed", "repeat", "boundary", "drive", "localization",
+                                                       "localization_origin", "odom_error", "velocity_bounds",
+                                                       "acceleration_bounds", "fiducial_return", "obstacle_return",
+                                                       "ranger_return", "laser_return"};
+    for (const WfProperty& p : e.properties)
+      if (!used_.count(&p) && !is_gui_only(p.name) && !used_by_name.count(p.name)) unsupported(p);
+  }
+
+  // ---- the grid ----
+  void build_grid() {
+    double min_x = -10, min_y = -10, max_x = 10, max_y = 10;
+    if (!floorplans_.empty()) {
+      min_x = min_y = std::numeric_limits<double>::max();
+      max_x = max_y = -min_x;
+      for (const auto& g : floorplans_) {
+        min_x = std::min(min_x, g.origin_x()), min_y = std::min(min_y, g.origin_y());
+        max_x = std::max(max_x, g.origin_x() + g.width() * g.resolution());
+        max_y = std::max(max_y, g.origin_y() + g.height() * g.resolution());
+      }
+    }
+    int w = static_cast<int>(std::ceil((max_x - min_x) / resolution_)), h = static_cast<int>(std::ceil((max_y - min_y) / resolution_));
+    world_.grid = OccupancyGrid(w, h, resolution_, min_x, min_y);
+    for (const auto& g : floorplans_)
+      for (int y = 0; y < g.height(); ++y)
+        for (int x = 0; x < g.width(); ++x)
+          if (g.occupied(x, y))
+            world_.grid.set_occupied(world_.grid.cell_x(g.origin_x() + (x + 0.5) * g.resolution()),
+                                     world_.grid.cell_y(g.origin_y() + (y + 0.5) * g.resolution()), true);
+  }
+
+  static Pose2D compose(Pose2D a, Pose2D b) {
+    double c = std::cos(a.yaw), s = std::sin(a.yaw);
+    return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, a.yaw + b.yaw};
+  }
+
+  const Worldfile& file_;
+  WorldDiagnostics& ds_;
+  World world_;
+  double resolution_ = 0.02;  // Stage's default
+  std::vector<OccupancyGrid> floorplans_;
+  std::set<const WfProperty*> used_;
+  std::set<std::pair<std::string, uint32_t>> reported_;
+};
+
+}  // namespace
+
+World build_world(const Worldfile& file, WorldDiagnostics& diagnostics) { return Builder(file, diagnostics).run(); }
+
+std::optional<World> load_world(const std::string& path, const LoadOptions& options, WorldDiagnostics& ds) {
+  bool yaml = path.size() > 5 && path.substr(path.size() - 5) == ".yaml";
+  if (!yaml) {
+    Worldfile f = read_worldfile(path, ds);
+    if (ds.has_errors()) return std::nullopt;
+    World w = build_world(f, ds);
+    if (ds.has_errors()) return std::nullopt;
+    return w;
+  }
+  auto map = load_ros_map(path, ds);
+  if (!map) return std::nullopt;
+  World w;
+  w.name = std::filesystem::path(path).stem().string();
+  w.grid = std::move(map->grid);
+  RobotSpec r;
+  r.description = pioneer3dx(options.robot_name);
+  r.start = options.start.value_or(Pose2D{0, 0, 0});
+  w.robots.push_back(std::move(r));
+  return w;
+}
+
+}  // namespace spbd::world
