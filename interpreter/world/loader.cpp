@@ -274,16 +274,25 @@ class Builder {
   }
 
   // ---- the grid ----
+  // The grid covers the floorplans, or (without any) every object and robot with a
+  // margin, so that rays and the overhead view reach the whole world.
   void build_grid() {
-    double min_x = -10, min_y = -10, max_x = 10, max_y = 10;
-    if (!floorplans_.empty()) {
-      min_x = min_y = std::numeric_limits<double>::max();
-      max_x = max_y = -min_x;
-      for (const auto& g : floorplans_) {
-        min_x = std::min(min_x, g.origin_x()), min_y = std::min(min_y, g.origin_y());
-        max_x = std::max(max_x, g.origin_x() + g.width() * g.resolution());
-        max_y = std::max(max_y, g.origin_y() + g.height() * g.resolution());
-      }
+    double min_x = std::numeric_limits<double>::max(), min_y = min_x, max_x = -min_x, max_y = -min_x;
+    auto cover = [&](double x0, double y0, double x1, double y1) {
+      min_x = std::min(min_x, x0), min_y = std::min(min_y, y0), max_x = std::max(max_x, x1), max_y = std::max(max_y, y1);
+    };
+    for (const auto& g : floorplans_)
+      cover(g.origin_x(), g.origin_y(), g.origin_x() + g.width() * g.resolution(), g.origin_y() + g.height() * g.resolution());
+    if (floorplans_.empty()) {
+      constexpr double kMargin = 1.0;
+      for (const auto& o : world_.objects)
+        for (const auto& shape : o.shapes)
+          for (Point2D p : shape) {
+            Pose2D at = compose(o.pose, {p.x, p.y, 0});
+            cover(at.x - kMargin, at.y - kMargin, at.x + kMargin, at.y + kMargin);
+          }
+      for (const auto& r : world_.robots) cover(r.start.x - kMargin, r.start.y - kMargin, r.start.x + kMargin, r.start.y + kMargin);
+      if (min_x > max_x) cover(-10, -10, 10, 10);
     }
     int w = static_cast<int>(std::ceil((max_x - min_x) / resolution_)), h = static_cast<int>(std::ceil((max_y - min_y) / resolution_));
     world_.grid = OccupancyGrid(w, h, resolution_, min_x, min_y);
