@@ -18,14 +18,6 @@ void OccupancyGrid::set_occupied(int cx, int cy, bool value) {
   if (in_bounds(cx, cy)) cells_[index(cx, cy)] = value ? 1 : 0;
 }
 
-int OccupancyGrid::cell_x(double x) const {
-  return static_cast<int>(std::floor((x - origin_x_) / resolution_));
-}
-
-int OccupancyGrid::cell_y(double y) const {
-  return static_cast<int>(std::floor((y - origin_y_) / resolution_));
-}
-
 size_t OccupancyGrid::occupied_count() const {
   return static_cast<size_t>(std::count(cells_.begin(), cells_.end(), uint8_t{1}));
 }

@@ -54,9 +54,17 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
     b.integration_error = {(2 * uniform() - 1) * spec.odometry_error.x, (2 * uniform() - 1) * spec.odometry_error.y,
                            (2 * uniform() - 1) * spec.odometry_error.yaw};
     bodies_.push_back(b);
+    robot_shapes_.push_back(transform(b.pose, spec.description.footprint));
+    double radius = 0;  // from the footprint itself: a description's radius may be unset
+    for (Point2D p : spec.description.footprint) radius = std::max(radius, std::hypot(p.x, p.y));
+    robot_radius_.push_back(radius);
     robots_.push_back(std::make_unique<SimRobot>(*this, i));
   }
   for (const WorldObject& o : world_.objects) {
+    double radius = 0;
+    for (const auto& shape : o.shapes)
+      for (Point2D p : shape) radius = std::max(radius, std::hypot(p.x, p.y));
+    object_radius_.push_back(radius);
     object_poses_.push_back(o.pose);
     object_next_waypoint_.push_back(0);
     object_shapes_.push_back({});
@@ -102,6 +110,15 @@ Pose2D integrate(const Pose2D& p, double v, double w, double dt) {
           normalize_angle(yaw)};
 }
 
+// Can a ray from o along unit (dx, dy), at most `range` long, come within `radius` of c?
+bool ray_near_circle(Point2D o, double dx, double dy, double range, Point2D c, double radius) {
+  double vx = c.x - o.x, vy = c.y - o.y;
+  double along = vx * dx + vy * dy;
+  if (along < -radius || along > range + radius) return false;
+  double across = vx * dy - vy * dx;
+  return std::abs(across) <= radius;
+}
+
 robot::Bumpers bumper_at(const Pose2D& pose, Point2D contact) {
   double bearing = normalize_angle(std::atan2(contact.y - pose.y, contact.x - pose.x) - pose.yaw);
   robot::Bumpers b;
@@ -137,6 +154,7 @@ void Simulator::move_robot(size_t i) {
   }
   if (v != 0 || w != 0) b.bumpers = {}, b.stalled = false;
   b.pose = next;
+  robot_shapes_[i] = transform(next, footprint);
   b.velocity = {v, w};
   // Stage's odometry: each motion integrated with a fixed error fraction per axis.
   const OdometryError& e = b.integration_error;
@@ -198,9 +216,12 @@ bool Simulator::blocked(size_t self, const std::vector<Point2D>& fp, std::string
         return true;
       }
   }
+  Point2D centre{cx, cy};
   for (size_t j = 0; j < bodies_.size(); ++j) {
     if (j == self) continue;
-    if (polygons_overlap(fp, transform(bodies_[j].pose, world_.robots[j].description.footprint))) {
+    const Pose2D& o = bodies_[j].pose;
+    if (std::hypot(o.x - centre.x, o.y - centre.y) > half_diag + robot_radius_[j]) continue;
+    if (polygons_overlap(fp, robot_shapes_[j])) {
       with = world_.robots[j].description.name;
       contact = {bodies_[j].pose.x, bodies_[j].pose.y};
       return true;
@@ -209,19 +230,47 @@ bool Simulator::blocked(size_t self, const std::vector<Point2D>& fp, std::string
   return false;
 }
 
-double Simulator::cast(size_t self, Point2D o, double dx, double dy, double max_range, int skip_object) const {
+double Simulator::cast(size_t self, Point2D o, double dx, double dy, double max_range, int skip_object,
+                       const std::vector<uint32_t>* robots) const {
   double best = rays_->caster.cast(o.x, o.y, dx, dy, max_range);
   for (size_t i = 0; i < world_.objects.size(); ++i) {
     if (static_cast<int>(i) == skip_object || !world_.objects[i].ranger_return) continue;
+    const Pose2D& c = object_poses_[i];
+    if (!ray_near_circle(o, dx, dy, best, {c.x, c.y}, object_radius_[i])) continue;
     for (const auto& shape : object_shapes_[i])
       if (auto t = ray_hits_polygon(o, dx, dy, shape); t && *t < best) best = *t;
   }
+  auto consider = [&](size_t j) {
+    const Pose2D& c = bodies_[j].pose;
+    if (j == self || !ray_near_circle(o, dx, dy, best, {c.x, c.y}, robot_radius_[j])) return;
+    if (auto t = ray_hits_polygon(o, dx, dy, robot_shapes_[j]); t && *t < best) best = *t;
+  };
+  if (robots) for (uint32_t j : *robots) consider(j);
+  else for (size_t j = 0; j < bodies_.size(); ++j) consider(j);
+  return best;
+}
+
+// For each beam of a scan, the other robots it may hit: those within range whose
+// angular extent, seen from the sensor, covers the beam. Keeps a scan among many
+// robots about as cheap as a scan alone.
+std::vector<std::vector<uint32_t>> Simulator::robots_in_beams(size_t self, Pose2D at, const robot::SensorDescription& s,
+                                                               const robot::RangeScan& scan) const {
+  size_t n = static_cast<size_t>(std::max(1, s.samples));
+  std::vector<std::vector<uint32_t>> by_beam(n);
   for (size_t j = 0; j < bodies_.size(); ++j) {
     if (j == self) continue;
-    auto fp = transform(bodies_[j].pose, world_.robots[j].description.footprint);
-    if (auto t = ray_hits_polygon(o, dx, dy, fp); t && *t < best) best = *t;
+    double vx = bodies_[j].pose.x - at.x, vy = bodies_[j].pose.y - at.y, d = std::hypot(vx, vy), r = robot_radius_[j];
+    if (d > s.range_max + r) continue;
+    size_t lo = 0, hi = n - 1;
+    if (d > r && scan.angle_increment > 0) {
+      double centre = normalize_angle(std::atan2(vy, vx) - at.yaw) - scan.angle_min, half = std::asin(r / d);
+      double first = std::ceil((centre - half) / scan.angle_increment), last = std::floor((centre + half) / scan.angle_increment);
+      if (last < 0 || first > static_cast<double>(n - 1)) continue;
+      lo = static_cast<size_t>(std::max(0.0, first)), hi = static_cast<size_t>(std::min(static_cast<double>(n - 1), last));
+    }
+    for (size_t k = lo; k <= hi; ++k) by_beam[k].push_back(static_cast<uint32_t>(j));
   }
-  return best;
+  return by_beam;
 }
 
 robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s) const {
@@ -234,10 +283,11 @@ robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s) co
   out.angle_min = n > 1 ? -s.fov / 2 : 0;
   out.angle_increment = n > 1 ? s.fov / (n - 1) : 0;
   Pose2D at = compose(bodies_[i].pose, s.mount);
+  std::vector<std::vector<uint32_t>> robots_by_beam = robots_in_beams(i, at, s, out);
   out.ranges.reserve(static_cast<size_t>(n));
   for (int k = 0; k < n; ++k) {
     double a = at.yaw + out.angle_min + k * out.angle_increment;
-    double r = cast(i, {at.x, at.y}, std::cos(a), std::sin(a), s.range_max, -1);
+    double r = cast(i, {at.x, at.y}, std::cos(a), std::sin(a), s.range_max, -1, &robots_by_beam[static_cast<size_t>(k)]);
     out.ranges.push_back(static_cast<float>(std::max(r, s.range_min)));
   }
   return out;

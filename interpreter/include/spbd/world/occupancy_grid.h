@@ -1,6 +1,7 @@
 // An occupancy grid: the static part of a world (floorplans, ROS maps), in metres.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -25,8 +26,8 @@ class OccupancyGrid {
   bool occupied(int cx, int cy) const { return in_bounds(cx, cy) && cells_[index(cx, cy)] != 0; }
   void set_occupied(int cx, int cy, bool value);
   // The cell holding world point (x, y) (possibly outside the grid).
-  int cell_x(double x) const;
-  int cell_y(double y) const;
+  int cell_x(double x) const { return static_cast<int>(std::floor((x - origin_x_) / resolution_)); }
+  int cell_y(double y) const { return static_cast<int>(std::floor((y - origin_y_) / resolution_)); }
   bool occupied_at(double x, double y) const { return occupied(cell_x(x), cell_y(y)); }
   size_t occupied_count() const;
 

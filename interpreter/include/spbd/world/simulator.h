@@ -56,13 +56,20 @@ class Simulator {
   robot::SensorFrame sense(size_t robot_index) const;
   robot::RangeScan scan(size_t robot_index, const robot::SensorDescription& sensor) const;
   std::vector<robot::FiducialDetection> fiducials(size_t robot_index, const robot::SensorDescription& s) const;
-  double cast(size_t robot_index, Point2D from, double dx, double dy, double max_range, int skip_object) const;
+  // The nearest hit along a ray: walls, objects, and the robots listed (all if null).
+  double cast(size_t robot_index, Point2D from, double dx, double dy, double max_range, int skip_object,
+              const std::vector<uint32_t>* robots = nullptr) const;
+  std::vector<std::vector<uint32_t>> robots_in_beams(size_t self, Pose2D at, const robot::SensorDescription& s,
+                                                     const robot::RangeScan& scan) const;
   double uniform();
 
   World world_;
   std::unique_ptr<struct RayCasterHolder> rays_;
   std::vector<std::unique_ptr<SimRobot>> robots_;
   std::vector<Body> bodies_;              // robots' moving state
+  std::vector<std::vector<Point2D>> robot_shapes_;  // footprints in the world, this step
+  std::vector<double> robot_radius_;      // of a circle about each robot's origin holding it
+  std::vector<double> object_radius_;     // of a circle about each object's origin holding it
   std::vector<Pose2D> object_poses_;
   std::vector<size_t> object_next_waypoint_;
   std::vector<std::vector<std::vector<Point2D>>> object_shapes_;  // in the world, this step
