@@ -241,8 +241,9 @@ class Builder {
       return;
     }
     if (c.base() == "fiducial") {
+      // Stage's defaults: ids read within 5 m, fiducials seen within 8 m, over 180 degrees.
       robot::SensorDescription s{K::Fiducial, "fiducial", at, number(c, "range_min", 0), number(c, "range_max", 8),
-                                 number(c, "fov", 180) * kDeg, 0};
+                                 number(c, "fov", 180) * kDeg, 0, number(c, "range_max_id", 5)};
       d.sensors.push_back(s);
       return;
     }
@@ -265,7 +266,7 @@ class Builder {
   }
 
   void report_leftovers(const WfEntity& e) {
-    static const std::set<std::string> used_by_name = {"waypoints", "speed", "repeat", "boundary", "drive", "localization",
+    static const std::set<std::string> used_by_name = {"range_max_id", "waypoints", "speed", "repeat", "boundary", "drive", "localization",
                                                        "localization_origin", "odom_error", "velocity_bounds",
                                                        "acceleration_bounds", "fiducial_return", "obstacle_return",
                                                        "ranger_return", "laser_return"};

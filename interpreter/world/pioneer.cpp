@@ -16,7 +16,7 @@ robot::RobotDescription pioneer3dx(const std::string& name) {
   d.limits = {0.5, 90 * kDeg, 0.5, 90 * kDeg};
   using K = robot::SensorDescription::Kind;
   d.sensors.push_back({K::Laser, "laser", {0.0, 0, 0}, 0.0, 8.0, 180 * kDeg, 180});  // SICK LMS200
-  d.sensors.push_back({K::Fiducial, "fiducial", {0, 0, 0}, 0.0, 8.0, 180 * kDeg, 0});
+  d.sensors.push_back({K::Fiducial, "fiducial", {0, 0, 0}, 0.0, 8.0, 180 * kDeg, 0, 5.0});  // Stage's defaults
   return d;
 }
 

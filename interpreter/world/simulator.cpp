@@ -306,7 +306,8 @@ std::vector<robot::FiducialDetection> Simulator::fiducials(size_t i, const robot
     if (free < range - 0.3) return;
     Pose2D robot_pose = bodies_[i].pose;
     double rx = target.x - robot_pose.x, ry = target.y - robot_pose.y;
-    out.push_back({id, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - robot_pose.yaw)});
+    double id_range = s.id_range_max > 0 ? s.id_range_max : s.range_max;
+    out.push_back({range <= id_range ? id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - robot_pose.yaw)});
   };
   for (size_t k = 0; k < world_.objects.size(); ++k)
     consider(object_poses_[k], world_.objects[k].fiducial_return, static_cast<int>(k));

@@ -149,10 +149,13 @@ TEST(Simulator, FiducialsWithinRangeAndFieldOfViewAreSeenUnlessOccluded) {
   w.objects.push_back(marker("behind", -3, 0, 8));  // outside the 180 degree field of view
   w.objects.push_back(marker("hidden", 6, 0, 9));   // behind the wall below
   w.objects.push_back(marker("far", 0, 9, 10));     // beyond 8 m
+  w.objects.push_back(marker("unread", 0, 6, 11));  // seen, but beyond the 5 m at which ids are read
   for (int y = 190; y < 210; ++y) w.grid.set_occupied(300, y, true);  // a wall at x = 5
   Simulator sim(w, 1);
   auto seen = sim.robot(0).sense().fiducials;
-  ASSERT_EQ(seen.size(), 1u);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[1].id, 0);
+  EXPECT_NEAR(seen[1].range, 6, 1e-9);
   EXPECT_EQ(seen[0].id, 7);
   EXPECT_NEAR(seen[0].range, std::hypot(3, 1), 1e-9);
   EXPECT_NEAR(seen[0].bearing, std::atan2(1, 3), 1e-9);

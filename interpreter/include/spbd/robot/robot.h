@@ -37,7 +37,7 @@ struct RangeScan {
 
 // A fiducial seen by a fiducial finder (Stage's "fiducial" model).
 struct FiducialDetection {
-  int id = 0;            // the fiducial_return of what was seen
+  int id = 0;            // the fiducial_return of what was seen; 0 when too far to read it
   double range = 0;      // metres from the robot's centre
   double bearing = 0;    // radians, counter-clockwise from the robot's heading
 };
@@ -74,6 +74,7 @@ struct SensorDescription {
   double range_min = 0, range_max = 0;  // metres
   double fov = 0;                       // radians
   int samples = 0;
+  double id_range_max = 0;  // fiducial finders: beyond this an id reads 0 (Stage's range_max_id); 0: range_max
 };
 
 struct RobotDescription {
