@@ -21,9 +21,9 @@
 
 #include "spbd/syntax/diagnostic.h"
 #include "spbd/syntax/format.h"
-#include "spbd/syntax/lexer.h"
 #include "spbd/syntax/parser.h"
 #include "spbd/syntax/tree.h"
+#include "syntax/tokens.h"
 
 namespace {
 
@@ -370,11 +370,16 @@ const std::string& task_text() {
   return text;
 }
 
+// The lexer as parse() runs it: lex_into (internal, syntax/tokens.h), into fresh arrays.
 void BM_Lex(benchmark::State& state) {
   const std::string& text = task_text();
+  spbd::syntax::TokenArrays tokens;
   for (auto _ : state) {
-    std::vector<spbd::syntax::Token> tokens = spbd::syntax::lex(text);
-    benchmark::DoNotOptimize(tokens.data());
+    state.PauseTiming();  // freeing the last arrays is not lexing, as in BM_Parse
+    tokens = {};
+    state.ResumeTiming();
+    spbd::syntax::lex_into(text, tokens);
+    benchmark::DoNotOptimize(tokens.kinds.data());
   }
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * text.size()));
 }

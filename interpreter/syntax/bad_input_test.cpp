@@ -35,7 +35,7 @@ void expect_format_refused_or_idempotent(const SyntaxTree& tree) {
 }
 
 // A tree costs at most this many bytes per byte of text. Junk with a node every two or
-// three bytes (a stray '}' after another) costs more: a node alone is 24 bytes.
+// three bytes (a stray '}' after another) costs more: a node alone is 17 bytes (tree.h).
 constexpr size_t kMemoryPerByte = 20;
 constexpr size_t kMemoryPerByteOfDenseJunk = 48;
 

@@ -21,7 +21,9 @@ bool is_closed_string(std::string_view s) {
 
 class Formatter {
  public:
-  explicit Formatter(const SyntaxTree& t) : t_(t) {}
+  // The output is about as long as the input: reserved once, instead of grown by doubling
+  // (copies, and fresh pages each time).
+  explicit Formatter(const SyntaxTree& t) : t_(t) { out_.reserve(t.text().size() + t.text().size() / 8 + 16); }
 
   bool run() {
     walk(t_.root());

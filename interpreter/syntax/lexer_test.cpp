@@ -6,6 +6,9 @@
 #include <random>
 #include <string>
 
+#include "syntax/token_check.h"
+#include "syntax/tokens.h"
+
 namespace spbd::syntax {
 namespace {
 
@@ -171,6 +174,45 @@ TEST(Lexer, TokensCoverAnyBytesInOrder) {
       EXPECT_LT(toks[i - 1].offset, toks[i].offset) << "an empty token before the end";
       EXPECT_NE(toks[i - 1].kind, TokenKind::Eof);
     }
+  }
+}
+
+// parse() skips check_tokens when lex_into says no token needs it: that must lose no
+// diagnostic. And lex_into gives the tokens lex() gives.
+void expect_check_skipped_only_when_clean(const std::string& text) {
+  TokenArrays arrays;
+  bool suspect = lex_into(text, arrays);
+  std::vector<Token> toks = lex(text);
+  ASSERT_EQ(arrays.kinds.size(), toks.size()) << text;
+  for (size_t i = 0; i < toks.size(); ++i) {
+    ASSERT_EQ(arrays.offsets[i], toks[i].offset) << text;
+    ASSERT_EQ(arrays.kinds[i], toks[i].kind) << text;
+  }
+  std::vector<Diagnostic> diags;
+  check_tokens(text, arrays.offsets.span(), arrays.kinds.span(), diags);
+  if (!suspect) {
+    EXPECT_TRUE(diags.empty()) << "a diagnostic would be lost on: " << text;
+  }
+}
+
+TEST(Lexer, TokenChecksAreSkippedOnlyForCleanText) {
+  for (const char* text : {"task t { forward until movedBy(1.5) @(0.5, -1, 90) seen { at(1, 2) } }",
+                           "# plain comment\n", "1e3 2.5E-2 1.", "\"demos/a.json\""}) {
+    TokenArrays arrays;
+    EXPECT_FALSE(lex_into(text, arrays)) << text;  // the fast path is taken on clean text
+  }
+  for (const char* text : {"0.2m", "1.2.3", "1e", "90deg", "\"abc", "\"a\\\xC3\xA9\"", "# caf\xE9",
+                           "# caf\xC3\xA9", "\"\xFF\"", "$", "\x01", "\xC2\xB0", "-", "+x", ".", "a\rb"}) {
+    expect_check_skipped_only_when_clean(text);
+  }
+  std::mt19937 gen(11);
+  std::uniform_int_distribution<int> byte(0, 255), length(0, 60);
+  const std::string alphabet = "ab1.eE+-\"\\# \n\r{}()";
+  std::uniform_int_distribution<size_t> pick(0, alphabet.size() - 1);
+  for (int round = 0; round < 3000; ++round) {
+    std::string text(static_cast<size_t>(length(gen)), '\0');
+    for (char& c : text) c = round % 2 ? static_cast<char>(byte(gen)) : alphabet[pick(gen)];
+    expect_check_skipped_only_when_clean(text);
   }
 }
 

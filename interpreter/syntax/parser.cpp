@@ -9,16 +9,36 @@
 
 #include "syntax/builder.h"
 #include "syntax/token_check.h"
+#include "syntax/tokens.h"
 
 namespace spbd::syntax {
 namespace {
 
 using K = TokenKind;
 
+// A name as messages quote it: a name of any length gives a short message.
+std::string short_name(std::string_view name) {
+  return std::string(name.substr(0, 40)) + (name.size() > 40 ? "..." : "");
+}
+
+// What a list or body is, for its messages ("the arguments of 'at'"): kept as pieces and
+// put together only when a message is made, as most lists and bodies have none.
+struct What {
+  std::string_view prefix;
+  std::string_view name = {};  // quoted short (short_name)
+  std::string_view suffix = {};
+  std::string str() const { return std::string(prefix) + short_name(name) + std::string(suffix); }
+};
+
 class Parser {
  public:
-  Parser(std::string_view text, const std::vector<Token>& tokens, std::vector<Diagnostic>& diags)
-      : text_(text), toks_(tokens), diags_(diags) {
+  Parser(std::string_view text, const TokenArrays& tokens, std::vector<Diagnostic>& diags)
+      : text_(text),
+        offs_(tokens.offsets.data()),
+        kinds_(tokens.kinds.data()),
+        ntoks_(static_cast<uint32_t>(tokens.kinds.size())),
+        diags_(diags),
+        b_(tokens.kinds.size()) {
     advance();
   }
 
@@ -35,44 +55,49 @@ class Parser {
     }
     flush_trivia();
     b_.token(cur_);  // the Eof token, so that every token is in the tree
-    b_.finish(cur_ + 1);
+    b_.finish();
   }
 
  private:
   // ---- the cursor over significant tokens ----
-  K peek() const { return toks_[cur_].kind; }
+  K peek() const { return kinds_[cur_]; }
   bool at(K k) const { return peek() == k; }
   K peek_second() const {
     uint32_t i = cur_ + 1;
-    while (i < toks_.size() && skippable(toks_[i].kind)) ++i;
-    return i < toks_.size() ? toks_[i].kind : K::Eof;
+    while (i < ntoks_ && skippable(kinds_[i])) ++i;
+    return i < ntoks_ ? kinds_[i] : K::Eof;
   }
   static bool skippable(K k) { return is_trivia(k) || k == K::Error; }
-  std::string_view text_of(uint32_t t) const {
-    return text_.substr(toks_[t].offset, toks_[t + 1].offset - toks_[t].offset);
-  }
+  std::string_view text_of(uint32_t t) const { return text_.substr(offs_[t], offs_[t + 1] - offs_[t]); }
   std::string_view cur_text() const { return text_of(cur_); }
-  // The current word as messages quote it: a name of any length gives a short message.
-  std::string cur_name() const {
-    std::string_view t = cur_text();
-    return std::string(t.substr(0, 40)) + (t.size() > 40 ? "..." : "");
-  }
+  std::string cur_name() const { return short_name(cur_text()); }
 
+  // Moves cur_ to the first significant token from pos_ on. (Eight kinds at a time with
+  // bit tricks, instead of this loop, was 4 % slower in all.)
   void advance() {
     cur_ = pos_;
     newline_before_ = false;
-    while (skippable(toks_[cur_].kind)) {
-      if (toks_[cur_].kind == K::Newline) newline_before_ = true;
+    while (skippable(kinds_[cur_])) {
+      if (kinds_[cur_] == K::Newline) newline_before_ = true;
       ++cur_;
     }
   }
   void flush_trivia() {
-    for (; pos_ < cur_; ++pos_) b_.token(pos_);
+    b_.tokens(pos_, cur_);
+    pos_ = cur_;
   }
   void bump() {
+    b_.tokens(pos_, cur_ + 1);  // the trivia before the token, and the token
+    step_over_cur();
+  }
+  // A node of the current token alone, as start(kind); bump(); finish() makes it.
+  void leaf(NodeKind kind) {
     flush_trivia();
-    b_.token(cur_);
-    prev_end_ = toks_[cur_ + 1].offset;
+    b_.leaf(kind, cur_);
+    step_over_cur();
+  }
+  void step_over_cur() {
+    prev_end_ = offs_[cur_ + 1];
     pos_ = cur_ + 1;
     advance();
   }
@@ -89,7 +114,7 @@ class Parser {
     flush_trivia();
     return b_.checkpoint(cur_);
   }
-  void finish() { b_.finish(pos_); }
+  void finish() { b_.finish(); }
 
   // ---- diagnostics ----
   // One diagnostic per step (or task header): what follows a first mistake in the
@@ -105,12 +130,12 @@ class Parser {
   // right after the previous line's last token (where the missing piece belongs).
   void error_here(std::string message, std::vector<Diagnostic::Note> notes = {}) {
     if (newline_before_ || at(K::Eof)) error_at(prev_end_, prev_end_, std::move(message), std::move(notes));
-    else error_at(toks_[cur_].offset, toks_[cur_ + 1].offset, std::move(message), std::move(notes));
+    else error_at(offs_[cur_], offs_[cur_ + 1], std::move(message), std::move(notes));
   }
   // An error about the current token itself (at the end of the file: after the last token).
   void error_token(std::string message) {
     if (at(K::Eof)) error_at(prev_end_, prev_end_, std::move(message));
-    else error_at(toks_[cur_].offset, toks_[cur_ + 1].offset, std::move(message));
+    else error_at(offs_[cur_], offs_[cur_ + 1], std::move(message));
   }
   // What stands where something else was expected: the line's end if the next token
   // is on a later line (unless `token_itself`), else the token.
@@ -183,32 +208,33 @@ class Parser {
   // task -> "task" NAME [ params ] [ "from" STRING ] body
   void parse_task() {
     failed_step_ = false;
-    uint32_t opened = toks_[cur_].offset;
+    uint32_t opened = offs_[cur_];
     start(NodeKind::Task);
     bump();
-    std::string name = parse_task_name();
+    std::string_view name = parse_task_name();
     if (at(K::LParen)) parse_params(name);
     if (eat(K::KwFrom) && !eat(K::String))
       error_here("expected the recording's file name in quotes after 'from', as in: "
                  "from \"demos/demo_1.json\"");
-    std::string what = "task '" + name + "'";
+    What what{"task '", name, "'"};
     if (at(K::LBrace)) parse_body(what, opened);
     else {
-      error_here("expected '{' to begin the steps of " + what + "; found " + found());
+      error_here("expected '{' to begin the steps of " + what.str() + "; found " + found());
       recover(Stop::NextTask);
     }
     finish();
   }
 
-  std::string parse_task_name() {
+  // The name as written (messages quote it short).
+  std::string_view parse_task_name() {
     if (at(K::Ident)) {
-      std::string name = cur_name();
+      std::string_view name = cur_text();
       bump();
       return name;
     }
     if (!spelling(peek()).empty() && std::isalpha(static_cast<unsigned char>(spelling(peek())[0]))) {
-      std::string word(cur_text());
-      error_here("'" + word + "' is a word of the language and cannot name a task");
+      std::string_view word = cur_text();
+      error_here("'" + std::string(word) + "' is a word of the language and cannot name a task");
       bump();
       return word;
     }
@@ -217,10 +243,10 @@ class Parser {
   }
 
   // params -> "(" [ param { "," param } ] ")"
-  void parse_params(const std::string& task) {
+  void parse_params(std::string_view task) {
     start(NodeKind::ParamList);
     bump();
-    parse_comma_list("the parameters of task '" + task + "'", [&] { parse_param(); });
+    parse_comma_list({"the parameters of task '", task, "'"}, [&] { parse_param(); });
     finish();
   }
 
@@ -231,16 +257,17 @@ class Parser {
       return;
     }
     start(NodeKind::Param);
-    std::string name = cur_name();
+    std::string_view name = cur_text();
     bump();
     if (eat(K::Equals) && !parse_value())
-      error_here("expected a value for parameter '" + name + "' after '=', as in: " + name + " = 1.0");
+      error_here("expected a value for parameter '" + short_name(name) + "' after '=', as in: " +
+                 short_name(name) + " = 1.0");
     finish();
   }
 
   // Items separated by ',' up to ')'; the '(' was just bumped by the caller.
   template <class Item>
-  void parse_comma_list(const std::string& what, Item item) {
+  void parse_comma_list(const What& what, Item item) {
     uint32_t open = prev_end_ - 1;
     // A list never holds '{', '}' or ';': they end the step, and the list is unclosed.
     while (!at(K::RParen) && !at(K::Eof) && !at(K::LBrace) && !at(K::RBrace) && !at(K::Semicolon)) {
@@ -255,30 +282,28 @@ class Parser {
     }
     if (eat(K::RParen)) return;
     bool item_follows = !newline_before_ && (at(K::Number) || at(K::Ident) || at(K::Underscore));
-    if (item_follows) error_here("expected ',' between " + what + "; found " + found());
-    else error_here("expected ')' to close " + what + ", opened at " + where(open) + "; found " + found());
+    if (item_follows) error_here("expected ',' between " + what.str() + "; found " + found());
+    else error_here("expected ')' to close " + what.str() + ", opened at " + where(open) + "; found " + found());
   }
 
   // value -> NUMBER | NAME | "_"
   bool parse_value() {
     if (!at(K::Number) && !at(K::Ident) && !at(K::Underscore)) return false;
-    start(NodeKind::Value);
-    bump();
-    finish();
+    leaf(NodeKind::Value);
     return true;
   }
 
   // ---- bodies and steps ----
   // body -> "{" [ item ] { sep [ item ] } "}"      sep -> NEWLINE | ";"
-  void parse_body(const std::string& what, uint32_t opened) {
+  void parse_body(const What& what, uint32_t opened) {
     start(NodeKind::Body);
     bump();
     while (true) {
       if (eat(K::RBrace)) break;
       if (at(K::Eof) || (at(K::KwTask) && newline_before_)) {
         failed_step_ = false;
-        error_here("'}' expected to close " + what + " opened at " + where(opened),
-                   {{opened, what + " begins here"}});
+        error_here("'}' expected to close " + what.str() + " opened at " + where(opened),
+                   {{opened, what.str() + " begins here"}});
         break;
       }
       if (eat(K::Semicolon)) continue;
@@ -352,11 +377,12 @@ class Parser {
 
   // command_step -> COMMAND "(" [ value { "," value } ] ")" [ provenance ]
   void parse_command_step() {
-    std::string name = cur_name();
+    std::string_view name = cur_text();
     start(NodeKind::CommandStep);
     bump();
-    if (at(K::LParen) && !newline_before_) parse_value_list("the arguments of '" + name + "'");
-    else error_here("expected '(' and the arguments of '" + name + "', as in: " + command_example(name));
+    if (at(K::LParen) && !newline_before_) parse_value_list({"the arguments of '", name, "'"});
+    else error_here("expected '(' and the arguments of '" + short_name(name) + "', as in: " +
+                    command_example(short_name(name)));
     parse_provenance();
     finish();
   }
@@ -379,51 +405,51 @@ class Parser {
 
   // call_step -> NAME [ "(" [ arg { "," arg } ] ")" ]
   void parse_call() {
-    std::string name = cur_name();
+    std::string_view name = cur_text();
     start(NodeKind::CallStep);
     bump();
     if (at(K::LParen) && !newline_before_) {
       start(NodeKind::ArgList);
       bump();
-      parse_comma_list("the arguments of '" + name + "'", [&] { parse_arg(name); });
+      parse_comma_list({"the arguments of '", name, "'"}, [&] { parse_arg(name); });
       finish();
     }
     finish();
   }
 
   // arg -> NAME "=" value
-  void parse_arg(const std::string& task) {
+  void parse_arg(std::string_view task) {
     start(NodeKind::Arg);
     if (at(K::Ident) && peek_second() == K::Equals) {
-      std::string name = cur_name();
+      std::string_view name = cur_text();
       bump();
       bump();
-      if (!parse_value()) error_here("expected a value for '" + name + "' after '='");
+      if (!parse_value()) error_here("expected a value for '" + short_name(name) + "' after '='");
     } else if (parse_value()) {
       error_at(prev_token_offset(), prev_end_,
-               "give the arguments of '" + task + "' by name, as in: " + task + "(side = 2.5)");
+               "give the arguments of '" + short_name(task) + "' by name, as in: " + short_name(task) +
+                   "(side = 2.5)");
     } else {
-      error_here("expected an argument, as in: " + task + "(side = 2.5); found " + found());
+      error_here("expected an argument, as in: " + short_name(task) + "(side = 2.5); found " + found());
     }
     finish();
   }
   uint32_t prev_token_offset() const {
-    uint32_t t = pos_ - 1;
-    return toks_[t].offset;
+    return offs_[pos_ - 1];
   }
 
   // block -> ( "and" | "or" | "loop" [ count ] ) body      count -> NUMBER | NAME
   void parse_block() {
     if (too_deep()) return;
-    uint32_t opened = toks_[cur_].offset;
-    std::string what = "the '" + std::string(cur_text()) + "' block";
+    uint32_t opened = offs_[cur_];
+    What what{"the '", cur_text(), "' block"};
     bool is_loop = at(K::KwLoop);
     start(NodeKind::Block);
     bump();
     if (is_loop && (at(K::Number) || (at(K::Ident) && peek_second() == K::LBrace))) parse_value();
     ++depth_;
     if (at(K::LBrace)) parse_body(what, opened);
-    else error_here("expected '{' to begin " + what + "; found " + found());
+    else error_here("expected '{' to begin " + what.str() + "; found " + found());
     --depth_;
     finish();
   }
@@ -457,11 +483,11 @@ class Parser {
   }
 
   // ---- guards ----
-  void parse_guard_after(const std::string& keyword) {
+  void parse_guard_after(std::string_view keyword) {
     bool starts = at(K::Ident) || at(K::KwNot) || at(K::LParen);
     if (starts && (!newline_before_ || parens_ > 0)) return parse_or();
-    error_here("expected a condition after " + keyword + ", such as movedBy(0.5) or clear(front); found " +
-               found());
+    error_here("expected a condition after " + std::string(keyword) +
+               ", such as movedBy(0.5) or clear(front); found " + found());
   }
 
   // A guard is written on one line; inside parentheses it may span lines. So at the
@@ -501,10 +527,10 @@ class Parser {
   }
 
   template <class Operand>
-  void parse_operand_of(const std::string& op, Operand operand) {
+  void parse_operand_of(std::string_view op, Operand operand) {
     bool starts = at(K::Ident) || at(K::KwNot) || at(K::LParen);
     if (starts && (!newline_before_ || parens_ > 0)) return operand();
-    error_here("expected a condition after " + op + "; found " + found());
+    error_here("expected a condition after " + std::string(op) + "; found " + found());
   }
 
   // neg -> "not" neg | primary
@@ -527,7 +553,7 @@ class Parser {
       return;
     }
     if (too_deep()) return;
-    uint32_t open = toks_[cur_].offset;
+    uint32_t open = offs_[cur_];
     start(NodeKind::ParenGuard);
     bump();
     ++depth_, ++parens_;
@@ -541,15 +567,15 @@ class Parser {
 
   // atom -> NAME [ "(" [ value { "," value } ] ")" ]
   void parse_atom() {
-    std::string name = cur_name();
+    std::string_view name = cur_text();
     start(NodeKind::Atom);
     bump();
-    if (at(K::LParen) && !newline_before_) parse_value_list("the arguments of '" + name + "'");
+    if (at(K::LParen) && !newline_before_) parse_value_list({"the arguments of '", name, "'"});
     finish();
   }
 
   // "(" [ value { "," value } ] ")"
-  void parse_value_list(const std::string& what) {
+  void parse_value_list(const What& what) {
     start(NodeKind::ValueList);
     bump();
     parse_comma_list(what, [&] { parse_plain_value(); });
@@ -581,14 +607,14 @@ class Parser {
   void parse_pose() {
     start(NodeKind::Pose);
     bump();
-    if (at(K::LParen)) parse_value_list("the pose");
+    if (at(K::LParen)) parse_value_list({"the pose"});
     else error_here("expected '(' after '@': a pose is written @(x, y, angle)");
     finish();
   }
 
   // seen -> "seen" "{" { atom } "}"
   void parse_seen() {
-    uint32_t opened = toks_[cur_].offset;
+    uint32_t opened = offs_[cur_];
     start(NodeKind::Seen);
     bump();
     if (!eat(K::LBrace)) {
@@ -603,7 +629,9 @@ class Parser {
   }
 
   std::string_view text_;
-  const std::vector<Token>& toks_;
+  const uint32_t* offs_;   // the tokens' offsets and kinds (tokens.h), Eof last
+  const TokenKind* kinds_;
+  uint32_t ntoks_;
   std::vector<Diagnostic>& diags_;
   TreeBuilder b_;
   uint32_t pos_ = 0;  // next token to put in the tree (may be trivia)
@@ -641,8 +669,8 @@ ParseResult parse(std::string text) {
                              {}});
     text.clear();
   }
-  std::vector<Token> tokens = lex(text);
-  check_tokens(text, tokens, r.diagnostics);
+  TokenArrays tokens;
+  if (lex_into(text, tokens)) check_tokens(text, tokens.offsets.span(), tokens.kinds.span(), r.diagnostics);
   Parser p(text, tokens, r.diagnostics);
   p.parse_file();
   r.tree = std::make_shared<const SyntaxTree>(p.builder().build(std::move(text), std::move(tokens)));

@@ -100,12 +100,12 @@ bool string_is_closed(std::string_view tok) {
 
 }  // namespace
 
-void check_tokens(std::string_view text, const std::vector<Token>& tokens,
-                  std::vector<Diagnostic>& out) {
-  for (size_t i = 0; i + 1 < tokens.size(); ++i) {
-    uint32_t b = tokens[i].offset, e = tokens[i + 1].offset;
+void check_tokens(std::string_view text, std::span<const uint32_t> offsets,
+                  std::span<const TokenKind> kinds, std::vector<Diagnostic>& out) {
+  for (size_t i = 0; i + 1 < kinds.size(); ++i) {
+    uint32_t b = offsets[i], e = offsets[i + 1];
     std::string_view tok = text.substr(b, e - b);
-    switch (tokens[i].kind) {
+    switch (kinds[i]) {
       case TokenKind::Error: {
         std::string m = stray_message(tok);
         // A single multi-byte character gets a multi-byte caret; a run of junk, one caret.

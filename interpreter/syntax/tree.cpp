@@ -36,55 +36,53 @@ std::string_view node_kind_name(NodeKind kind) {
   return "?";
 }
 
-SyntaxTree::SyntaxTree(std::string text, std::vector<Token> tokens, std::vector<NodeData> nodes,
-                       std::vector<Element> children, uint32_t root)
-    : text_(std::move(text)),
-      tokens_(std::move(tokens)),
-      nodes_(std::move(nodes)),
-      children_(std::move(children)),
-      root_(root) {
-  // The lexer reserves for a token every few bytes and the builder grows its arrays by
-  // doubling; a tree is kept for long, so it gives back what it does not use.
-  tokens_.shrink_to_fit();
-  nodes_.shrink_to_fit();
-  children_.shrink_to_fit();
-}
-
-uint32_t SyntaxTree::token_end(uint32_t t) const {
-  return t + 1 < tokens_.size() ? tokens_[t + 1].offset : tokens_[t].offset;
-}
+SyntaxTree::SyntaxTree(Parts p)
+    : text_(std::move(p.text)),
+      token_offsets_(std::move(p.token_offsets)),
+      token_kinds_(std::move(p.token_kinds)),
+      node_kinds_(std::move(p.node_kinds)),
+      nodes_(std::move(p.nodes)),
+      children_(std::move(p.children)),
+      root_(p.root) {}
 
 std::string_view SyntaxTree::token_text(uint32_t t) const {
-  return std::string_view(text_).substr(tokens_[t].offset, token_end(t) - tokens_[t].offset);
+  return std::string_view(text_).substr(token_offsets_[t], token_end(t) - token_offsets_[t]);
 }
 
-std::span<const Element> SyntaxTree::children_of(uint32_t n) const {
-  const NodeData& d = nodes_[n];
-  return {children_.data() + d.children_begin, d.children_count};
+NodeData SyntaxTree::node_data(uint32_t n) const {
+  const NodeRecord& r = nodes_[n];
+  return {node_kinds_[n], r.parent, r.children_begin, static_cast<uint32_t>(children_of(n).size()),
+          r.first_token, end_token(n)};
+}
+
+// A node's last child is its last token, or a node that ends where it ends: a walk down
+// last children, as long as the node is deep.
+uint32_t SyntaxTree::end_token(uint32_t n) const {
+  for (;;) {
+    std::span<const Element> kids = children_of(n);
+    if (kids.empty()) return nodes_[n].first_token;
+    if (!kids.back().is_node()) return kids.back().index() + 1;
+    n = kids.back().index();
+  }
 }
 
 size_t SyntaxTree::memory_bytes() const {
-  return text_.capacity() + tokens_.capacity() * sizeof(Token) +
-         nodes_.capacity() * sizeof(NodeData) + children_.capacity() * sizeof(Element) +
+  return text_.capacity() + token_offsets_.capacity() * sizeof(uint32_t) +
+         token_kinds_.capacity() * sizeof(TokenKind) + node_kinds_.capacity() * sizeof(NodeKind) +
+         nodes_.capacity() * sizeof(NodeRecord) + children_.capacity() * sizeof(Element) +
          sizeof(*this);
 }
 
-// An empty Node (a view's missing part) answers as an Error node without children, so
-// that accessors of empty views return empty results instead of dereferencing null.
-NodeKind Node::kind() const { return tree_ ? tree_->node_data(index_).kind : NodeKind::Error; }
-std::span<const Element> Node::children() const {
-  return tree_ ? tree_->children_of(index_) : std::span<const Element>();
-}
 
 Node Node::parent() const {
   if (!tree_) return Node();
-  uint32_t p = tree_->node_data(index_).parent;
+  uint32_t p = tree_->node_record(index_).parent;
   return p == index_ ? Node() : Node(tree_, p);
 }
 
 Node Node::child(NodeKind kind) const {
   for (Element e : children())
-    if (e.is_node() && tree_->node_data(e.index()).kind == kind) return Node(tree_, e.index());
+    if (e.is_node() && tree_->node_kind(e.index()) == kind) return Node(tree_, e.index());
   return Node();
 }
 
@@ -102,13 +100,14 @@ uint32_t Node::child_token(TokenKind kind) const {
 }
 
 uint32_t Node::begin() const {
-  return tree_ ? tree_->token_offset(tree_->node_data(index_).first_token) : 0;
+  return tree_ ? tree_->token_offset(tree_->node_record(index_).first_token) : 0;
 }
 
 uint32_t Node::end() const {
   if (!tree_) return 0;
-  const NodeData& d = tree_->node_data(index_);
-  return d.end_token == d.first_token ? begin() : tree_->token_end(d.end_token - 1);
+  const NodeRecord& d = tree_->node_record(index_);
+  uint32_t end = tree_->end_token(index_);
+  return end == d.first_token ? begin() : tree_->token_end(end - 1);
 }
 
 std::string_view Node::text() const {
@@ -117,8 +116,8 @@ std::string_view Node::text() const {
 
 uint32_t Node::first_significant_token() const {
   if (!tree_) return UINT32_MAX;
-  const NodeData& d = tree_->node_data(index_);
-  for (uint32_t t = d.first_token; t < d.end_token; ++t)
+  const NodeRecord& d = tree_->node_record(index_);
+  for (uint32_t t = d.first_token, end = tree_->end_token(index_); t < end; ++t)
     if (!is_trivia(tree_->token_kind(t))) return t;
   return UINT32_MAX;
 }
@@ -178,7 +177,7 @@ std::string dump(const SyntaxTree& tree) {
       },
       [&](uint32_t n, size_t depth) {
         out.append(depth * 2, ' ');
-        out += node_kind_name(tree.node_data(n).kind);
+        out += node_kind_name(tree.node_kind(n));
         out += '\n';
       });
   return out;

@@ -9,8 +9,8 @@ namespace spbd::syntax {
 Span View::span() const {
   if (!n_) return {};
   const SyntaxTree& t = n_.tree();
-  const NodeData& d = t.node_data(n_.index());
-  uint32_t first = d.first_token, last = d.end_token;
+  const NodeRecord& d = t.node_record(n_.index());
+  uint32_t first = d.first_token, last = t.end_token(n_.index());
   while (first < last && (is_trivia(t.token_kind(first)) || t.token_kind(first) == TokenKind::Error)) ++first;
   while (last > first && (is_trivia(t.token_kind(last - 1)) || t.token_kind(last - 1) == TokenKind::Error)) --last;
   if (first == last) return {n_.begin(), n_.begin()};
@@ -61,7 +61,7 @@ std::vector<V> child_views(Node n, NodeKind kind) {
   std::vector<V> out;
   if (!n) return out;
   for (Element e : n.children())
-    if (e.is_node() && n.tree().node_data(e.index()).kind == kind) out.emplace_back(Node(&n.tree(), e.index()));
+    if (e.is_node() && n.tree().node_kind(e.index()) == kind) out.emplace_back(Node(&n.tree(), e.index()));
   return out;
 }
 

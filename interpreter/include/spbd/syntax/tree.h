@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "spbd/syntax/lexer.h"
+#include "spbd/syntax/pod_array.h"
 
 namespace spbd::syntax {
 
@@ -50,13 +51,24 @@ struct Element {
   uint32_t index() const { return bits & ~kNodeBit; }
 };
 
+// What the tree records of a node, assembled by SyntaxTree::node_data().
 struct NodeData {
   NodeKind kind;
   uint32_t parent;          // index of the parent node; the root is its own parent
-  uint32_t children_begin;  // into SyntaxTree::children_
+  uint32_t children_begin;  // into the tree's array of children
   uint32_t children_count;
   uint32_t first_token;  // the node covers tokens [first_token, end_token)
   uint32_t end_token;
+};
+
+// A node as the tree stores it, in 12 bytes; its kind is in an array of its own. What can
+// be found is not stored: its children end where the next node's begin (nodes are numbered
+// as they finish, and each appends its children to the array when it finishes), and its
+// tokens end where its last child's do (SyntaxTree::end_token).
+struct NodeRecord {
+  uint32_t parent;
+  uint32_t children_begin;
+  uint32_t first_token;
 };
 
 class SyntaxTree;
@@ -91,29 +103,59 @@ class Node {
 
 class SyntaxTree {
  public:
-  SyntaxTree(std::string text, std::vector<Token> tokens, std::vector<NodeData> nodes,
-             std::vector<Element> children, uint32_t root);
+  // The parts, as TreeBuilder makes them: token i spans [token_offsets[i], token_offsets[i + 1])
+  // and the last token is Eof; node_kinds and nodes are parallel.
+  struct Parts {
+    std::string text;
+    PodArray<uint32_t> token_offsets;
+    PodArray<TokenKind> token_kinds;
+    PodArray<NodeKind> node_kinds;
+    PodArray<NodeRecord> nodes;
+    PodArray<Element> children;
+    uint32_t root = 0;
+  };
+  explicit SyntaxTree(Parts parts);
 
   Node root() const { return Node(this, root_); }
   std::string_view text() const { return text_; }
-  size_t token_count() const { return tokens_.size(); }
-  TokenKind token_kind(uint32_t t) const { return tokens_[t].kind; }
-  uint32_t token_offset(uint32_t t) const { return tokens_[t].offset; }
-  uint32_t token_end(uint32_t t) const;
+  size_t token_count() const { return token_kinds_.size(); }
+  TokenKind token_kind(uint32_t t) const { return token_kinds_[t]; }
+  uint32_t token_offset(uint32_t t) const { return token_offsets_[t]; }
+  uint32_t token_end(uint32_t t) const {
+    return t + 1 < token_offsets_.size() ? token_offsets_[t + 1] : token_offsets_[t];
+  }
   std::string_view token_text(uint32_t t) const;
-  const NodeData& node_data(uint32_t n) const { return nodes_[n]; }
-  std::span<const Element> children_of(uint32_t n) const;
+  NodeKind node_kind(uint32_t n) const { return node_kinds_[n]; }
+  const NodeRecord& node_record(uint32_t n) const { return nodes_[n]; }
+  NodeData node_data(uint32_t n) const;
+  // The token after node n's last one (its first token if it has none).
+  uint32_t end_token(uint32_t n) const;
+  std::span<const Element> children_of(uint32_t n) const {
+    uint32_t begin = nodes_[n].children_begin;
+    size_t end = n + 1 < nodes_.size() ? nodes_[n + 1].children_begin : children_.size();
+    return {children_.data() + begin, end - begin};
+  }
   size_t node_count() const { return nodes_.size(); }
-  // Bytes held by the tree's arrays, the text included.
+  // Bytes held by the tree's arrays (their capacity), the text included.
   size_t memory_bytes() const;
 
  private:
   std::string text_;
-  std::vector<Token> tokens_;
-  std::vector<NodeData> nodes_;
-  std::vector<Element> children_;
+  PodArray<uint32_t> token_offsets_;
+  PodArray<TokenKind> token_kinds_;
+  PodArray<NodeKind> node_kinds_;
+  PodArray<NodeRecord> nodes_;
+  PodArray<Element> children_;
   uint32_t root_;
 };
+
+// Inline: the formatter and the views ask these of every node.
+// An empty Node (a view's missing part) answers as an Error node without children, so
+// that accessors of empty views return empty results instead of dereferencing null.
+inline NodeKind Node::kind() const { return tree_ ? tree_->node_kind(index_) : NodeKind::Error; }
+inline std::span<const Element> Node::children() const {
+  return tree_ ? tree_->children_of(index_) : std::span<const Element>();
+}
 
 // The text of the tree, rebuilt by walking every token of every node in order.
 // For a tree from parse(text), print(tree) == text: the parser loses nothing.
