@@ -191,7 +191,7 @@ bool lex_text(std::string_view text, Sink& sink) {
     bool alone = false;  // a stray punctuation character: merged with neither side
     uint8_t c = at(s, i);
     K k = kOneByteKind[c];
-    // A conditional branch for the one-byte tokens (45 % of all) is mispredicted less
+    // A conditional branch for the one-byte tokens (37 % of all) is mispredicted less
     // often than the switch's indirect jump: 3.5 % faster parsing in all.
     if (k != K::Eof) {
       ++i;

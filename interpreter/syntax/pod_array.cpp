@@ -28,7 +28,8 @@ void* map_aligned(size_t bytes) {
   uintptr_t start = reinterpret_cast<uintptr_t>(raw);
   uintptr_t aligned = round_up(start, kHugePage);
   if (aligned > start) munmap(raw, aligned - start);
-  if (size_t tail = start + want + kHugePage - (aligned + want)) munmap(reinterpret_cast<void*>(aligned + want), tail);
+  if (size_t tail = start + kHugePage - aligned)  // what is left after aligned + want
+    munmap(reinterpret_cast<void*>(aligned + want), tail);
   void* p = reinterpret_cast<void*>(aligned);
   madvise(p, want, MADV_HUGEPAGE);  // advice only: without it the array still works
   return p;
@@ -37,7 +38,7 @@ void* map_aligned(size_t bytes) {
 
 }  // namespace
 
-void resize_block(RawBlock& b, size_t bytes, size_t keep) {
+void resize_block(RawBlock& b, size_t bytes, [[maybe_unused]] size_t keep) {
 #if defined(__linux__)
   if (b.mapped) {
     if (bytes == 0) {
