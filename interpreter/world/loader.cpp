@@ -10,6 +10,7 @@
 
 #include "spbd/world/bitmap.h"
 #include "spbd/world/ros_map.h"
+#include "world/geometry.h"
 
 namespace spbd::world {
 namespace {
@@ -303,11 +304,6 @@ class Builder {
           if (g.occupied(x, y))
             world_.grid.set_occupied(world_.grid.cell_x(g.origin_x() + (x + 0.5) * g.resolution()),
                                      world_.grid.cell_y(g.origin_y() + (y + 0.5) * g.resolution()), true);
-  }
-
-  static Pose2D compose(Pose2D a, Pose2D b) {
-    double c = std::cos(a.yaw), s = std::sin(a.yaw);
-    return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, a.yaw + b.yaw};
   }
 
   const Worldfile& file_;

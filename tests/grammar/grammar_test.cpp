@@ -183,15 +183,15 @@ TEST(Grammar, RulesAreDefinedAndReachableFromFile) {
     for (const auto& r : refs) EXPECT_TRUE(g.count(r)) << "rule '" << name << "' uses undefined '" << r << "'";
   }
   std::set<std::string> reached{"file"};
-  std::vector<std::string> todo{"file"};
-  while (!todo.empty()) {
-    std::string name = todo.back();
-    todo.pop_back();
+  std::vector<std::string> pending{"file"};
+  while (!pending.empty()) {
+    std::string name = pending.back();
+    pending.pop_back();
     if (!g.count(name)) continue;
     std::set<std::string> refs;
     visit(g.at(name), Expr::Ref, refs);
     for (const auto& r : refs)
-      if (reached.insert(r).second) todo.push_back(r);
+      if (reached.insert(r).second) pending.push_back(r);
   }
   for (const auto& [name, e] : g) EXPECT_TRUE(reached.count(name)) << "rule '" << name << "' is unreachable";
 }
