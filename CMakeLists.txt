@@ -33,6 +33,8 @@ enable_testing()
 find_package(GTest REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs aruco)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(Lua REQUIRED IMPORTED_TARGET lua5.4)
 include(GoogleTest)
 
 add_subdirectory(stdlib)

@@ -19,6 +19,7 @@ PACKAGES=(
   libcli11-dev                       # the spbd command line
   libopencv-dev libopencv-contrib-dev  # world bitmaps, the overhead view, ArUco markers
   libeigen3-dev                      # geometry
+  liblua5.4-dev                      # predicate models (stdlib/models/*.lua), embedded
   lua5.4                             # bench/ compares the parser with luac5.4 -p
 )
 JOBS=2  # the machines have 2 cores

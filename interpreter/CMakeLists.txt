@@ -1,23 +1,33 @@
 # The interpreter library (syntax, program, ...) and the spbd executable.
 # Every .cpp of the library's parts, less the unit tests beside them.
-set(SPBD_PARTS syntax program storage robot world)
+set(SPBD_PARTS syntax program storage robot world perception)
 set(SPBD_SOURCES)
 foreach(part ${SPBD_PARTS})
   file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
   list(FILTER part_sources EXCLUDE REGEX "_test\\.cpp$")
   list(APPEND SPBD_SOURCES ${part_sources})
 endforeach()
-add_library(spbd_interpreter STATIC ${SPBD_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/standard_predicates.cpp)
+add_library(spbd_interpreter STATIC ${SPBD_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/standard_predicates.cpp
+                                     ${CMAKE_CURRENT_BINARY_DIR}/standard_models.cpp)
 # stdlib/predicates.txt is built into the library, so that spbd needs no files at run time.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SPBD_STDLIB_DIR}/predicates.txt)
 file(READ ${SPBD_STDLIB_DIR}/predicates.txt SPBD_PREDICATES_HEX HEX)
 string(REGEX REPLACE "([0-9a-f][0-9a-f])" "'\\\\x\\1'," SPBD_PREDICATES_BYTES "${SPBD_PREDICATES_HEX}")
 configure_file(program/standard_predicates.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/standard_predicates.cpp @ONLY)
+# The standard predicate models (stdlib/models/*.lua) too, regenerated when one changes.
+file(GLOB SPBD_MODEL_FILES CONFIGURE_DEPENDS ${SPBD_STDLIB_DIR}/models/*.lua)
+list(SORT SPBD_MODEL_FILES)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/standard_models.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/standard_models.cpp -DBASE=${SPBD_STDLIB_DIR}
+          -DHEADER=perception/standard_models.h -DNAMESPACE=spbd::perception -DFUNCTION=standard_models
+          "-DFILES=${SPBD_MODEL_FILES}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${SPBD_MODEL_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding stdlib/models/*.lua")
 
 target_include_directories(spbd_interpreter
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(spbd_interpreter PRIVATE spbd_warnings ${OpenCV_LIBS})
+target_link_libraries(spbd_interpreter PRIVATE spbd_warnings ${OpenCV_LIBS} PkgConfig::Lua)
 target_include_directories(spbd_interpreter SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # Unit tests sit beside the code they test: every *_test.cpp of a part builds into that
@@ -29,7 +39,8 @@ foreach(part ${SPBD_PARTS})
     add_executable(spbd_${part}_tests ${part_tests})
     target_include_directories(spbd_${part}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_include_directories(spbd_${part}_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-    target_link_libraries(spbd_${part}_tests PRIVATE spbd_interpreter spbd_warnings GTest::gtest_main ${OpenCV_LIBS})
+    target_link_libraries(spbd_${part}_tests PRIVATE spbd_interpreter spbd_warnings GTest::gtest_main ${OpenCV_LIBS}
+                                                     PkgConfig::Lua)
     gtest_discover_tests(spbd_${part}_tests DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()

@@ -1,0 +1,1 @@
+-- Placeholder while the models are written.
