@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <string_view>
 
 #include "spbd/world/bitmap.h"
 #include "spbd/world/ros_map.h"
@@ -28,12 +29,28 @@ bool is_gui_only(const std::string& name) {
 // Sections that configure Stage's windows and plugins, not the world.
 bool is_section(const std::string& base) { return base == "window" || base == "gui_interface" || base == "plugin"; }
 
+// Stage's unit_length and unit_angle (Worldfile::Load): the units lengths and angles are
+// written in. Stage converts each where it reads it as one (ReadLength, ReadAngle, or a
+// tuple's 'l' and 'a'); other numbers, the grid's `resolution` among them, are as written.
+struct Units {
+  double per_metre = 1;   // "m": 1, "cm": 100, "mm": 1000
+  double radians = kDeg;  // in one unit of angle: "degrees": pi/180, "radians": 1
+  double length(double written) const { return written / per_metre; }
+  double angle(double written) const { return written * radians; }
+};
+
+struct UnitName {
+  std::string_view name;
+  double value;
+};
+
 class Builder {
  public:
   Builder(const Worldfile& file, WorldDiagnostics& ds) : file_(file), ds_(ds) {}
 
   World run() {
     world_.name = std::filesystem::path(file_.path).stem().string();
+    read_units();
     if (auto* r = global("resolution")) resolution_ = positive(*r, resolution_);
     if (auto* t = global("interval_sim")) world_.step = positive(*t, 100) / 1000.0;
     for (const WfProperty& g : file_.globals) note_global(g);
@@ -55,9 +72,34 @@ class Builder {
   }
 
   void note_global(const WfProperty& g) {
-    static const std::set<std::string> known = {"resolution", "interval_sim", "quit_time", "paused", "speedup",
-                                                "threads", "interval_real", "show_clock", "show_clock_interval"};
+    static const std::set<std::string> known = {"resolution", "interval_sim", "quit_time", "paused",
+                                                "speedup", "threads", "interval_real", "show_clock",
+                                                "show_clock_interval", "unit_length", "unit_angle"};
     if (!known.count(g.name)) unsupported(g);
+  }
+
+  // ---- units ----
+  void read_units() {
+    static constexpr UnitName lengths[] = {{"m", 1}, {"cm", 100}, {"mm", 1000}};
+    static constexpr UnitName angles[] = {{"degrees", kDeg}, {"radians", 1}};
+    if (auto* p = global("unit_length")) units_.per_metre = unit_named(*p, lengths, units_.per_metre);
+    if (auto* p = global("unit_angle")) units_.radians = unit_named(*p, angles, units_.radians);
+  }
+
+  // The unit a unit_* property names; another is an error (Stage would silently keep its
+  // default), and the default stands.
+  template <size_t N>
+  double unit_named(const WfProperty& p, const UnitName (&known)[N], double fallback) {
+    const WfValue* v = p.values.empty() ? nullptr : &p.values[0];
+    std::string written = v ? v->text : "";
+    std::string names;
+    for (const UnitName& u : known) {
+      if (written == u.name) return u.value;
+      names += (names.empty() ? "\"" : ", \"") + std::string(u.name) + "\"";
+    }
+    ds_.error(v ? v->file : p.file, v ? v->offset : p.offset,
+              "'" + p.name + "' takes one of " + names + "; '" + written + "' is not one");
+    return fallback;
   }
 
   void unsupported(const WfProperty& p) {
@@ -90,6 +132,34 @@ class Builder {
     return v.empty() ? fallback : v[0];
   }
 
+  // A length in metres (the fallback is one), as Stage's ReadLength reads it.
+  double length(const WfEntity& e, const char* name, double metres) {
+    auto v = numbers(e, name);
+    return v.empty() ? metres : units_.length(v[0]);
+  }
+
+  // An angle in radians (the fallback is one), as Stage's ReadAngle reads it.
+  double angle(const WfEntity& e, const char* name, double radians) {
+    auto v = numbers(e, name);
+    return v.empty() ? radians : units_.angle(v[0]);
+  }
+
+  // A tuple as Stage's ReadTuple reads it with a format: 'l' a length, 'a' an angle, any
+  // other letter (and elements past the format) a plain number.
+  std::vector<double> tuple(const WfEntity& e, const char* name, std::string_view format) {
+    auto v = numbers(e, name);
+    for (size_t i = 0; i < v.size() && i < format.size(); ++i)
+      v[i] = format[i] == 'l' ? units_.length(v[i]) : format[i] == 'a' ? units_.angle(v[i]) : v[i];
+    return v;
+  }
+
+  // A tuple of lengths only, however long.
+  std::vector<double> lengths(const WfEntity& e, const char* name) {
+    auto v = numbers(e, name);
+    for (double& x : v) x = units_.length(x);
+    return v;
+  }
+
   std::string text(const WfEntity& e, const char* name, const std::string& fallback) {
     const WfProperty* p = e.find(name);
     if (!p || p->values.empty()) return fallback;
@@ -97,17 +167,16 @@ class Builder {
     return p->values[0].text;
   }
 
-  // Stage poses are [x y z a] (older worlds: [x y a]), angles in degrees.
+  // Stage poses are [x y z a] (older worlds: [x y a]).
   Pose2D pose_of(const WfEntity& e, const char* name = "pose") {
     auto v = numbers(e, name);
-    if (v.size() >= 4) return {v[0], v[1], v[3] * kDeg};
-    if (v.size() == 3) return {v[0], v[1], v[2] * kDeg};
-    if (v.size() == 2) return {v[0], v[1], 0};
-    return {};
+    if (v.size() < 2) return {};
+    double yaw = v.size() >= 4 ? v[3] : v.size() == 3 ? v[2] : 0;
+    return {units_.length(v[0]), units_.length(v[1]), units_.angle(yaw)};
   }
 
   Point2D size_of(const WfEntity& e, Point2D fallback) {
-    auto v = numbers(e, "size");
+    auto v = tuple(e, "size", "lll");
     return v.size() >= 2 ? Point2D{v[0], v[1]} : fallback;
   }
 
@@ -140,7 +209,7 @@ class Builder {
         return {};
       }
       used_.insert(p);
-      pts.push_back({p->values[0].number, p->values[1].number});
+      pts.push_back({units_.length(p->values[0].number), units_.length(p->values[1].number)});
     }
     return pts;
   }
@@ -182,14 +251,14 @@ class Builder {
     report_leftovers(e);
   }
 
-  // spbd's extension: waypoints [x0 y0 x1 y1 ...], speed (m/s), repeat 1|0.
+  // spbd's extension: waypoints [x0 y0 x1 y1 ...], speed (lengths a second), repeat 1|0.
   std::optional<Motion> motion_of(const WfEntity& e) {
-    auto w = numbers(e, "waypoints");
+    auto w = lengths(e, "waypoints");
     if (w.empty()) return std::nullopt;
     Motion m;
     if (w.size() % 2) ds_.error(e.find("waypoints")->file, e.find("waypoints")->offset, "waypoints come in x y pairs");
     for (size_t i = 0; i + 1 < w.size(); i += 2) m.waypoints.push_back({w[i], w[i + 1]});
-    m.speed = number(e, "speed", 0.3);
+    m.speed = length(e, "speed", 0.3);
     m.repeat = number(e, "repeat", 1) != 0;
     return m;
   }
@@ -224,10 +293,11 @@ class Builder {
 
   // velocity_bounds / acceleration_bounds [xmin xmax ymin ymax zmin zmax amin amax].
   void read_limits(const WfEntity& e, robot::MotionLimits& lim) {
-    if (auto v = numbers(e, "velocity_bounds"); v.size() >= 8)
-      lim.max_linear = std::max(std::abs(v[0]), std::abs(v[1])), lim.max_angular = std::max(std::abs(v[6]), std::abs(v[7])) * kDeg;
-    if (auto v = numbers(e, "acceleration_bounds"); v.size() >= 8)
-      lim.max_linear_accel = std::max(std::abs(v[0]), std::abs(v[1])), lim.max_angular_accel = std::max(std::abs(v[6]), std::abs(v[7])) * kDeg;
+    auto largest = [](const std::vector<double>& v, size_t i) { return std::max(std::abs(v[i]), std::abs(v[i + 1])); };
+    if (auto v = tuple(e, "velocity_bounds", "llllllaa"); v.size() >= 8)
+      lim.max_linear = largest(v, 0), lim.max_angular = largest(v, 6);
+    if (auto v = tuple(e, "acceleration_bounds", "llllllaa"); v.size() >= 8)
+      lim.max_linear_accel = largest(v, 0), lim.max_angular_accel = largest(v, 6);
   }
 
   void add_sensor(const WfEntity& c, Pose2D parent, robot::RobotDescription& d) {
@@ -243,8 +313,8 @@ class Builder {
     }
     if (c.base() == "fiducial") {
       // Stage's defaults: ids read within 5 m, fiducials seen within 8 m, over 180 degrees.
-      robot::SensorDescription s{K::Fiducial, "fiducial", at, number(c, "range_min", 0), number(c, "range_max", 8),
-                                 number(c, "fov", 180) * kDeg, 0, number(c, "range_max_id", 5)};
+      robot::SensorDescription s{K::Fiducial, "fiducial", at, length(c, "range_min", 0), length(c, "range_max", 8),
+                                 angle(c, "fov", 180 * kDeg), 0, length(c, "range_max_id", 5)};
       d.sensors.push_back(s);
       return;
     }
@@ -254,16 +324,16 @@ class Builder {
   void add_range_sensor(const WfEntity& s, Pose2D at, robot::RobotDescription& d) {
     using K = robot::SensorDescription::Kind;
     Pose2D mount = compose(at, pose_of(s));
-    double range_min = 0, range_max = 8, fov = number(s, "fov", 180);
-    if (auto r = numbers(s, "range"); r.size() >= 2) range_min = r[0], range_max = r[1];
-    if (auto v = numbers(s, "view"); v.size() >= 3) range_min = v[0], range_max = v[1], fov = v[2];  // older sonars
-    range_max = number(s, "range_max", range_max);
+    double range_min = 0, range_max = 8, fov = angle(s, "fov", 180 * kDeg);
+    if (auto r = tuple(s, "range", "ll"); r.size() >= 2) range_min = r[0], range_max = r[1];
+    if (auto v = tuple(s, "view", "lla"); v.size() >= 3) range_min = v[0], range_max = v[1], fov = v[2];  // older sonars
+    range_max = length(s, "range_max", range_max);
     int samples = static_cast<int>(number(s, "samples", 1));
     K kind = samples > 1 ? K::Laser : K::Sonar;
     int n = 0;
     for (const auto& x : d.sensors) n += x.kind == kind;
     std::string name = kind == K::Laser ? (n ? "laser:" + std::to_string(n) : "laser") : "sonar:" + std::to_string(n);
-    d.sensors.push_back({kind, name, mount, range_min, range_max, fov * kDeg, samples});
+    d.sensors.push_back({kind, name, mount, range_min, range_max, fov, samples});
   }
 
   void report_leftovers(const WfEntity& e) {
@@ -309,6 +379,7 @@ class Builder {
   const Worldfile& file_;
   WorldDiagnostics& ds_;
   World world_;
+  Units units_;
   double resolution_ = 0.02;  // Stage's default
   std::vector<OccupancyGrid> floorplans_;
   std::set<const WfProperty*> used_;

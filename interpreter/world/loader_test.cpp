@@ -7,6 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <string>
+#include <unistd.h>
+#include <vector>
 
 #include "spbd/world/simulator.h"
 
@@ -26,6 +29,154 @@ World built(const std::string& text, WorldDiagnostics& ds) {
   Worldfile f = read_worldfile_text("test.world", text, shared_worlds().string(), ds);
   return build_world(f, ds);
 }
+
+// A folder of worldfiles and pictures, removed with the test.
+class Folder {
+ public:
+  Folder() : path_(fs::temp_directory_path() / ("spbd_loader_units_" + std::to_string(::getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~Folder() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name, std::ios::binary) << text;
+    return (path_ / name).string();
+  }
+
+ private:
+  fs::path path_;
+};
+
+// A binary greymap from rows of '#' (black) and '.' (white), the top row first.
+std::string picture(const std::vector<std::string>& rows) {
+  std::string out = "P5\n" + std::to_string(rows[0].size()) + " " + std::to_string(rows.size()) + "\n255\n";
+  for (const std::string& row : rows)
+    for (char c : row) out += static_cast<char>(c == '#' ? 0 : 255);
+  return out;
+}
+
+// The grid as rows of '#' (occupied) and '.', its top row first.
+std::vector<std::string> drawing(const OccupancyGrid& grid) {
+  std::vector<std::string> rows;
+  for (int cy = grid.height() - 1; cy >= 0; --cy) {
+    std::string row;
+    for (int cx = 0; cx < grid.width(); ++cx) row += grid.occupied(cx, cy) ? '#' : '.';
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+void expect_near(Pose2D a, Pose2D b, const std::string& what) {
+  EXPECT_NEAR(a.x, b.x, 1e-9) << what;
+  EXPECT_NEAR(a.y, b.y, 1e-9) << what;
+  EXPECT_NEAR(a.yaw, b.yaw, 1e-9) << what;
+}
+
+void expect_near(const std::vector<Point2D>& a, const std::vector<Point2D>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t i = 0; i < a.size(); ++i) expect_near(Pose2D{a[i].x, a[i].y, 0}, Pose2D{b[i].x, b[i].y, 0}, what);
+}
+
+void expect_same_grid(const OccupancyGrid& a, const OccupancyGrid& b) {
+  EXPECT_DOUBLE_EQ(a.resolution(), b.resolution());
+  EXPECT_NEAR(a.origin_x(), b.origin_x(), 1e-9);
+  EXPECT_NEAR(a.origin_y(), b.origin_y(), 1e-9);
+  EXPECT_EQ(drawing(a), drawing(b));
+}
+
+void expect_same_robot(const RobotSpec& a, const RobotSpec& b) {
+  const robot::RobotDescription &da = a.description, &db = b.description;
+  EXPECT_EQ(da.name, db.name);
+  expect_near(a.start, b.start, da.name + " start");
+  expect_near(da.footprint, db.footprint, da.name + " footprint");
+  EXPECT_NEAR(da.radius, db.radius, 1e-9);
+  EXPECT_NEAR(da.limits.max_linear, db.limits.max_linear, 1e-9);
+  EXPECT_NEAR(da.limits.max_angular, db.limits.max_angular, 1e-9);
+  EXPECT_NEAR(da.limits.max_linear_accel, db.limits.max_linear_accel, 1e-9);
+  EXPECT_NEAR(da.limits.max_angular_accel, db.limits.max_angular_accel, 1e-9);
+  ASSERT_EQ(da.sensors.size(), db.sensors.size());
+  for (size_t i = 0; i < da.sensors.size(); ++i) {
+    const robot::SensorDescription &sa = da.sensors[i], &sb = db.sensors[i];
+    EXPECT_EQ(sa.name, sb.name);
+    EXPECT_EQ(sa.kind, sb.kind) << sa.name;
+    EXPECT_EQ(sa.samples, sb.samples) << sa.name;
+    expect_near(sa.mount, sb.mount, sa.name + " mount");
+    EXPECT_NEAR(sa.range_min, sb.range_min, 1e-9) << sa.name;
+    EXPECT_NEAR(sa.range_max, sb.range_max, 1e-9) << sa.name;
+    EXPECT_NEAR(sa.fov, sb.fov, 1e-9) << sa.name;
+    EXPECT_NEAR(sa.id_range_max, sb.id_range_max, 1e-9) << sa.name;
+  }
+}
+
+void expect_same_object(const WorldObject& a, const WorldObject& b) {
+  EXPECT_EQ(a.name, b.name);
+  expect_near(a.pose, b.pose, a.name + " pose");
+  ASSERT_EQ(a.shapes.size(), b.shapes.size());
+  for (size_t i = 0; i < a.shapes.size(); ++i) expect_near(a.shapes[i], b.shapes[i], a.name + " shape");
+  EXPECT_EQ(a.fiducial_return, b.fiducial_return);
+  ASSERT_EQ(a.motion.has_value(), b.motion.has_value());
+  if (!a.motion) return;
+  expect_near(a.motion->waypoints, b.motion->waypoints, a.name + " waypoints");
+  EXPECT_NEAR(a.motion->speed, b.motion->speed, 1e-9);
+}
+
+void expect_same_world(const World& a, const World& b) {
+  EXPECT_DOUBLE_EQ(a.step, b.step);
+  expect_same_grid(a.grid, b.grid);
+  ASSERT_EQ(a.robots.size(), b.robots.size());
+  for (size_t i = 0; i < a.robots.size(); ++i) expect_same_robot(a.robots[i], b.robots[i]);
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (size_t i = 0; i < a.objects.size(); ++i) expect_same_object(a.objects[i], b.objects[i]);
+}
+
+// One lab, a robot and a moving box, written in Stage's default units (spelt out)...
+constexpr const char* kLabInMetresAndDegrees = R"(
+unit_length "m"
+unit_angle "degrees"
+resolution 0.05
+interval_sim 50
+define bot position (
+  size [0.4 0.3 0.2]
+  origin [-0.05 0 0 0]
+  block ( points 3 point[0] [0 0] point[1] [1 0] point[2] [0.5 1] )
+  velocity_bounds [-0.6 0.6 0 0 0 0 -120 120]
+  acceleration_bounds [-1.5 1.5 0 0 0 0 -200 200]
+  ranger ( sensor ( pose [0.1 0 0 0] range [0.02 4.5] fov 240 samples 240 ) )
+  ranger ( pose [0 0.1 0 90] sensor ( view [0.1 3 30] ) )
+  fiducial ( pose [0.05 0 0 0] range_min 0.2 range_max 6 range_max_id 3 fov 120 )
+)
+model ( name "lab" bitmap "lab.pgm" size [6 4 1] pose [1 0.5 0 30] boundary 1 )
+bot ( name "r0" pose [1.25 -0.75 0 135] )
+model ( name "box" size [0.5 0.25 0.5] pose [-1 1 0 -45] fiducial_return 3
+        waypoints [-1 1 2 1 2 -1] speed 0.25 )
+)";
+
+// ...and in centimetres and radians. The grid's resolution stays in metres, as in Stage.
+constexpr const char* kLabInCentimetresAndRadians = R"(
+unit_length "cm"
+unit_angle "radians"
+resolution 0.05
+interval_sim 50
+define bot position (
+  size [40 30 20]
+  origin [-5 0 0 0]
+  block ( points 3 point[0] [0 0] point[1] [100 0] point[2] [50 100] )
+  velocity_bounds [-60 60 0 0 0 0 -2.0943951023931953 2.0943951023931953]
+  acceleration_bounds [-150 150 0 0 0 0 -3.490658503988659 3.490658503988659]
+  ranger ( sensor ( pose [10 0 0 0] range [2 450] fov 4.1887902047863905 samples 240 ) )
+  ranger ( pose [0 10 0 1.5707963267948966] sensor ( view [10 300 0.5235987755982988] ) )
+  fiducial ( pose [5 0 0 0] range_min 20 range_max 600 range_max_id 300 fov 2.0943951023931953 )
+)
+model ( name "lab" bitmap "lab.pgm" size [600 400 100] pose [100 50 0 0.5235987755982988] boundary 1 )
+bot ( name "r0" pose [125 -75 0 2.356194490192345] )
+model ( name "box" size [50 25 50] pose [-100 100 0 -0.7853981633974483] fiducial_return 3
+        waypoints [-100 100 200 100 200 -100] speed 25 )
+)";
+
+const std::vector<std::string> kLabPicture = {"############", "#....#.....#", "#....#.....#", "#..........#",
+                                              "#.......####", "#..........#", "#..........#", "############"};
 
 TEST(Loader, SimpleWorldHasTheCaveAndTwoPioneersWithTheirSensors) {
   ASSERT_TRUE(fs::exists(shared_worlds() / "simple.world")) << "looked for " << shared_worlds();
@@ -113,6 +264,57 @@ TEST(Loader, AMissingBitmapNamesThePathItTried) {
   built("model ( name \"map\" bitmap \"no/such.png\" size [10 10 1] )\n", ds);
   EXPECT_TRUE(ds.has_errors());
   EXPECT_NE(ds.render().find("no/such.png"), std::string::npos) << ds.render();
+}
+
+TEST(Loader, AWorldInCentimetresAndRadiansIsTheSameWorldAsInMetresAndDegrees) {
+  Folder folder;
+  folder.write("lab.pgm", picture(kLabPicture));
+  WorldDiagnostics ds;
+  auto metres = load_world(folder.write("metres.world", kLabInMetresAndDegrees), {}, ds);
+  auto centimetres = load_world(folder.write("centimetres.world", kLabInCentimetresAndRadians), {}, ds);
+  ASSERT_TRUE(metres && centimetres) << ds.render();
+  expect_same_world(*metres, *centimetres);
+  // And the values are those the metre file says, so that both are not wrong alike.
+  EXPECT_DOUBLE_EQ(metres->grid.resolution(), 0.05);
+  ASSERT_EQ(centimetres->robots.size(), 1u);
+  const RobotSpec& r0 = centimetres->robots[0];
+  expect_near(r0.start, {1.25, -0.75, 135 * kDeg}, "start");
+  EXPECT_NEAR(r0.description.footprint[0].x, 0.15, 1e-9);  // half of 40 cm, less the 5 cm origin
+  EXPECT_NEAR(r0.description.limits.max_linear, 0.6, 1e-9);
+  EXPECT_NEAR(r0.description.limits.max_angular, 120 * kDeg, 1e-9);
+  EXPECT_NEAR(r0.description.limits.max_angular_accel, 200 * kDeg, 1e-9);
+  ASSERT_EQ(r0.description.sensors.size(), 3u);
+  EXPECT_NEAR(r0.description.sensors[0].range_max, 4.5, 1e-9);
+  EXPECT_NEAR(r0.description.sensors[0].fov, 240 * kDeg, 1e-9);
+  expect_near(r0.description.sensors[1].mount, {0, 0.1, 90 * kDeg}, "sonar mount");
+  EXPECT_NEAR(r0.description.sensors[1].range_max, 3, 1e-9);
+  EXPECT_NEAR(r0.description.sensors[2].id_range_max, 3, 1e-9);
+  ASSERT_EQ(centimetres->objects.size(), 1u);
+  EXPECT_NEAR(centimetres->objects[0].shapes[0][1].x - centimetres->objects[0].shapes[0][0].x, 0.5, 1e-9);
+  EXPECT_NEAR(centimetres->objects[0].motion->waypoints[1].x, 2, 1e-9);
+  EXPECT_NEAR(centimetres->objects[0].motion->speed, 0.25, 1e-9);
+  EXPECT_GT(centimetres->grid.occupied_count(), 500u);  // the lab's walls
+}
+
+TEST(Loader, MillimetresAreAThousandthOfAMetre) {
+  WorldDiagnostics ds;
+  World w = built("unit_length \"mm\"\nmodel ( name \"m\" size [500 250 100] pose [1500 -250 0 90] )\n", ds);
+  ASSERT_FALSE(ds.has_errors()) << ds.render();
+  ASSERT_EQ(w.objects.size(), 1u);
+  expect_near(w.objects[0].pose, {1.5, -0.25, 90 * kDeg}, "pose");
+  EXPECT_NEAR(w.objects[0].shapes[0][2].y - w.objects[0].shapes[0][0].y, 0.25, 1e-9);
+}
+
+TEST(Loader, AnUnknownUnitIsAnErrorAtItsValue) {
+  WorldDiagnostics ds;
+  built("unit_length \"inch\"\nunit_angle \"grad\"\nmodel ( pose [1 2 0 90] )\n", ds);
+  EXPECT_EQ(ds.render(),
+            "test.world:1:13: error: 'unit_length' takes one of \"m\", \"cm\", \"mm\"; 'inch' is not one\n"
+            "  unit_length \"inch\"\n"
+            "              ^\n"
+            "test.world:2:12: error: 'unit_angle' takes one of \"degrees\", \"radians\"; 'grad' is not one\n"
+            "  unit_angle \"grad\"\n"
+            "             ^\n");
 }
 
 TEST(Loader, ARosMapGetsAPioneerAtTheStartGiven) {
