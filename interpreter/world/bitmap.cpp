@@ -2,6 +2,7 @@
 #include "spbd/world/bitmap.h"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <string_view>
 
@@ -327,6 +329,45 @@ void fill_rect(OccupancyGrid& grid, double x0, double y0, double x1, double y1) 
     for (int cx = cx0; cx <= cx1; ++cx) grid.set_occupied(cx, cy, true);
 }
 
+// A model's turn by its yaw about its pose. Its rectangles are laid out unturned about the
+// pose, then turned. Quarter turns are exact, so that their rectangles stay on the lattice.
+struct Turn {
+  double cx = 0, cy = 0, c = 1, s = 0;
+  bool none = true;     // no turn, or whole turns: the rectangles as laid out
+  bool square = true;   // a multiple of 90 degrees: the rectangles stay axis-aligned
+  std::pair<double, double> apply(double x, double y) const {
+    double dx = x - cx, dy = y - cy;
+    return {cx + c * dx - s * dy, cy + s * dx + c * dy};
+  }
+};
+
+Turn turn_about(double cx, double cy, double yaw) {
+  Turn t{cx, cy, std::cos(yaw), std::sin(yaw), false, false};
+  double quarters = yaw / (std::numbers::pi / 2), whole = std::round(quarters);
+  if (std::abs(quarters - whole) > 1e-9) return t;
+  static constexpr double cosines[] = {1, 0, -1, 0}, sines[] = {0, 1, 0, -1};
+  int q = static_cast<int>(std::fmod(whole, 4.0) + 4) % 4;
+  return {cx, cy, cosines[q], sines[q], q == 0, true};
+}
+
+// The box around the rectangle [x0, x1] x [y0, y1] once turned: {x0, y0, x1, y1}.
+std::array<double, 4> turned_box(const Turn& t, double x0, double y0, double x1, double y1) {
+  if (t.none) return {x0, y0, x1, y1};
+  std::array<double, 4> box = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+  for (auto [px, py] : {t.apply(x0, y0), t.apply(x1, y0), t.apply(x1, y1), t.apply(x0, y1)})
+    box = {std::min(box[0], px), std::min(box[1], py), std::max(box[2], px), std::max(box[3], py)};
+  return box;
+}
+
+// Marks the cells a rectangle of the model (laid out unturned) overlaps once turned.
+void fill_turned_rect(OccupancyGrid& grid, const Turn& t, double x0, double y0, double x1, double y1) {
+  if (t.square) {
+    auto [bx0, by0, bx1, by1] = turned_box(t, x0, y0, x1, y1);
+    return fill_rect(grid, bx0, by0, bx1, by1);
+  }
+  rasterise_polygon(grid, {t.apply(x0, y0), t.apply(x1, y0), t.apply(x1, y1), t.apply(x0, y1)});
+}
+
 // Stage's rule (libstage/stage.cc, pixel_is_set): a pixel is free when its first channel
 // (grey, or red) is above 127.
 bool stage_dark(const uint8_t* pixel) { return pixel[0] <= 127; }
@@ -345,33 +386,35 @@ PixelBox dark_box(const MapImage& image) {
   return box;
 }
 
-// Where the dark pixels' box lands: its top-left corner in the world, metres a pixel.
-struct Placement {
+// Where the dark pixels' box lands, unturned: its top-left corner in the world, metres a pixel.
+struct PixelScale {
   double left = 0, top = 0, kx = 1, ky = 1;
 };
 
-void fill_dark_runs(OccupancyGrid& grid, const MapImage& image, const PixelBox& box, const Placement& p) {
+void fill_dark_runs(OccupancyGrid& grid, const MapImage& image, const PixelBox& box, const PixelScale& p,
+                    const Turn& turn) {
   for (int y = box.y0; y <= box.y1; ++y) {
     double top = p.top - (y - box.y0) * p.ky;
     for (int x = box.x0; x <= box.x1; ++x) {
       if (!stage_dark(image.pixel(x, y))) continue;
       int start = x;
       while (x + 1 <= box.x1 && stage_dark(image.pixel(x + 1, y))) ++x;
-      fill_rect(grid, p.left + (start - box.x0) * p.kx, top - p.ky, p.left + (x + 1 - box.x0) * p.kx, top);
+      double left = p.left + (start - box.x0) * p.kx, right = p.left + (x + 1 - box.x0) * p.kx;
+      fill_turned_rect(grid, turn, left, top - p.ky, right, top);
     }
   }
 }
 
 // Stage's boundary: four thin blocks just inside the edges, one cell each once rasterised.
-void draw_boundary(OccupancyGrid& grid, double x0, double y0, double x1, double y1) {
+void draw_boundary(OccupancyGrid& grid, const Turn& turn, double x0, double y0, double x1, double y1) {
   double t = grid.resolution() * 1e-3;
-  fill_rect(grid, x0, y0, x0 + t, y1);
-  fill_rect(grid, x1 - t, y0, x1, y1);
-  fill_rect(grid, x0, y0, x1, y0 + t);
-  fill_rect(grid, x0, y1 - t, x1, y1);
+  fill_turned_rect(grid, turn, x0, y0, x0 + t, y1);
+  fill_turned_rect(grid, turn, x1 - t, y0, x1, y1);
+  fill_turned_rect(grid, turn, x0, y0, x1, y0 + t);
+  fill_turned_rect(grid, turn, x0, y1 - t, x1, y1);
 }
 
-bool check_placement(const std::string& path, double sx, double sy, double cx, double cy, double resolution,
+bool check_placement(const std::string& path, const BitmapPlacement& at, double resolution,
                      WorldDiagnostics& diagnostics) {
   auto bad = [&](const std::string& message) {
     diagnostics.error(path, WorldDiagnostic::kWholeFile, message);
@@ -379,9 +422,10 @@ bool check_placement(const std::string& path, double sx, double sy, double cx, d
   };
   if (!(std::isfinite(resolution) && resolution > 0))
     return bad("the grid's resolution must be a positive number of metres, got " + number_text(resolution));
-  if (!(std::isfinite(sx) && sx > 0 && std::isfinite(sy) && sy > 0))
-    return bad("the model's size must be positive, got " + number_text(sx) + " x " + number_text(sy));
-  if (!(std::isfinite(cx) && std::isfinite(cy))) return bad("the model's pose must be finite");
+  if (!(std::isfinite(at.size_x) && at.size_x > 0 && std::isfinite(at.size_y) && at.size_y > 0))
+    return bad("the model's size must be positive, got " + number_text(at.size_x) + " x " + number_text(at.size_y));
+  if (!(std::isfinite(at.x) && std::isfinite(at.y) && std::isfinite(at.yaw)))
+    return bad("the model's pose must be finite");
   return true;
 }
 
@@ -402,12 +446,13 @@ std::optional<OccupancyGrid> footprint_grid(const std::string& path, double x0, 
 
 }  // namespace
 
-std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, double size_x, double size_y, double center_x,
-                                               double center_y, double resolution, bool boundary,
-                                               WorldDiagnostics& diagnostics) {
-  if (!check_placement(path, size_x, size_y, center_x, center_y, resolution, diagnostics)) return std::nullopt;
-  double x0 = center_x - size_x / 2, y0 = center_y - size_y / 2, x1 = center_x + size_x / 2, y1 = center_y + size_y / 2;
-  auto grid = footprint_grid(path, x0, y0, x1, y1, resolution, diagnostics);
+std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, const BitmapPlacement& at, double resolution,
+                                               bool boundary, WorldDiagnostics& diagnostics) {
+  if (!check_placement(path, at, resolution, diagnostics)) return std::nullopt;
+  double x0 = at.x - at.size_x / 2, y0 = at.y - at.size_y / 2, x1 = at.x + at.size_x / 2, y1 = at.y + at.size_y / 2;
+  Turn turn = turn_about(at.x, at.y, at.yaw);
+  auto [fx0, fy0, fx1, fy1] = turned_box(turn, x0, y0, x1, y1);
+  auto grid = footprint_grid(path, fx0, fy0, fx1, fy1, resolution, diagnostics);
   if (!grid) return std::nullopt;
   auto image = read_map_image(path, path, WorldDiagnostic::kWholeFile, diagnostics);
   if (!image) return std::nullopt;
@@ -416,11 +461,17 @@ std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, double s
     diagnostics.warning(path, WorldDiagnostic::kWholeFile,
                         "the image has no dark pixels (value 127 or less), so the floorplan has no obstacles");
   } else {
-    Placement p{x0, y1, size_x / (box.x1 - box.x0 + 1), size_y / (box.y1 - box.y0 + 1)};
-    fill_dark_runs(*grid, *image, box, p);
+    PixelScale p{x0, y1, at.size_x / (box.x1 - box.x0 + 1), at.size_y / (box.y1 - box.y0 + 1)};
+    fill_dark_runs(*grid, *image, box, p, turn);
   }
-  if (boundary) draw_boundary(*grid, x0, y0, x1, y1);
+  if (boundary) draw_boundary(*grid, turn, x0, y0, x1, y1);
   return grid;
+}
+
+std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, double size_x, double size_y, double center_x,
+                                               double center_y, double resolution, bool boundary,
+                                               WorldDiagnostics& diagnostics) {
+  return load_stage_bitmap(path, {size_x, size_y, center_x, center_y, 0}, resolution, boundary, diagnostics);
 }
 
 std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, double size_x, double size_y, double center_x,

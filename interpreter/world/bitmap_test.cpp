@@ -162,6 +162,114 @@ TEST(BitmapStage, TheGridLiesOnTheWorldLatticeAndTheBoundaryOnItsOuterCells) {
   EXPECT_FALSE(grid->occupied(5, 4));
 }
 
+TEST(BitmapStage, QuarterTurnsAboutThePoseKeepTheDarkPixelsOnTheLattice) {
+  // A bar along the top of a 4 x 2 m picture and a stub below its left end, centred on the
+  // origin, cells of 1 m. A turn to the left takes the top to the left and the left to the
+  // bottom; half a turn takes the top to the bottom.
+  TempDir dir;
+  std::string path = dir.write("bar.pgm", picture({"####", "#..."}));
+  struct Case {
+    double degrees;
+    std::vector<std::string> cells;
+  };
+  for (const Case& c : std::vector<Case>{{90, {"#.", "#.", "#.", "##"}},
+                                         {-270, {"#.", "#.", "#.", "##"}},
+                                         {180, {"...#", "####"}},
+                                         {-90, {"##", ".#", ".#", ".#"}},
+                                         {360, {"####", "#..."}}}) {
+    WorldDiagnostics d;
+    auto grid = load_stage_bitmap(path, {4, 2, 0, 0, c.degrees * std::numbers::pi / 180}, 1, false, d);
+    ASSERT_TRUE(grid) << d.render();
+    EXPECT_EQ(drawing(*grid), c.cells) << c.degrees;
+    EXPECT_DOUBLE_EQ(grid->origin_x(), -grid->width() / 2.0) << c.degrees;
+  }
+}
+
+TEST(BitmapStage, AQuarterTurnTurnsTheFootprintAndItsBoundaryWithTheModel) {
+  // 6 x 4 m about (1, 2), dark pixels at two corners: turned, the footprint is
+  // [-1, 3] x [-1, 5], the top-left pixel at the bottom left and the bottom-right one at the
+  // top right.
+  TempDir dir;
+  std::string path = dir.write("corners.pgm", picture({"#.....", "......", "......", ".....#"}));
+  WorldDiagnostics d;
+  auto open = load_stage_bitmap(path, {6, 4, 1, 2, std::numbers::pi / 2}, 1, false, d);
+  auto walled = load_stage_bitmap(path, {6, 4, 1, 2, std::numbers::pi / 2}, 1, true, d);
+  ASSERT_TRUE(open && walled) << d.render();
+  EXPECT_DOUBLE_EQ(open->origin_x(), -1);
+  EXPECT_DOUBLE_EQ(open->origin_y(), -1);
+  EXPECT_EQ(drawing(*open), (std::vector<std::string>{"...#", "....", "....", "....", "....", "#..."}));
+  EXPECT_EQ(drawing(*walled), (std::vector<std::string>{"####", "#..#", "#..#", "#..#", "#..#", "####"}));
+}
+
+// Whether the cell [cx, cx + r] x [cy, cy + r] and the rectangle [x0, x1] x [y0, y1] turned
+// by `yaw` about (ox, oy) overlap by more than a sliver: no axis of either separates them.
+bool overlaps(double cx, double cy, double r, double x0, double y0, double x1, double y1, double yaw, double ox,
+              double oy) {
+  double c = std::cos(yaw), s = std::sin(yaw);
+  auto turn = [&](double x, double y) {
+    return std::pair{ox + c * (x - ox) - s * (y - oy), oy + s * (x - ox) + c * (y - oy)};
+  };
+  std::vector<std::pair<double, double>> rect = {turn(x0, y0), turn(x1, y0), turn(x1, y1), turn(x0, y1)};
+  std::vector<std::pair<double, double>> cell = {{cx, cy}, {cx + r, cy}, {cx + r, cy + r}, {cx, cy + r}};
+  for (auto [ax, ay] : std::vector<std::pair<double, double>>{{1, 0}, {0, 1}, {c, s}, {-s, c}}) {
+    auto extent = [&](const auto& pts) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (auto [x, y] : pts) lo = std::min(lo, x * ax + y * ay), hi = std::max(hi, x * ax + y * ay);
+      return std::pair{lo, hi};
+    };
+    auto [rl, rh] = extent(rect);
+    auto [cl, ch] = extent(cell);
+    if (rh <= cl + 1e-9 || ch <= rl + 1e-9) return false;
+  }
+  return true;
+}
+
+TEST(BitmapStage, ATurnOf30DegreesMarksEveryCellATurnedDarkPixelOverlaps) {
+  // A bar of 4 x 1 m about the origin, turned 30 degrees to the left, in cells of 0.5 m.
+  TempDir dir;
+  std::string bar = dir.write("bar.pgm", picture({"####"}));
+  double yaw = 30 * std::numbers::pi / 180;
+  WorldDiagnostics d;
+  auto grid = load_stage_bitmap(bar, {4, 1, 0, 0, yaw}, 0.5, false, d);
+  ASSERT_TRUE(grid) << d.render();
+  // The turned corners reach (+-1.98, -+0.57) and (+-1.48, +-1.43).
+  EXPECT_DOUBLE_EQ(grid->origin_x(), -2);
+  EXPECT_DOUBLE_EQ(grid->origin_y(), -1.5);
+  EXPECT_EQ(drawing(*grid), (std::vector<std::string>{".....###",  //
+                                                      "...#####",  //
+                                                      "..######",  //
+                                                      "######..",  //
+                                                      "#####...",  //
+                                                      "###....."}));
+  // An L of 0.5 m pixels about (1, -1), laid out over [0, 2] x [-1.75, -0.25] before the
+  // turn, against an overlap test of each cell of 0.25 m with each turned pixel.
+  const std::vector<std::string> ell = {"#...", "#...", "####"};
+  auto turned = load_stage_bitmap(dir.write("ell.pgm", picture(ell)), {2, 1.5, 1, -1, yaw}, 0.25, false, d);
+  ASSERT_TRUE(turned) << d.render();
+  size_t expected = 0;
+  for (int cy = 0; cy < turned->height(); ++cy) {
+    for (int cx = 0; cx < turned->width(); ++cx) {
+      double x = turned->origin_x() + cx * 0.25, y = turned->origin_y() + cy * 0.25;
+      bool any = false;
+      for (int py = 0; py < 3; ++py)
+        for (int px = 0; px < 4; ++px)
+          if (ell[static_cast<size_t>(py)][static_cast<size_t>(px)] == '#')
+            any = any || overlaps(x, y, 0.25, px * 0.5, -0.25 - (py + 1) * 0.5, (px + 1) * 0.5, -0.25 - py * 0.5,
+                                  yaw, 1, -1);
+      expected += any;
+      EXPECT_EQ(turned->occupied(cx, cy), any) << cx << ", " << cy;
+    }
+  }
+  EXPECT_GT(expected, 20u);
+  EXPECT_EQ(turned->occupied_count(), expected);
+}
+
+TEST(BitmapStage, ANonFiniteYawIsRefused) {
+  WorldDiagnostics d;
+  EXPECT_FALSE(load_stage_bitmap((kFixtures / "stage_square.png").string(), {1, 1, 0, 0, NAN}, 0.1, false, d));
+  EXPECT_EQ(d.all().at(0).message, "the model's pose must be finite");
+}
+
 TEST(BitmapStage, AnImageWithoutDarkPixelsIsAnEmptyFloorplanAndAWarning) {
   TempDir dir;
   std::string path = dir.write("white.pgm", picture({"...", "..."}));

@@ -232,7 +232,8 @@ class Builder {
     if (path.size() > 5 && path.substr(path.size() - 5) == ".yaml") {
       if (auto m = load_ros_map(path, ds_)) g = std::move(m->grid);
     } else {
-      g = load_stage_bitmap(path, size.x, size.y, at.x, at.y, resolution_, number(e, "boundary", 0) != 0, ds_);
+      BitmapPlacement placed{size.x, size.y, at.x, at.y, at.yaw};
+      g = load_stage_bitmap(path, placed, resolution_, number(e, "boundary", 0) != 0, ds_);
     }
     if (g) floorplans_.push_back(std::move(*g));
   }

@@ -293,7 +293,7 @@ TEST(Loader, AWorldInCentimetresAndRadiansIsTheSameWorldAsInMetresAndDegrees) {
   EXPECT_NEAR(centimetres->objects[0].shapes[0][1].x - centimetres->objects[0].shapes[0][0].x, 0.5, 1e-9);
   EXPECT_NEAR(centimetres->objects[0].motion->waypoints[1].x, 2, 1e-9);
   EXPECT_NEAR(centimetres->objects[0].motion->speed, 0.25, 1e-9);
-  EXPECT_GT(centimetres->grid.occupied_count(), 500u);  // the lab's walls
+  EXPECT_GT(centimetres->grid.occupied_count(), 500u);  // the lab's walls, turned
 }
 
 TEST(Loader, MillimetresAreAThousandthOfAMetre) {
@@ -315,6 +315,21 @@ TEST(Loader, AnUnknownUnitIsAnErrorAtItsValue) {
             "test.world:2:12: error: 'unit_angle' takes one of \"degrees\", \"radians\"; 'grad' is not one\n"
             "  unit_angle \"grad\"\n"
             "             ^\n");
+}
+
+TEST(Loader, AFloorplanTurnsWithItsPoseYawAboutItsPose) {
+  // A bar along the top of a 4 x 2 m picture, and a stub below its left end; a quarter
+  // turn about (1, 0) puts the bar along the left and the stub at the bottom right.
+  Folder folder;
+  folder.write("bar.pgm", picture({"####", "#..."}));
+  WorldDiagnostics ds;
+  std::string path =
+      folder.write("turned.world", "resolution 1\nmodel ( bitmap \"bar.pgm\" size [4 2 1] pose [1 0 0 90] )\n");
+  auto w = load_world(path, {}, ds);
+  ASSERT_TRUE(w) << ds.render();
+  EXPECT_DOUBLE_EQ(w->grid.origin_x(), 0);
+  EXPECT_DOUBLE_EQ(w->grid.origin_y(), -2);
+  EXPECT_EQ(drawing(w->grid), (std::vector<std::string>{"#.", "#.", "#.", "##"}));
 }
 
 TEST(Loader, ARosMapGetsAPioneerAtTheStartGiven) {

@@ -3,8 +3,9 @@
 // Stage (libstage/stage.cc, rotrects_from_image_file) reads the first channel of each pixel
 // (grey, or red) and takes a pixel whose value is 127 or less as an obstacle; it merges the
 // dark pixels into rectangles, and BlockGroup::CalcSize then scales the bounding box of
-// those rectangles (not of the whole image) to the model's `size`, centred on its pose.
-// `boundary 1` adds thin walls along that box (libstage/model_load.cc).
+// those rectangles (not of the whole image) to the model's `size`, centred on its pose; the
+// model's yaw turns them about it. `boundary 1` adds thin walls along that box
+// (libstage/model_load.cc).
 #pragma once
 
 #include <cstddef>
@@ -48,14 +49,26 @@ std::optional<std::string> read_file(const std::string& path, size_t limit, std:
 std::optional<MapImage> read_map_image(const std::string& path, const std::string& where_file, uint32_t where_offset,
                                        WorldDiagnostics& diagnostics);
 
+// Where a bitmap model lies: its size (metres) and its pose, the point its dark pixels' box
+// is centred on and the yaw (radians, counter-clockwise) the box is turned by about it.
+struct BitmapPlacement {
+  double size_x = 0, size_y = 0;
+  double x = 0, y = 0, yaw = 0;
+};
+
 // A Stage floorplan: the image at `path` (resolved by the caller, as Stage does, against
-// the worldfile's folder), its dark pixels' bounding box scaled to size_x by size_y metres
-// and centred on (center_x, center_y), rasterised into a grid of `resolution` metres. The
-// grid's cells lie on the world's lattice (cell edges at multiples of `resolution`) and
-// cover the model's footprint; a cell is occupied when a dark pixel overlaps it.
-// `boundary`: Stage's `boundary 1`, a one-cell wall around the footprint. Errors (a missing
-// or undecodable image, which they name; a bad size or resolution) are reported against
-// `path` as a whole file; nullopt then. An image without dark pixels is a warning.
+// the worldfile's folder), its dark pixels' bounding box scaled to the placement's size,
+// centred on its pose and turned by its yaw about it (as Stage turns a model's blocks with
+// the model), rasterised into a grid of `resolution` metres. The grid's cells lie on the
+// world's lattice (cell edges at multiples of `resolution`) and cover the model's turned
+// footprint; a cell is occupied when a dark pixel overlaps it. Quarter turns are exact.
+// `boundary`: Stage's `boundary 1`, a one-cell wall along the footprint's edges. Errors (a
+// missing or undecodable image, which they name; a bad size, pose or resolution) are
+// reported against `path` as a whole file; nullopt then. An image without dark pixels is a
+// warning.
+std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, const BitmapPlacement& placement,
+                                               double resolution, bool boundary, WorldDiagnostics& diagnostics);
+// The same, unturned, centred on (center_x, center_y).
 std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, double size_x, double size_y, double center_x,
                                                double center_y, double resolution, bool boundary,
                                                WorldDiagnostics& diagnostics);
