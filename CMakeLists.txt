@@ -35,6 +35,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs aruco)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Lua REQUIRED IMPORTED_TARGET lua5.4)
+# Debian's libompl-dev ships /usr/share/ompl/cmake/omplConfig.cmake (variables, no targets).
+find_package(ompl CONFIG REQUIRED)
 include(GoogleTest)
 
 add_subdirectory(stdlib)

@@ -20,6 +20,8 @@ PACKAGES=(
   libopencv-dev libopencv-contrib-dev  # world bitmaps, the overhead view, ArUco markers
   libeigen3-dev                      # geometry
   liblua5.4-dev                      # predicate models (stdlib/models/*.lua), embedded
+  libompl-dev                        # goto's path planning (OMPL 1.5; brings Boost and Eigen)
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev  # named by OMPL's CMake file
   lua5.4                             # bench/ compares the parser with luac5.4 -p
 )
 JOBS=2  # the machines have 2 cores

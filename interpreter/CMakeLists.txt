@@ -1,6 +1,6 @@
 # The interpreter library (syntax, program, ...) and the spbd executable.
 # Every .cpp of the library's parts, less the unit tests beside them.
-set(SPBD_PARTS syntax program storage robot world perception)
+set(SPBD_PARTS syntax program storage robot world perception control)
 set(SPBD_SOURCES)
 foreach(part ${SPBD_PARTS})
   file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
@@ -24,10 +24,19 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/standard_models.cpp
   DEPENDS ${SPBD_MODEL_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
   COMMENT "Embedding stdlib/models/*.lua")
 
+# OMPL (control/ only, never in a public header) as one target. Its include list names
+# /usr/include itself, which as a system directory would break #include_next in the C++
+# library's headers, so that one is left out.
+set(SPBD_OMPL_INCLUDE_DIRS ${OMPL_INCLUDE_DIRS})
+list(REMOVE_ITEM SPBD_OMPL_INCLUDE_DIRS /usr/include)
+add_library(spbd_ompl INTERFACE)
+target_include_directories(spbd_ompl SYSTEM INTERFACE ${SPBD_OMPL_INCLUDE_DIRS})
+target_link_libraries(spbd_ompl INTERFACE ${OMPL_LIBRARIES})
+
 target_include_directories(spbd_interpreter
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(spbd_interpreter PRIVATE spbd_warnings ${OpenCV_LIBS} PkgConfig::Lua)
+target_link_libraries(spbd_interpreter PRIVATE spbd_warnings ${OpenCV_LIBS} PkgConfig::Lua spbd_ompl)
 target_include_directories(spbd_interpreter SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # Unit tests sit beside the code they test: every *_test.cpp of a part builds into that
@@ -41,6 +50,9 @@ foreach(part ${SPBD_PARTS})
     target_include_directories(spbd_${part}_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     target_link_libraries(spbd_${part}_tests PRIVATE spbd_interpreter spbd_warnings GTest::gtest_main ${OpenCV_LIBS}
                                                      PkgConfig::Lua)
+    if(part STREQUAL "control")
+      target_link_libraries(spbd_${part}_tests PRIVATE spbd_ompl)  # a test pins OMPL's seeding
+    endif()
     gtest_discover_tests(spbd_${part}_tests DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()

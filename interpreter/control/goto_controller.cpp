@@ -1,0 +1,138 @@
+// goto(x, y): a planned path followed by pure pursuit, replanned when the laser shows
+// something across the way ahead that the map does not have.
+#include <cmath>
+
+#include "control/describe.h"
+#include "control/geometry.h"
+#include "spbd/control/controller.h"
+
+namespace spbd::control {
+
+GotoController::GotoController(Planner planner, Point2D goal, const robot::MotionLimits& limits,
+                               const GotoOptions& options)
+    : Controller(limits, options.common), planner_(std::move(planner)), goal_(goal), options_(options) {}
+
+std::string GotoController::describe() const {
+  return "goto(" + format_number(goal_.x) + ", " + format_number(goal_.y) + ")";
+}
+
+std::optional<std::string> GotoController::begin(const Pose2D& pose, const robot::SensorFrame&) {
+  replans_ = 0;
+  return replan(position(pose));
+}
+
+std::optional<std::string> GotoController::replan(Point2D from) {
+  Plan plan = planner_.plan(from, goal_);
+  if (!plan.found()) return plan.reason;
+  path_ = std::move(plan.path);
+  segment_ = 0;
+  turning_in_place_ = false;
+  return std::nullopt;
+}
+
+TickResult GotoController::steer(const Pose2D& pose, const robot::SensorFrame& frame) {
+  Point2D at = position(pose);
+  if (distance(at, goal_) <= options_.tolerance) return done();
+  advance(at);
+  std::vector<Point2D> hits = unknown_hits(pose, frame);
+  if (blocks_the_way(hits, at)) {
+    if (replans_ >= options_.max_replans)
+      return failed("the way to " + describe_point(goal_) + " stays blocked by something that is not on the map (after " +
+                    std::to_string(replans_) + " new plans)");
+    ++replans_;
+    planner_.add_obstacles(hits);
+    if (auto why = replan(at)) return failed(*why);
+  }
+  return running(pursue(pose));
+}
+
+// The segment nearest the robot, looking only ahead and only as far as twice the
+// lookahead, so that a path doubling back behind a wall is never cut short.
+void GotoController::advance(Point2D at) {
+  size_t best = segment_;
+  double best_distance = distance_to_segment(path_[segment_], path_[segment_ + 1], at);
+  double along = distance(lerp(path_[segment_], path_[segment_ + 1], nearest_fraction(path_[segment_], path_[segment_ + 1], at)),
+                          path_[segment_ + 1]);
+  for (size_t i = segment_ + 1; i + 1 < path_.size() && along <= 2 * options_.lookahead; ++i) {
+    double d = distance_to_segment(path_[i], path_[i + 1], at);
+    if (d <= best_distance) best = i, best_distance = d;  // at a corner, the later segment
+    along += distance(path_[i], path_[i + 1]);
+  }
+  segment_ = best;
+}
+
+// The point `lookahead` metres along the path from the robot's nearest point on it (the
+// goal when the path ends sooner).
+Point2D GotoController::lookahead_point(Point2D at) const {
+  Point2D from = lerp(path_[segment_], path_[segment_ + 1], nearest_fraction(path_[segment_], path_[segment_ + 1], at));
+  double left = options_.lookahead;
+  for (size_t i = segment_ + 1; i < path_.size(); ++i) {
+    double d = distance(from, path_[i]);
+    if (d >= left) return lerp(from, path_[i], left / d);
+    left -= d;
+    from = path_[i];
+  }
+  return path_.back();
+}
+
+double GotoController::remaining(Point2D at) const {
+  Point2D from = lerp(path_[segment_], path_[segment_ + 1], nearest_fraction(path_[segment_], path_[segment_ + 1], at));
+  double length = distance(from, path_[segment_ + 1]);
+  for (size_t i = segment_ + 2; i < path_.size(); ++i) length += distance(path_[i - 1], path_[i]);
+  return length;
+}
+
+// Laser hits on things the map does not have (farther than map_tolerance from anything
+// on it, obstacles added since included): hits of nothing are range_max.
+std::vector<Point2D> GotoController::unknown_hits(const Pose2D& pose, const robot::SensorFrame& frame) const {
+  std::vector<Point2D> hits;
+  for (const robot::RangeScan& scan : frame.scans) {
+    Pose2D sensor = compose(pose, scan.mount);
+    for (size_t i = 0; i < scan.ranges.size(); ++i) {
+      double range = scan.ranges[i];
+      if (!(range >= scan.range_min && range < scan.range_max)) continue;
+      double bearing = sensor.yaw + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+      Point2D hit{sensor.x + range * std::cos(bearing), sensor.y + range * std::sin(bearing)};
+      if (planner_.clearance(hit) >= options_.map_tolerance) hits.push_back(hit);
+    }
+  }
+  return hits;
+}
+
+// Whether a hit lies closer to the path within `horizon` ahead than the planner keeps
+// the robot from obstacles: following the path would then run into it.
+bool GotoController::blocks_the_way(const std::vector<Point2D>& hits, Point2D at) const {
+  if (hits.empty()) return false;
+  Point2D from = lerp(path_[segment_], path_[segment_ + 1], nearest_fraction(path_[segment_], path_[segment_ + 1], at));
+  double watched = 0;
+  for (size_t i = segment_ + 1; i < path_.size() && watched < options_.horizon; ++i) {
+    for (Point2D hit : hits)
+      if (distance_to_segment(from, path_[i], hit) < planner_.inflation()) return true;
+    watched += distance(from, path_[i]);
+    from = path_[i];
+  }
+  return false;
+}
+
+// Pure pursuit: the arc through the lookahead point, at the speed from which the robot
+// can still stop at the goal, slower when the arc is tighter than the turn rate allows.
+// A lookahead point far off the nose is turned to on the spot first.
+robot::Velocity GotoController::pursue(const Pose2D& pose) {
+  Point2D at = position(pose);
+  Point2D target = to_robot(pose, lookahead_point(at));
+  double bearing = std::atan2(target.y, target.x);
+  double aligned = options_.turn_in_place / 4;  // hysteresis, so that it does not dither at the threshold
+  turning_in_place_ = std::abs(bearing) > (turning_in_place_ ? aligned : options_.turn_in_place);
+  if (turning_in_place_) return {0, turn_rate_toward(bearing)};
+
+  double d2 = target.x * target.x + target.y * target.y;
+  double curvature = d2 > 0 ? 2 * target.y / d2 : 0;
+  const ControllerOptions& c = options_.common;
+  double cruise = options_.speed * limits().max_linear;
+  double v = approach_speed(remaining(at), limits().max_linear_accel, c.min_speed, cruise);
+  double w = curvature * v;
+  if (std::abs(w) > limits().max_angular) v *= limits().max_angular / std::abs(w), w = std::copysign(limits().max_angular, w);
+  return {v, w};
+}
+
+}  // namespace spbd::control
