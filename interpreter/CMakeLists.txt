@@ -41,7 +41,8 @@ foreach(part ${SPBD_PARTS})
     target_include_directories(spbd_${part}_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     target_link_libraries(spbd_${part}_tests PRIVATE spbd_interpreter spbd_warnings GTest::gtest_main ${OpenCV_LIBS}
                                                      PkgConfig::Lua)
-    gtest_discover_tests(spbd_${part}_tests DISCOVERY_TIMEOUT 60)
+    # Names start with the part's ("perception.LuaSandboxBudget..."): ctest -R perception.
+    gtest_discover_tests(spbd_${part}_tests TEST_PREFIX "${part}." DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
 
