@@ -53,7 +53,8 @@ foreach(part ${SPBD_PARTS})
     if(part STREQUAL "control")
       target_link_libraries(spbd_${part}_tests PRIVATE spbd_ompl)  # a test pins OMPL's seeding
     endif()
-    gtest_discover_tests(spbd_${part}_tests DISCOVERY_TIMEOUT 60)
+    # Names start with the part's ("perception.LuaSandboxBudget..."): ctest -R perception.
+    gtest_discover_tests(spbd_${part}_tests TEST_PREFIX "${part}." DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
 
