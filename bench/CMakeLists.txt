@@ -15,3 +15,7 @@ target_link_libraries(spbd_bench_sim PRIVATE benchmark::benchmark spbd_interpret
 add_executable(spbd_bench_control control_bench.cpp)
 target_include_directories(spbd_bench_control PRIVATE ${PROJECT_SOURCE_DIR}/interpreter)
 target_link_libraries(spbd_bench_control PRIVATE benchmark::benchmark spbd_interpreter spbd_warnings)
+
+# Perception: every standard predicate on one frame, natively and through Lua; creating it.
+add_executable(spbd_bench_perception perception_bench.cpp)
+target_link_libraries(spbd_bench_perception PRIVATE benchmark::benchmark spbd_interpreter spbd_warnings)

@@ -1,7 +1,8 @@
 # Writes a C++ source that holds files' text, so that spbd needs no files at run time.
-#   cmake -DOUTPUT=out.cpp -DBASE=dir -DHEADER=h -DNAMESPACE=ns -DFUNCTION=fn "-DFILES=a;b" -P embed_files.cmake
+#   cmake -DOUTPUT=out.cpp -DBASE=dir -DHEADER=h -DNAMESPACE=ns -DFUNCTION=fn "-DFILES=a|b" -P embed_files.cmake
 # The generated `std::vector<EmbeddedFile> ns::fn()` returns each file as
 # {path relative to BASE's parent, e.g. "stdlib/models/at.lua", text}, in the order given.
+string(REPLACE "|" ";" FILES "${FILES}")
 set(arrays "")
 set(entries "")
 set(index 0)

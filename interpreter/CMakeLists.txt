@@ -1,6 +1,6 @@
 # The interpreter library (syntax, program, ...) and the spbd executable.
 # Every .cpp of the library's parts, less the unit tests beside them.
-set(SPBD_PARTS syntax program storage robot world perception control)
+set(SPBD_PARTS syntax program storage robot world perception control runtime)
 set(SPBD_SOURCES)
 foreach(part ${SPBD_PARTS})
   file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
@@ -17,12 +17,13 @@ configure_file(program/standard_predicates.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/st
 # The standard predicate models (stdlib/models/*.lua) too, regenerated when one changes.
 file(GLOB SPBD_MODEL_FILES CONFIGURE_DEPENDS ${SPBD_STDLIB_DIR}/models/*.lua)
 list(SORT SPBD_MODEL_FILES)
+string(REPLACE ";" "|" SPBD_MODEL_FILE_LIST "${SPBD_MODEL_FILES}")
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/standard_models.cpp
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/standard_models.cpp -DBASE=${SPBD_STDLIB_DIR}
           -DHEADER=perception/standard_models.h -DNAMESPACE=spbd::perception -DFUNCTION=standard_models
-          "-DFILES=${SPBD_MODEL_FILES}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+          "-DFILES=${SPBD_MODEL_FILE_LIST}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
   DEPENDS ${SPBD_MODEL_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "Embedding stdlib/models/*.lua")
+  COMMENT "Embedding stdlib/models/*.lua" VERBATIM)
 
 # OMPL (control/ only, never in a public header) as one target. Its include list names
 # /usr/include itself, which as a system directory would break #include_next in the C++
@@ -59,6 +60,6 @@ foreach(part ${SPBD_PARTS})
 endforeach()
 
 # The spbd executable: argument parsing and one file per subcommand, over the library.
-add_executable(spbd cli/main.cpp cli/check_command.cpp cli/fmt_command.cpp cli/sim_command.cpp)
+add_executable(spbd cli/main.cpp cli/check_command.cpp cli/fmt_command.cpp cli/sim_command.cpp cli/run_command.cpp)
 target_include_directories(spbd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spbd PRIVATE spbd_interpreter spbd_warnings CLI11::CLI11)

@@ -16,5 +16,6 @@ using Run = std::function<int()>;
 Run add_check(CLI::App& app);
 Run add_fmt(CLI::App& app);
 Run add_sim(CLI::App& app);
+Run add_run(CLI::App& app);
 
 }  // namespace spbd::cli

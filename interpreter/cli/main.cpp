@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   add(spbd::cli::add_check);
   add(spbd::cli::add_fmt);
   add(spbd::cli::add_sim);
+  add(spbd::cli::add_run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

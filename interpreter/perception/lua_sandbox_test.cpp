@@ -501,29 +501,8 @@ TEST(LuaSandboxLibrary, RandomIsTheSameInEverySandbox) {
   EXPECT_EQ(value(first, draws), value(second, draws));
 }
 
-TEST(LuaSandboxLibrary, TheStandardModelsRun) {
-  for (const EmbeddedFile& file : standard_models()) {
-    LuaSandbox box;
-    std::optional<LuaError> error = box.run(file.text, file.path);
-    EXPECT_FALSE(error) << error->text();
-  }
-}
-
-// The whole Perception state, models included, must be made in 5 ms: the sandbox's
-// share should be well under 1 ms.
-TEST(LuaSandboxCost, StateCreationIsCheap) {
-  std::vector<double> times;
-  for (int i = 0; i < 201; ++i) {
-    const auto start = Clock::now();
-    LuaSandbox box;
-    times.push_back(seconds_since(start));
-  }
-  std::nth_element(times.begin(), times.begin() + 100, times.end());
-  const double median_us = times[100] * 1e6;
-  std::printf("LuaSandbox construction: median %.1f us over 201\n", median_us);
-  RecordProperty("construction_median_us", std::to_string(median_us));
-  EXPECT_LT(median_us, 1000.0);
-}
+// The standard models run in the sandbox through Perception: perception_test.cpp. How
+// long a state takes to make is measured by bench/perception_bench.cpp, not here.
 
 }  // namespace
 }  // namespace spbd::perception

@@ -158,11 +158,13 @@ class Checker {
   void check_defaults(Task& t, const std::map<std::string, ParamUse>& uses) {
     task_ = &t;
     params_allowed_ = false;  // a default is a plain value
-    for (const Param& p : t.params) {
+    for (Param& p : t.params) {
       auto it = uses.find(p.name);
-      if (it == uses.end() || !p.default_value) continue;
+      if (it == uses.end()) continue;
+      p.kind = it->second.kind;
+      if (!p.default_value) continue;
       Value v = *p.default_value;
-      check_kind(v, it->second.kind, "the default of '" + p.name + "'");
+      if (check_kind(v, it->second.kind, "the default of '" + p.name + "'")) *p.default_value = v;  // in SI units
     }
     params_allowed_ = true;
   }

@@ -89,6 +89,18 @@ TEST(Check, ResolvesParametersAndCallArguments) {
   EXPECT_NEAR(call.args.at("turn").number, 45 * kDeg, 1e-12);  // converted by the callee's use
 }
 
+TEST(Check, DefaultsAreInSIUnitsAndParametersKnowTheirKind) {
+  CheckResult r = checked(
+      "task square(side = 1.0, turn = 90, spare = 3) {\n  forward until movedBy(side)\n"
+      "  turn_left until turnedBy(turn)\n}\n");
+  ASSERT_TRUE(r.ok()) << messages(r)[0];
+  const Task& sq = *r.program.find("square");
+  EXPECT_NEAR(sq.params[1].default_value->number, 90 * kDeg, 1e-12);  // was left in degrees
+  EXPECT_EQ(sq.params[1].kind, ArgKind::Angle);
+  EXPECT_EQ(sq.params[0].kind, ArgKind::Distance);
+  EXPECT_FALSE(sq.params[2].kind);  // never used
+}
+
 TEST(Check, KeepsTheRecordingAndProvenance) {
   CheckResult r = checked("task d from \"demos/d.json\" {\n  forward until movedBy(1) @(1.5, -2, 90) seen { clear(front) }\n}\n");
   ASSERT_TRUE(r.ok());

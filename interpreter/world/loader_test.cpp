@@ -352,3 +352,23 @@ TEST(Loader, ARosMapGetsAPioneerAtTheStartGiven) {
 
 }  // namespace
 }  // namespace spbd::world
+
+namespace spbd::world {
+namespace {
+
+TEST(MapOf, HoldsTheStaticObjectsButNotTheMovingOnes) {
+  WorldDiagnostics ds;
+  auto w = load_world((std::filesystem::path(__FILE__).parent_path() / ".." / ".." / "examples" / "worlds" /
+                       "patrol.world").string(), {}, ds);
+  ASSERT_TRUE(w);
+  OccupancyGrid map = map_of(*w);
+  EXPECT_FALSE(w->grid.occupied_at(5, 2));  // the pillar is a model, not a floorplan
+  EXPECT_TRUE(map.occupied_at(5, 2));       // but a map shows it
+  EXPECT_TRUE(map.occupied_at(0, 3.5));     // the crate
+  EXPECT_TRUE(map.occupied_at(4, 8.5));     // the north wall
+  EXPECT_FALSE(map.occupied_at(10, 7));     // the intruder moves: off the map
+  EXPECT_FALSE(map.occupied_at(0, 0));
+}
+
+}  // namespace
+}  // namespace spbd::world

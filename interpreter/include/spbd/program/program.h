@@ -86,7 +86,8 @@ struct Branch {
 
 struct Param {
   std::string name;
-  std::optional<Value> default_value;
+  std::optional<Value> default_value;  // in SI units, like every value
+  std::optional<ArgKind> kind;         // of the first place it is used in; none if unused
   SourceRange where;
 };
 

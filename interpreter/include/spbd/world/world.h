@@ -55,6 +55,11 @@ struct World {
   std::vector<RobotSpec> robots;
 };
 
+// What a map of the room shows, for planning: the floorplan, and every object that does
+// not move and that robots bump into (walls built of models, pillars, crates). Moving
+// objects are left off; they are for the robot's sensors to find.
+OccupancyGrid map_of(const World& world);
+
 // A Pioneer 3-DX as spbd simulates it by default: footprint, limits, a SICK LMS200
 // (180 degrees, 180 samples, 8 m) and a fiducial finder.
 robot::RobotDescription pioneer3dx(const std::string& name);

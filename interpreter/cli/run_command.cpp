@@ -1,0 +1,159 @@
+// spbd run FILE --world W: play a task back on the simulated robot and trace it.
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <thread>
+
+#include "cli/commands.h"
+#include "spbd/perception/world_objects.h"
+#include "spbd/program/program.h"
+#include "spbd/runtime/playback.h"
+#include "spbd/storage/files.h"
+#include "spbd/syntax/diagnostic.h"
+#include "spbd/world/loader.h"
+#include "spbd/world/overhead_view.h"
+#include "spbd/world/simulator.h"
+
+namespace spbd::cli {
+namespace {
+
+constexpr int kExitTimedOut = 3;
+constexpr int kExitFailed = 4;
+constexpr size_t kMaxTaskFileBytes = size_t{64} << 20;
+
+struct RunOptions {
+  std::string file, task, world, trace = "text", trace_file, render;
+  std::vector<std::string> args, models;
+  std::vector<double> start;
+  uint64_t seed = 1;
+  double max_time = 600;
+  bool realtime = false;
+};
+
+int exit_status(runtime::Outcome outcome) {
+  switch (outcome) {
+    case runtime::Outcome::Completed:
+    case runtime::Outcome::Broken: return kExitOk;
+    case runtime::Outcome::TimedOut: return kExitTimedOut;
+    case runtime::Outcome::Failed: return kExitFailed;
+    default: return kExitDiagnostics;
+  }
+}
+
+std::optional<program::CheckResult> read_program(const RunOptions& o, const perception::Perception& p) {
+  storage::ReadResult read = storage::read_file(o.file, kMaxTaskFileBytes);
+  if (!read.text) return std::cerr << "spbd run: " << read.error << "\n", std::nullopt;
+  std::vector<syntax::Diagnostic> ignored;
+  program::Catalog catalog = program::Catalog::standard();
+  program::Catalog models = program::Catalog::parse(p.catalog_text(), ignored);
+  for (const program::PredicateSignature& s : models.all())
+    if (!catalog.find(s.name)) catalog.add(s);  // the user's own predicates
+  std::string text = *read.text;
+  program::CheckResult checked = program::check_text(std::move(text), catalog);
+  syntax::SourceText source(o.file, *read.text);
+  std::cerr << syntax::render_all(checked.diagnostics, source);
+  if (!checked.ok()) return std::nullopt;
+  if (checked.program.tasks.empty()) return std::cerr << "spbd run: " << o.file << " has no tasks\n", std::nullopt;
+  return checked;
+}
+
+std::optional<std::map<std::string, program::Value>> read_args(const RunOptions& o, const program::Task& task) {
+  std::map<std::string, program::Value> args;
+  for (const std::string& a : o.args) {
+    size_t eq = a.find('=');
+    std::string error;
+    std::optional<program::Value> v;
+    if (eq == std::string::npos) error = "--arg takes name=value, not '" + a + "'";
+    else v = runtime::argument_value(task, a.substr(0, eq), a.substr(eq + 1), error);
+    if (!v) return std::cerr << "spbd run: " << error << "\n", std::nullopt;
+    args[a.substr(0, eq)] = *v;
+  }
+  return args;
+}
+
+int render(const world::Simulator& sim, const std::string& path, std::vector<robot::Point2D> trail) {
+  world::ViewOptions view;
+  view.trails = {std::move(trail)};
+  std::string error = world::save_png(world::render_overhead(sim, view).image, path);
+  if (!error.empty()) std::cerr << "spbd run: " << error << "\n";
+  return error.empty() ? kExitOk : kExitUsage;
+}
+
+int play(const RunOptions& o) {
+  perception::Options po;
+  po.model_files = o.models;
+  auto created = perception::Perception::create(po);
+  for (const perception::ModelError& e : created.errors) std::cerr << e.text() << "\n";
+  if (!created.perception) return kExitDiagnostics;
+  auto checked = read_program(o, *created.perception);
+  if (!checked) return kExitDiagnostics;
+  const program::Task* task = o.task.empty() ? &checked->program.tasks.back() : checked->program.find(o.task);
+  if (!task) return std::cerr << "spbd run: " << o.file << " has no task named '" << o.task << "'\n", kExitUsage;
+  auto args = read_args(o, *task);
+  if (!args) return kExitUsage;
+
+  world::WorldDiagnostics ds;
+  world::LoadOptions load;
+  if (o.start.size() == 3) load.start = robot::Pose2D{o.start[0], o.start[1], o.start[2] * std::numbers::pi / 180};
+  std::optional<world::World> w = world::load_world(o.world, load, ds);
+  std::cerr << ds.render();
+  if (!w) return kExitDiagnostics;
+  if (w->robots.empty()) return std::cerr << "spbd run: " << o.world << ": the world has no robot\n", kExitDiagnostics;
+  world::Simulator sim(std::move(*w), o.seed);
+
+  std::ofstream file;
+  if (!o.trace_file.empty() && !(file.open(o.trace_file), file))
+    return std::cerr << "spbd run: cannot write '" << o.trace_file << "'\n", kExitUsage;
+  std::ostream& out = o.trace_file.empty() ? std::cout : file;
+
+  runtime::PlaybackOptions options;
+  options.max_time = o.max_time;
+  world::OccupancyGrid map = world::map_of(sim.world());
+  options.map = &map;
+  options.objects = perception::objects_of(sim.world());
+  options.seed = o.seed;
+  options.file_name = o.file;
+  std::vector<robot::Point2D> trail;
+  runtime::Playback playback(checked->program, *created.perception, sim.robot(0), options);
+  playback.on_event([&](const runtime::TraceEvent& e) {
+    out << (o.trace == "jsonl" ? runtime::to_jsonl(e) : runtime::to_text(e)) << "\n";
+  });
+  playback.begin(task->name, *args);
+  auto started = std::chrono::steady_clock::now();
+  while (playback.tick() == runtime::Outcome::Running) {
+    robot::Pose2D p = sim.true_pose(0);
+    trail.push_back({p.x, p.y});
+    if (o.realtime) std::this_thread::sleep_until(started + std::chrono::duration<double>(sim.time()));
+  }
+  for (const std::string& line : created.perception->take_printed()) std::cerr << line << "\n";
+  int status = exit_status(playback.outcome());
+  if (!o.render.empty() && render(sim, o.render, std::move(trail)) != kExitOk && status == kExitOk) status = kExitUsage;
+  return status;
+}
+
+}  // namespace
+
+Run add_run(CLI::App& app) {
+  auto* cmd = app.add_subcommand("run", "Play a task back on the simulated robot.");
+  auto o = std::make_shared<RunOptions>();
+  cmd->add_option("file", o->file, "the .task file")->required();
+  cmd->add_option("--task", o->task, "the task to run (default: the file's last task)");
+  cmd->add_option("--arg", o->args, "name=value: an argument of the task (metres, degrees, words)");
+  cmd->add_option("--world", o->world, "a Stage worldfile (.world) or a ROS map (.yaml)")->required();
+  cmd->add_option("--start", o->start, "x,y,a: where the robot starts on a map (metres, degrees)")
+      ->delimiter(',')->expected(3);
+  cmd->add_option("--models", o->models, "a Lua file of predicate models: tunings, your own predicates");
+  cmd->add_option("--seed", o->seed, "the seed of all randomness (default 1)");
+  cmd->add_option("--max-time", o->max_time, "seconds of robot time before it times out (default 600)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--trace", o->trace, "text (default) or jsonl")->check(CLI::IsMember({"text", "jsonl"}));
+  cmd->add_option("--trace-file", o->trace_file, "write the trace to this file instead of standard output");
+  cmd->add_option("--render", o->render, "write the overhead view at the end, with the path, to this PNG file");
+  cmd->add_flag("--realtime", o->realtime, "pace playback to the wall clock");
+  cmd->footer("Exit status: 0 completed (or ended by a break at the top), 1 errors in the program, the\n"
+              "world or a model, 2 bad usage, 3 timed out, 4 failed (an unreachable goal, a collision).");
+  return [o] { return play(*o); };
+}
+
+}  // namespace spbd::cli
