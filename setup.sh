@@ -2,7 +2,7 @@
 # setup.sh: install what spbd needs (Debian 12), build it, and run one of its jobs.
 #
 #   ./setup.sh main   build, then spbd's main job: check and format the examples, and
-#                     run the example world in the simulator (drawn in build/patrol.png)
+#                     play brave patrolling back in the example hall (build/patrol.png)
 #   ./setup.sh test   build with warnings as errors and run every test; then build
 #                     with AddressSanitizer + UndefinedBehaviorSanitizer and run them again
 #   ./setup.sh build  install and build only
@@ -62,9 +62,9 @@ main_job() {
     "$spbd" fmt "$f"
   done
   log "the examples are checked and in the canonical layout"
-  log "spbd sim examples/worlds/patrol.world --duration 20 --drive 0.3,-5 --render build/patrol.png"
-  "$spbd" sim examples/worlds/patrol.world --duration 20 --drive 0.3,-5 --render build/patrol.png
-  log "the simulated hall after 20 s is drawn in build/patrol.png"
+  log "spbd run examples/t04_brave_patrolling.task --world examples/worlds/patrol.world --render build/patrol.png"
+  "$spbd" run examples/t04_brave_patrolling.task --world examples/worlds/patrol.world --render build/patrol.png
+  log "brave patrolling played back; the hall and the robot's path are drawn in build/patrol.png"
 }
 
 test_job() {
