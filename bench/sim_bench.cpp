@@ -1,8 +1,15 @@
-// Benchmarks of the simulator: one Pioneer (180-beam laser, fiducial finder) in Stage's
-// cave (simple.world), and 100 of them, at 100 ms steps: times faster than real time.
+// Benchmarks of the simulator: one Pioneer (simple.world's own: a 180-beam SICK laser
+// and 16 sonars) wandering in Stage's cave, and 100 of them, at 100 ms steps: times
+// faster than real time. `--memory=N` instead runs N robots for a simulated minute and
+// prints the process's peak memory (max RSS).
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <numbers>
 
@@ -14,45 +21,125 @@ using namespace spbd;
 
 namespace {
 
-// The cave of Stage's simple.world, with one or `robots` Pioneer 3-DX robots in it.
+// Is there room for a robot at (x, y): no wall within `radius`?
+bool room_at(const world::OccupancyGrid& g, double x, double y, double radius) {
+  for (double dy = -radius; dy <= radius; dy += g.resolution())
+    for (double dx = -radius; dx <= radius; dx += g.resolution())
+      if (g.occupied_at(x + dx, y + dy)) return false;
+  return true;
+}
+
+// The cave of Stage's simple.world, with `robots` copies of its first Pioneer (r0:
+// sonars and laser), heading 45 degrees, on the free points of a 0.7 m lattice taken
+// row by row from the lower left (the cave has room for 100 and more).
 world::World cave(int robots) {
   fs::path simple = fs::path(SPBD_SOURCE_DIR) / ".." / "shared" / "stage-worlds" / "simple.world";
   world::WorldDiagnostics ds;
   auto w = world::load_world(simple.string(), {}, ds);
-  if (!w) {
+  if (!w || w->robots.empty()) {
     std::fprintf(stderr, "cannot load %s:\n%s", simple.c_str(), ds.render().c_str());
     std::abort();
   }
+  world::RobotSpec pioneer = w->robots.front();
   w->robots.clear();
-  for (int i = 0; i < robots; ++i) {
-    world::RobotSpec r;
-    r.description = world::pioneer3dx("r" + std::to_string(i));
-    r.start = {-7 + 0.7 * (i % 20), -7 + 0.7 * (i / 20), 45 * std::numbers::pi / 180};
-    w->robots.push_back(r);
-  }
+  for (int row = 0; row < 22 && static_cast<int>(w->robots.size()) < robots; ++row)
+    for (int col = 0; col < 22 && static_cast<int>(w->robots.size()) < robots; ++col) {
+      double x = -7.35 + 0.7 * col, y = -7.35 + 0.7 * row;
+      if (!room_at(w->grid, x, y, 0.35)) continue;
+      world::RobotSpec r = pioneer;
+      r.description.name = "r" + std::to_string(w->robots.size());
+      r.start = {x, y, 45 * std::numbers::pi / 180};
+      w->robots.push_back(r);
+    }
+  if (static_cast<int>(w->robots.size()) < robots) std::abort();
   return *w;
 }
 
-// Each step: every robot senses (laser and fiducials), commands a velocity, the world steps.
-void run_steps(benchmark::State& state, int robots) {
+// Stage's "wander" in short: ahead when the way is clear, else turn toward the freer
+// side; after a collision, a step each of backing off, turning either way and going
+// ahead until one of them is free. Robots keep moving, as they would in Stage.
+robot::Velocity wander(const robot::SensorFrame& f) {
+  const robot::RangeScan* laser = nullptr;
+  for (const auto& s : f.scans)
+    if (s.sensor == "laser") laser = &s;
+  if (!laser) std::abort();
+  if (f.stalled) {
+    static const robot::Velocity escapes[] = {{-0.2, 0}, {0, 0.8}, {0, -0.8}, {0.2, 0}};
+    return escapes[std::lround(f.time * 10) % 4];
+  }
+  size_t n = laser->ranges.size();
+  float ahead = static_cast<float>(laser->range_max), right = 0, left = 0;
+  for (size_t k = 0; k < n; ++k) {
+    float r = laser->ranges[k];
+    if (k > n / 3 && k < 2 * n / 3) ahead = std::min(ahead, r);
+    (k < n / 2 ? right : left) += r;
+  }
+  if (ahead < 0.7f) return {0, left > right ? 0.6 : -0.6};
+  return {0.3, 0};
+}
+
+// One step: every robot senses (laser and sonars) and wanders, then the world steps.
+void sense_and_step(world::Simulator& sim) {
+  for (size_t i = 0; i < sim.robot_count(); ++i) {
+    robot::Robot& r = sim.robot(i);
+    r.act(wander(r.sense()));
+  }
+  sim.step();
+}
+
+// One step with the commands unchanged: every robot senses, then the world steps.
+void sense_only_and_step(world::Simulator& sim) {
+  for (size_t i = 0; i < sim.robot_count(); ++i) benchmark::DoNotOptimize(sim.robot(i).sense());
+  sim.step();
+}
+
+// How the robots drive: wandering (they keep moving), or each on the arc it was first
+// sent on (0.3 m/s, 0.2 rad/s), as this benchmark had them before Dec 15 2026: most
+// then end against a wall, stalled, and only their sensing is left to time.
+enum class Driving { Wander, Arcs };
+
+void run_steps(benchmark::State& state, int robots, Driving driving) {
   world::Simulator sim(cave(robots), 1);
   for (size_t i = 0; i < sim.robot_count(); ++i) sim.robot(i).act({0.3, 0.2});
   uint64_t steps = 0;
   for (auto _ : state) {
-    for (size_t i = 0; i < sim.robot_count(); ++i) benchmark::DoNotOptimize(sim.robot(i).sense());
-    sim.step();
+    if (driving == Driving::Wander) sense_and_step(sim);
+    else sense_only_and_step(sim);
     ++steps;
   }
   double sim_seconds = static_cast<double>(steps) * sim.world().step;
   state.counters["x_real_time"] = benchmark::Counter(sim_seconds, benchmark::Counter::kIsRate);
 }
 
-void BM_CaveOneRobot(benchmark::State& state) { run_steps(state, 1); }
-void BM_CaveHundredRobots(benchmark::State& state) { run_steps(state, 100); }
+void BM_CaveOneRobot(benchmark::State& state) { run_steps(state, 1, Driving::Wander); }
+void BM_CaveHundredRobots(benchmark::State& state) { run_steps(state, 100, Driving::Wander); }
+void BM_CaveOneRobotOnArcs(benchmark::State& state) { run_steps(state, 1, Driving::Arcs); }
+void BM_CaveHundredRobotsOnArcs(benchmark::State& state) { run_steps(state, 100, Driving::Arcs); }
 
-BENCHMARK(BM_CaveOneRobot)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
-BENCHMARK(BM_CaveHundredRobots)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+// CPU time (the rates too): the machine is shared, and wall time rises with other jobs.
+BENCHMARK(BM_CaveOneRobot)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CaveHundredRobots)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CaveOneRobotOnArcs)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CaveHundredRobotsOnArcs)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The cave with `robots` robots driving for a simulated minute; the peak memory of the
+// whole process (loading the world included), from getrusage.
+int report_peak_memory(int robots) {
+  world::Simulator sim(cave(robots), 1);
+  for (int step = 0; step < 600; ++step) sense_and_step(sim);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf("cave, %d robot(s), 600 steps: max RSS %.1f MB\n", robots, static_cast<double>(usage.ru_maxrss) * 1024 / 1e6);
+  return 0;
+}
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (argc == 2 && std::strncmp(argv[1], "--memory=", 9) == 0) return report_peak_memory(std::atoi(argv[1] + 9));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -264,6 +264,9 @@ class Builder {
     for (const auto& x : d.sensors) n += x.kind == kind;
     std::string name = kind == K::Laser ? (n ? "laser:" + std::to_string(n) : "laser") : "sonar:" + std::to_string(n);
     d.sensors.push_back({kind, name, mount, range_min, range_max, fov * kDeg, samples});
+    // Stage 4's noise [range_const range_prop angular], the angle in degrees; absent: none.
+    if (auto v = numbers(s, "noise"); !v.empty())
+      d.sensors.back().noise = {v[0], v.size() > 1 ? v[1] : 0, v.size() > 2 ? v[2] * kDeg : 0};
   }
 
   void report_leftovers(const WfEntity& e) {

@@ -99,6 +99,24 @@ box ( name "ghost" pose [0 0 0 0] obstacle_return 0 ranger_return -1 )
   EXPECT_FALSE(w.objects[1].ranger_return);
 }
 
+TEST(Loader, RangerNoiseIsStageFourSensorNoiseAndNoneWithoutIt) {
+  WorldDiagnostics ds;
+  World w = built(R"(
+define noisy_sick ranger ( sensor ( range [0 8] fov 180 samples 180 noise [0.0004 0.01 0.5] ) )
+define quiet_sonar ranger ( sensor ( range [0 5] fov 15 samples 1 ) )
+position ( name "r0" noisy_sick ( ) quiet_sonar ( ) )
+)", ds);
+  ASSERT_FALSE(ds.has_errors()) << ds.render();
+  EXPECT_EQ(ds.render().find("noise"), std::string::npos) << ds.render();  // no warning for it
+  ASSERT_EQ(w.robots.size(), 1u);
+  const auto& sensors = w.robots[0].description.sensors;
+  ASSERT_EQ(sensors.size(), 2u);
+  EXPECT_DOUBLE_EQ(sensors[0].noise.constant, 0.0004);
+  EXPECT_DOUBLE_EQ(sensors[0].noise.proportional, 0.01);
+  EXPECT_NEAR(sensors[0].noise.angular, 0.5 * kDeg, 1e-15);
+  EXPECT_FALSE(sensors[1].noise.any());
+}
+
 TEST(Loader, APropertySpbdDoesNotSimulateIsReportedOnceWithItsLine) {
   WorldDiagnostics ds;
   built("define thing model ( mass 3 )\nthing ( name \"a\" )\nthing ( name \"b\" )\n", ds);

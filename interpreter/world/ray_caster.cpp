@@ -1,68 +1,189 @@
-// The ray caster: OpenCV's distance transform, then leaps and an exact cell walk.
+// The ray caster: a distance field of whole cells (OpenCV's distance transform), then
+// leaps and an exact cell walk whose crossings are computed from the ray's origin.
 #include "world/ray_caster.h"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <opencv2/imgproc.hpp>
 
 namespace spbd::world {
 
-RayCaster::RayCaster(const OccupancyGrid& grid) : grid_(&grid) {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// The distance from cell c (a unit square) to wall cell o is the distance between their
+// centres less one cell along each axis; so the distance from anywhere in c to the
+// nearest wall is the centre distance from c to the walls grown by one cell all round.
+cv::Mat distance_to_walls(const OccupancyGrid& grid) {
   int w = grid.width(), h = grid.height();
-  if (w == 0 || h == 0) return;
-  cv::Mat free_cells(h, w, CV_8U);
+  cv::Mat walls(h, w, CV_8U);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) free_cells.at<uint8_t>(y, x) = grid.occupied(x, y) ? 0 : 255;
-  cv::Mat dist;
-  cv::distanceTransform(free_cells, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  distance_.assign(dist.begin<float>(), dist.end<float>());
-  if (grid.occupied_count() == 0) distance_.assign(distance_.size(), std::numeric_limits<float>::max());
+    for (int x = 0; x < w; ++x) walls.at<uint8_t>(y, x) = grid.occupied(x, y) ? 255 : 0;
+  cv::Mat grown, free_cells, distance;
+  cv::dilate(walls, grown, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  cv::bitwise_not(grown, free_cells);
+  cv::distanceTransform(free_cells, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  return distance;
+}
+
+// floor() for the cell coordinates of points near the grid, without a library call.
+int floor_to_int(double v) {
+  int i = static_cast<int>(v);
+  return i - (v < i);
+}
+
+// `yes ? a : b` by masks: a branch here would be mispredicted every other move.
+double select(int yes, double a, double b) {
+  uint64_t mask = -static_cast<uint64_t>(yes);
+  return std::bit_cast<double>((std::bit_cast<uint64_t>(a) & mask) | (std::bit_cast<uint64_t>(b) & ~mask));
+}
+
+}  // namespace
+
+// A ray being walked, in grid units (one cell = 1), its origin at (gx, gy).
+struct RayCaster::Walk {
+  double gx, gy, dx, dy, t_max;
+  double inv_dx, inv_dy;  // infinite along an axis the ray does not move on
+  double t;               // how far it has come: where it entered cell (cx, cy) or leapt to
+  int cx, cy;
+  int step_x, step_y;     // +1 along an axis it does not move on, so that crossings are +infinite
+  int ahead_x, ahead_y;   // 1 if the next boundary is the cell's upper one, else 0
+  bool stepped;           // entered (cx, cy) across a boundary (not by a leap) ...
+  bool crossed_x;         // ... an x boundary
+  size_t index;           // of the ray
+};
+
+RayCaster::RayCaster(const OccupancyGrid& grid) : grid_(&grid), width_(grid.width()), height_(grid.height()) {
+  if (width_ == 0 || height_ == 0) return;
+  cv::Mat distance = distance_to_walls(grid);
+  field_.resize(static_cast<size_t>(width_) * static_cast<size_t>(height_));
+  bool any_wall = grid.occupied_count() > 0;
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x) {
+      // floor() keeps the leap within the field; the field is exact to far better than
+      // the 1 / (2 * 254) by which a distance below an integer can approach it.
+      float leap = any_wall ? std::min(254.0f, std::floor(distance.at<float>(y, x))) : 254.0f;
+      field_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)] =
+          grid.occupied(x, y) ? 0 : static_cast<uint8_t>(1 + leap);
+    }
 }
 
 double RayCaster::clearance(double x, double y) const {
-  if (!grid_ || distance_.empty()) return std::numeric_limits<double>::max();
+  if (!grid_ || field_.empty()) return std::numeric_limits<double>::max();
   int cx = grid_->cell_x(x), cy = grid_->cell_y(y);
   if (!grid_->in_bounds(cx, cy)) return std::numeric_limits<double>::max();
-  return distance_[static_cast<size_t>(cy) * static_cast<size_t>(grid_->width()) + static_cast<size_t>(cx)] *
-         grid_->resolution();
+  uint8_t c = cell(cx, cy);
+  return c == 0 ? 0.0 : (c - 1) * grid_->resolution();
 }
 
-// In grid units (one cell = 1): leap while the distance field allows, else walk cell by
-// cell (Amanatides & Woo) until it allows again or a wall is entered.
 double RayCaster::cast(double x, double y, double dx, double dy, double max_range) const {
-  if (!grid_ || distance_.empty()) return max_range;
-  const double res = grid_->resolution(), inv = 1.0 / res;
-  const double gx = (x - grid_->origin_x()) * inv, gy = (y - grid_->origin_y()) * inv, t_max = max_range * inv;
-  const int w = grid_->width(), h = grid_->height();
-  const int step_x = dx > 0 ? 1 : -1, step_y = dy > 0 ? 1 : -1;
-  const double delta_x = dx != 0 ? std::abs(1 / dx) : std::numeric_limits<double>::infinity();
-  const double delta_y = dy != 0 ? std::abs(1 / dy) : std::numeric_limits<double>::infinity();
-  double t = 0;
-  while (t < t_max) {
-    double px = gx + dx * t, py = gy + dy * t;
-    int cx = static_cast<int>(std::floor(px)), cy = static_cast<int>(std::floor(py));
-    // The exact walk from here: the ray's parameter at the next x and y cell boundaries.
-    double next_x = dx != 0 ? t + ((dx > 0 ? cx + 1 - px : px - cx) * delta_x) : std::numeric_limits<double>::infinity();
-    double next_y = dy != 0 ? t + ((dy > 0 ? cy + 1 - py : py - cy) * delta_y) : std::numeric_limits<double>::infinity();
-    while (t < t_max) {
-      if (cx < 0 || cy < 0 || cx >= w || cy >= h) {
-        // Outside the grid all is free; a ray that leaves it heading away never returns.
-        if ((cx < 0 && dx <= 0) || (cy < 0 && dy <= 0) || (cx >= w && dx >= 0) || (cy >= h && dy >= 0)) return max_range;
-      } else {
-        size_t cell = static_cast<size_t>(cy) * static_cast<size_t>(w) + static_cast<size_t>(cx);
-        float clear = distance_[cell];
-        if (clear == 0) return std::min(t * res, max_range);
-        if (clear > 3) {  // room to leap: leave the walk (the leap is safe by sqrt(2) cells)
-          t += clear - std::numbers::sqrt2;
-          break;
-        }
+  RayQuery ray{x, y, dx, dy, max_range};
+  double range = max_range;
+  cast({&ray, 1}, {&range, 1});
+  return range;
+}
+
+// Sets up the walk of a ray; false if it misses the grid (or the grid is empty).
+// Outside the grid all is free: a ray from outside starts where it enters the grid.
+bool RayCaster::start(const RayQuery& ray, Walk& w) const {
+  const double inv = 1.0 / grid_->resolution();
+  w.gx = (ray.x - grid_->origin_x()) * inv, w.gy = (ray.y - grid_->origin_y()) * inv;
+  w.dx = ray.dx, w.dy = ray.dy, w.t_max = ray.max_range * inv;
+  w.inv_dx = ray.dx != 0 ? 1 / ray.dx : kInfinity, w.inv_dy = ray.dy != 0 ? 1 / ray.dy : kInfinity;
+  w.step_x = ray.dx < 0 ? -1 : 1, w.step_y = ray.dy < 0 ? -1 : 1;
+  w.ahead_x = w.step_x > 0, w.ahead_y = w.step_y > 0;
+  w.t = 0, w.stepped = false, w.crossed_x = false;
+  if (w.gx < 0 || w.gy < 0 || w.gx >= width_ || w.gy >= height_) {
+    double enter = 0, leave = w.t_max;
+    auto slab = [&](double g, double d, double size) {
+      if (d == 0) {
+        if (g < 0 || g >= size) enter = kInfinity;
+        return;
       }
-      if (next_x < next_y) t = next_x, next_x += delta_x, cx += step_x;
-      else t = next_y, next_y += delta_y, cy += step_y;
-    }
+      double t0 = (0 - g) / d, t1 = (size - g) / d;
+      enter = std::max(enter, std::min(t0, t1)), leave = std::min(leave, std::max(t0, t1));
+    };
+    slab(w.gx, w.dx, width_);
+    slab(w.gy, w.dy, height_);
+    if (enter > leave) return false;
+    w.t = enter;
   }
-  return max_range;
+  // Clamped: a ray entering from outside starts on the grid's edge.
+  w.cx = std::clamp(floor_to_int(w.gx + w.dx * w.t), 0, width_ - 1);
+  w.cy = std::clamp(floor_to_int(w.gy + w.dy * w.t), 0, height_ - 1);
+  return true;
+}
+
+// One move of a walk: a leap while the field allows, else a step into the cell beyond
+// the nearer of the next x and y boundaries, each crossing computed afresh from the
+// origin (no sum of steps to drift). False when the walk is over: w.t is then where
+// the ray enters a wall, or infinite. Written without branches but the last, so that
+// several walks interleave well.
+bool RayCaster::advance(Walk& w) const {
+  uint8_t c = cell(w.cx, w.cy);
+  if (c == 0) {
+    // The exact crossing into the wall: one division from the origin.
+    if (w.stepped) w.t = w.crossed_x ? (w.cx + 1 - w.ahead_x - w.gx) / w.dx : (w.cy + 1 - w.ahead_y - w.gy) / w.dy;
+    return false;
+  }
+  double leap_t = w.t + (c - 1);
+  double tx = (w.cx + w.ahead_x - w.gx) * w.inv_dx;
+  double ty = (w.cy + w.ahead_y - w.gy) * w.inv_dy;
+  int leap = c > 1, along_x = tx < ty;  // a tie steps along y, as the walk always has
+  int leap_x = floor_to_int(w.gx + w.dx * leap_t), leap_y = floor_to_int(w.gy + w.dy * leap_t);
+  int step_x = w.cx + along_x * w.step_x, step_y = w.cy + (1 - along_x) * w.step_y;
+  w.t = select(leap, leap_t, std::min(tx, ty));
+  w.cx = step_x + leap * (leap_x - step_x), w.cy = step_y + leap * (leap_y - step_y);
+  w.stepped = !leap, w.crossed_x = along_x;
+  // The grid is convex: a ray that leaves it never returns.
+  bool outside = static_cast<unsigned>(w.cx) >= static_cast<unsigned>(width_) ||
+                 static_cast<unsigned>(w.cy) >= static_cast<unsigned>(height_);
+  if (w.t >= w.t_max || outside) {
+    w.t = kInfinity;
+    return false;
+  }
+  return true;
+}
+
+// Walks kLanes rays at a time, a move of each in turn: their memory reads and
+// arithmetic overlap instead of waiting on each other.
+void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges) const {
+  if (!grid_ || field_.empty()) {
+    for (size_t i = 0; i < rays.size(); ++i) ranges[i] = rays[i].max_range;
+    return;
+  }
+  constexpr int kLanes = 8;
+  Walk lanes[kLanes];
+  int active = 0;
+  size_t next = 0;
+  auto finish = [&](const Walk& w) {
+    double t = w.t;
+    ranges[w.index] = t < w.t_max ? std::min(t * grid_->resolution(), rays[w.index].max_range) : rays[w.index].max_range;
+  };
+  // The next ray that enters the grid into lane l, true if there was one.
+  auto refill = [&](int l) {
+    for (; next < rays.size(); ++next) {
+      if (start(rays[next], lanes[l])) {
+        lanes[l].index = next++;
+        return true;
+      }
+      ranges[next] = rays[next].max_range;
+    }
+    return false;
+  };
+  while (active < kLanes && refill(active)) ++active;
+  while (active > 0)
+    for (int l = 0; l < active;) {
+      if (advance(lanes[l])) {
+        ++l;
+        continue;
+      }
+      finish(lanes[l]);
+      if (!refill(l)) lanes[l] = lanes[--active];
+    }
 }
 
 }  // namespace spbd::world

@@ -2,11 +2,18 @@
 // space, and an exact cell walk (Amanatides & Woo) finds where it enters a wall.
 #pragma once
 
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "spbd/world/occupancy_grid.h"
 
 namespace spbd::world {
+
+// A ray from (x, y) along the unit direction (dx, dy), at most max_range long (metres).
+struct RayQuery {
+  double x = 0, y = 0, dx = 1, dy = 0, max_range = 0;
+};
 
 class RayCaster {
  public:
@@ -16,13 +23,23 @@ class RayCaster {
   // Distance from (x, y) along unit direction (dx, dy) to the first occupied cell, or
   // `max_range` if none is nearer. A ray starting inside a wall hits at 0.
   double cast(double x, double y, double dx, double dy, double max_range) const;
-  // Distance from the centre of the cell at (x, y) to the nearest occupied cell's centre
-  // (metres; large where the grid has no walls).
+  // The same for many rays (ranges.size() == rays.size()), several walked at once.
+  void cast(std::span<const RayQuery> rays, std::span<double> ranges) const;
+  // A lower bound of the distance from any point of the cell at (x, y) to the nearest
+  // occupied cell (metres; large where the grid has no walls, 0 in a wall).
   double clearance(double x, double y) const;
 
  private:
+  struct Walk;
+  bool start(const RayQuery& ray, Walk& walk) const;
+  bool advance(Walk& walk) const;
+  uint8_t cell(int cx, int cy) const { return field_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)]; }
+
   const OccupancyGrid* grid_ = nullptr;
-  std::vector<float> distance_;  // per cell, in cells
+  int width_ = 0, height_ = 0;
+  // Per cell: 0 in a wall, else 1 + the whole cells a ray may leap from anywhere in the
+  // cell without entering a wall (at most 254): one byte a cell, to stay in cache.
+  std::vector<uint8_t> field_;
 };
 
 }  // namespace spbd::world

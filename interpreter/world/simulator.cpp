@@ -14,6 +14,41 @@ struct RayCasterHolder {
   RayCaster caster;
 };
 
+// A robot's ranger beams (all its lasers' and sonars', in the order of its sensors) and
+// their ranges to the walls alone, which only change when the robot moves.
+struct Simulator::RangerBeams {
+  size_t robot = 0;
+  double reach = 0;              // the farthest any of its rangers sees from its origin
+  bool cast = false, jittered = false;  // jittered: bearing noise, so cast afresh each time
+  Pose2D pose;                   // where the robot was when they were cast
+  std::vector<Pose2D> sensor_at; // each ranger's pose in the world
+  std::vector<size_t> first;     // each ranger's first beam
+  std::vector<RayQuery> rays;    // in the world
+  std::vector<double> walls;     // range to the walls along each
+};
+
+// Another robot within reach of the one sensing, and its distance from that robot.
+struct Simulator::Nearby {
+  uint32_t index;
+  double distance;
+};
+
+namespace {
+
+bool is_ranger(const robot::SensorDescription& s) {
+  using K = robot::SensorDescription::Kind;
+  return s.kind == K::Laser || s.kind == K::Sonar;
+}
+
+double ranger_reach(const robot::RobotDescription& d) {
+  double reach = 0;
+  for (const auto& s : d.sensors)
+    if (is_ranger(s)) reach = std::max(reach, std::hypot(s.mount.x, s.mount.y) + s.range_max);
+  return reach;
+}
+
+}  // namespace
+
 // A robot's moving state.
 struct Simulator::Body {
   Pose2D pose;
@@ -44,7 +79,7 @@ class Simulator::SimRobot : public robot::Robot {
   size_t index_;
 };
 
-Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng_(seed) {
+Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng_(seed), seed_(seed) {
   rays_ = std::make_unique<RayCasterHolder>(RayCasterHolder{RayCaster(world_.grid)});
   for (size_t i = 0; i < world_.robots.size(); ++i) {
     const RobotSpec& spec = world_.robots[i];
@@ -59,6 +94,10 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
     for (Point2D p : spec.description.footprint) radius = std::max(radius, std::hypot(p.x, p.y));
     robot_radius_.push_back(radius);
     robots_.push_back(std::make_unique<SimRobot>(*this, i));
+    ranger_beams_.push_back(RangerBeams{});
+    ranger_beams_.back().robot = i;
+    ranger_beams_.back().reach = ranger_reach(spec.description);
+    largest_robot_radius_ = std::max(largest_robot_radius_, radius);
   }
   for (const WorldObject& o : world_.objects) {
     double radius = 0;
@@ -193,7 +232,8 @@ bool Simulator::blocked(size_t self, const std::vector<Point2D>& fp, std::string
   for (Point2D p : fp) min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x), min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
   double cx = (min_x + max_x) / 2, cy = (min_y + max_y) / 2;
   double half_diag = std::hypot(max_x - min_x, max_y - min_y) / 2;
-  if (rays_->caster.clearance(cx, cy) <= half_diag + g.resolution() * 2) {
+  // The clearance holds from anywhere in the cell of (cx, cy); a cell's margin for rounding.
+  if (rays_->caster.clearance(cx, cy) <= half_diag + g.resolution()) {
     for (int y = g.cell_y(min_y); y <= g.cell_y(max_y); ++y)
       for (int x = g.cell_x(min_x); x <= g.cell_x(max_x); ++x) {
         if (!g.occupied(x, y)) continue;
@@ -220,7 +260,8 @@ bool Simulator::blocked(size_t self, const std::vector<Point2D>& fp, std::string
   for (size_t j = 0; j < bodies_.size(); ++j) {
     if (j == self) continue;
     const Pose2D& o = bodies_[j].pose;
-    if (std::hypot(o.x - centre.x, o.y - centre.y) > half_diag + robot_radius_[j]) continue;
+    double dx = o.x - centre.x, dy = o.y - centre.y, limit = half_diag + robot_radius_[j] + 1e-9;
+    if (dx * dx + dy * dy > limit * limit) continue;
     if (polygons_overlap(fp, robot_shapes_[j])) {
       with = world_.robots[j].description.name;
       contact = {bodies_[j].pose.x, bodies_[j].pose.y};
@@ -230,8 +271,7 @@ bool Simulator::blocked(size_t self, const std::vector<Point2D>& fp, std::string
   return false;
 }
 
-double Simulator::cast(size_t self, Point2D o, double dx, double dy, double max_range, int skip_object,
-                       const std::vector<uint32_t>* robots) const {
+double Simulator::cast(size_t self, Point2D o, double dx, double dy, double max_range, int skip_object) const {
   double best = rays_->caster.cast(o.x, o.y, dx, dy, max_range);
   for (size_t i = 0; i < world_.objects.size(); ++i) {
     if (static_cast<int>(i) == skip_object || !world_.objects[i].ranger_return) continue;
@@ -240,40 +280,195 @@ double Simulator::cast(size_t self, Point2D o, double dx, double dy, double max_
     for (const auto& shape : object_shapes_[i])
       if (auto t = ray_hits_polygon(o, dx, dy, shape); t && *t < best) best = *t;
   }
-  auto consider = [&](size_t j) {
+  for (size_t j = 0; j < bodies_.size(); ++j) {
     const Pose2D& c = bodies_[j].pose;
-    if (j == self || !ray_near_circle(o, dx, dy, best, {c.x, c.y}, robot_radius_[j])) return;
+    if (j == self || !ray_near_circle(o, dx, dy, best, {c.x, c.y}, robot_radius_[j])) continue;
     if (auto t = ray_hits_polygon(o, dx, dy, robot_shapes_[j]); t && *t < best) best = *t;
-  };
-  if (robots) for (uint32_t j : *robots) consider(j);
-  else for (size_t j = 0; j < bodies_.size(); ++j) consider(j);
+  }
   return best;
 }
 
-// For each beam of a scan, the other robots it may hit: those within range whose
-// angular extent, seen from the sensor, covers the beam. Keeps a scan among many
-// robots about as cheap as a scan alone.
-std::vector<std::vector<uint32_t>> Simulator::robots_in_beams(size_t self, Pose2D at, const robot::SensorDescription& s,
-                                                               const robot::RangeScan& scan) const {
-  size_t n = static_cast<size_t>(std::max(1, s.samples));
-  std::vector<std::vector<uint32_t>> by_beam(n);
-  for (size_t j = 0; j < bodies_.size(); ++j) {
-    if (j == self) continue;
-    double vx = bodies_[j].pose.x - at.x, vy = bodies_[j].pose.y - at.y, d = std::hypot(vx, vy), r = robot_radius_[j];
-    if (d > s.range_max + r) continue;
-    size_t lo = 0, hi = n - 1;
-    if (d > r && scan.angle_increment > 0) {
-      double centre = normalize_angle(std::atan2(vy, vx) - at.yaw) - scan.angle_min, half = std::asin(r / d);
-      double first = std::ceil((centre - half) / scan.angle_increment), last = std::floor((centre + half) / scan.angle_increment);
-      if (last < 0 || first > static_cast<double>(n - 1)) continue;
-      lo = static_cast<size_t>(std::max(0.0, first)), hi = static_cast<size_t>(std::min(static_cast<double>(n - 1), last));
+// Robot i's ranger beams with their ranges to the walls: cast again only if it has
+// moved since they were last cast (or its bearings are noisy).
+const Simulator::RangerBeams& Simulator::ranger_beams(size_t i) const {
+  RangerBeams& b = ranger_beams_[i];
+  const Pose2D& pose = bodies_[i].pose;
+  if (b.cast && !b.jittered && pose.x == b.pose.x && pose.y == b.pose.y && pose.yaw == b.pose.yaw) return b;
+  b.rays.clear(), b.first.clear(), b.sensor_at.clear();
+  b.jittered = false;
+  for (const auto& s : world_.robots[i].description.sensors) {
+    if (!is_ranger(s)) continue;
+    Pose2D at = compose(pose, s.mount);
+    int n = std::max(1, s.samples);
+    double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
+    double spacing = s.fov / std::max(n - 1, 1);  // Stage's, for bearing noise
+    b.first.push_back(b.rays.size()), b.sensor_at.push_back(at);
+    for (int k = 0; k < n; ++k) {
+      double a = at.yaw + angle_min + k * increment;
+      if (s.noise.angular != 0) a += spacing * s.noise.angular * (2 * noise_uniform(i, b.rays.size(), 0) - 1) * 0.5;
+      b.rays.push_back({at.x, at.y, std::cos(a), std::sin(a), s.range_max});
     }
-    for (size_t k = lo; k <= hi; ++k) by_beam[k].push_back(static_cast<uint32_t>(j));
+    b.jittered = b.jittered || s.noise.angular != 0;
   }
-  return by_beam;
+  b.walls.resize(b.rays.size());
+  rays_->caster.cast(b.rays, b.walls);
+  b.pose = pose, b.cast = true;
+  return b;
 }
 
-robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s) const {
+// The other robots and the objects that robot i's rangers may see: those within reach,
+// robots nearest first (so that a near one shortens the beams before far ones are tried).
+void Simulator::find_nearby(size_t i) const {
+  const Pose2D& at = bodies_[i].pose;
+  double reach = ranger_beams_[i].reach;
+  nearby_robots_.clear();
+  for (size_t j = 0; j < bodies_.size(); ++j) {
+    double dx = bodies_[j].pose.x - at.x, dy = bodies_[j].pose.y - at.y, limit = reach + robot_radius_[j];
+    if (j != i && dx * dx + dy * dy <= limit * limit) nearby_robots_.push_back({static_cast<uint32_t>(j), std::sqrt(dx * dx + dy * dy)});
+  }
+  std::sort(nearby_robots_.begin(), nearby_robots_.end(), [](const Nearby& a, const Nearby& b) { return a.distance < b.distance; });
+  nearby_objects_.clear();
+  for (size_t k = 0; k < world_.objects.size(); ++k) {
+    double dx = object_poses_[k].x - at.x, dy = object_poses_[k].y - at.y, limit = reach + object_radius_[k];
+    if (world_.objects[k].ranger_return && dx * dx + dy * dy <= limit * limit) nearby_objects_.push_back(static_cast<uint32_t>(k));
+  }
+}
+
+// Objects in front of the walls along the beams [first, first + n) (ranges_ from 0).
+void Simulator::add_objects(const RangerBeams& beams, size_t first, size_t n) const {
+  for (uint32_t k : nearby_objects_) {
+    Point2D c{object_poses_[k].x, object_poses_[k].y};
+    for (size_t b = 0; b < n; ++b) {
+      const RayQuery& ray = beams.rays[first + b];
+      double& best = ranges_[b];
+      if (!ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, object_radius_[k])) continue;
+      for (const auto& shape : object_shapes_[k])
+        if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape); t && *t < best) best = *t;
+    }
+  }
+}
+
+namespace {
+
+// atan2 to within 1e-5 radians without a library call: to choose which beams to try,
+// with a margin far wider than that.
+double approximate_atan2(double y, double x) {
+  double ax = std::abs(x), ay = std::abs(y), big = std::max(ax, ay), small = std::min(ax, ay);
+  if (big == 0) return 0;
+  double a = small / big, s = a * a;
+  double r = ((-0.0464964749 * s + 0.15931422) * s - 0.327622764) * s * a + a;
+  if (ay > ax) r = std::numbers::pi / 2 - r;
+  if (x < 0) r = std::numbers::pi - r;
+  return y < 0 ? -r : r;
+}
+
+// The beams k in [0, n) of a scan (bearing angle_min + k * increment) that pass within
+// `half` of bearing `centre` (all relative to the sensor), in up to three runs (the
+// bearing may be seen a turn either way), as [first, last] pairs.
+int beams_within(double centre, double half, double angle_min, double increment, size_t n, size_t (&runs)[3][2]) {
+  int count = 0;
+  for (double turn : {-2 * std::numbers::pi, 0.0, 2 * std::numbers::pi}) {
+    double first = std::ceil((centre + turn - half - angle_min) / increment);
+    double last = std::floor((centre + turn + half - angle_min) / increment);
+    if (last < 0 || first > static_cast<double>(n - 1) || first > last) continue;
+    runs[count][0] = static_cast<size_t>(std::max(0.0, first));
+    runs[count][1] = static_cast<size_t>(std::min(static_cast<double>(n - 1), last));
+    ++count;
+  }
+  return count;
+}
+
+}  // namespace
+
+namespace {
+
+// The longest of ranges[b] over each block of kBeamBlock beams: an upper bound that
+// stays one while robots in front of the walls shorten the ranges.
+constexpr size_t kBeamBlock = 8;
+
+void block_maxima(const std::vector<double>& ranges, size_t n, std::vector<double>& maxima) {
+  maxima.assign((n + kBeamBlock - 1) / kBeamBlock, 0.0);
+  for (size_t b = 0; b < n; ++b) maxima[b / kBeamBlock] = std::max(maxima[b / kBeamBlock], ranges[b]);
+}
+
+double longest(const std::vector<double>& maxima, size_t first, size_t last) {
+  double m = 0;
+  for (size_t k = first / kBeamBlock; k <= last / kBeamBlock; ++k) m = std::max(m, maxima[k]);
+  return m;
+}
+
+}  // namespace
+
+// Other robots in front of the walls and objects along the scan's beams: for each robot
+// near, nearest first, only the beams that its bounding circle covers, seen from the
+// sensor, and none once robots are farther than any of those beams reaches.
+void Simulator::add_robots(const RangerBeams& beams, Pose2D at, const robot::RangeScan& scan, size_t first, size_t n) const {
+  constexpr double kMargin = 1e-3;  // radians, against the approximate bearings
+  block_maxima(ranges_, n, range_maxima_);
+  // From the robot's origin to the sensor, and on to anything its beams reach.
+  double offset = std::hypot(at.x - bodies_[beams.robot].pose.x, at.y - bodies_[beams.robot].pose.y);
+  double reach = longest(range_maxima_, 0, n - 1) + offset + largest_robot_radius_;
+  for (const Nearby& near : nearby_robots_) {
+    if (near.distance > reach) break;
+    size_t j = near.index;
+    double r = robot_radius_[j];
+    Point2D c{bodies_[j].pose.x, bodies_[j].pose.y};
+    double vx = c.x - at.x, vy = c.y - at.y, d2 = vx * vx + vy * vy;
+    size_t runs[3][2] = {{0, n - 1}};
+    int count = 1;
+    if (scan.angle_increment > 0 && d2 > r * r) {
+      double centre = approximate_atan2(vy, vx) - at.yaw;
+      double half = approximate_atan2(r, std::sqrt(d2 - r * r)) + kMargin;
+      count = beams_within(std::remainder(centre, 2 * std::numbers::pi), half, scan.angle_min, scan.angle_increment, n, runs);
+    }
+    double nearest = std::sqrt(d2) - r;  // of the robot's circle from the sensor
+    for (int run = 0; run < count; ++run) {
+      if (nearest > longest(range_maxima_, runs[run][0], runs[run][1])) continue;
+      for (size_t b = runs[run][0]; b <= runs[run][1]; ++b) {
+        const RayQuery& ray = beams.rays[first + b];
+        double& best = ranges_[b];
+        if (nearest > best + 1e-9 || !ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, r)) continue;
+        if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, robot_shapes_[j]); t && *t < best) best = *t;
+      }
+    }
+  }
+}
+
+// A uniform draw in [0, 1) that depends only on the seed, the step, the robot, its beam
+// and which draw it is (SplitMix64's mixing): a frame is the same however often and in
+// whatever order the robots sense, and no other draw of the simulator moves.
+double Simulator::noise_uniform(size_t robot_index, size_t beam, uint64_t draw) const {
+  auto mix = [](uint64_t z) {
+    z += 0x9e3779b97f4a7c15u;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+    return z ^ (z >> 31);
+  };
+  uint64_t h = mix(mix(mix(mix(seed_) ^ steps_) ^ robot_index) ^ ((static_cast<uint64_t>(beam) << 2) | draw));
+  return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
+// Stage 4's ranger noise on the readings that hit something (a reading at range_max
+// stays): the range times `proportional` times a uniform draw in [-1, 1), plus a
+// Gaussian of variance `constant`; then kept within [range_min, range_max].
+void Simulator::add_noise(size_t i, const robot::SensorDescription& s, size_t first, size_t n) const {
+  const auto& noise = s.noise;
+  if (noise.constant == 0 && noise.proportional == 0) return;
+  for (size_t b = 0; b < n; ++b) {
+    double& r = ranges_[b];
+    if (r >= s.range_max) continue;
+    double error = r * noise.proportional * (2 * noise_uniform(i, first + b, 1) - 1);
+    if (noise.constant != 0) {
+      double u = 1 - noise_uniform(i, first + b, 2), v = noise_uniform(i, first + b, 3);  // Box-Muller, u in (0, 1]
+      error += std::sqrt(noise.constant * -2 * std::log(u)) * std::cos(2 * std::numbers::pi * v);
+    }
+    r = std::clamp(r + error, s.range_min, s.range_max);
+  }
+}
+
+// Ranger `ranger` (the how-manyth of robot i's lasers and sonars) of robot i, whose
+// beams and nearby things sense() has found.
+robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s, size_t ranger) const {
   robot::RangeScan out;
   out.sensor = s.name;
   out.mount = s.mount;
@@ -282,14 +477,14 @@ robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s) co
   int n = std::max(1, s.samples);
   out.angle_min = n > 1 ? -s.fov / 2 : 0;
   out.angle_increment = n > 1 ? s.fov / (n - 1) : 0;
-  Pose2D at = compose(bodies_[i].pose, s.mount);
-  std::vector<std::vector<uint32_t>> robots_by_beam = robots_in_beams(i, at, s, out);
-  out.ranges.reserve(static_cast<size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    double a = at.yaw + out.angle_min + k * out.angle_increment;
-    double r = cast(i, {at.x, at.y}, std::cos(a), std::sin(a), s.range_max, -1, &robots_by_beam[static_cast<size_t>(k)]);
-    out.ranges.push_back(static_cast<float>(std::max(r, s.range_min)));
-  }
+  const RangerBeams& beams = ranger_beams_[i];
+  size_t first = beams.first[ranger], count = static_cast<size_t>(n);
+  ranges_.assign(beams.walls.begin() + static_cast<ptrdiff_t>(first), beams.walls.begin() + static_cast<ptrdiff_t>(first + count));
+  add_objects(beams, first, count);
+  add_robots(beams, beams.sensor_at[ranger], out, first, count);
+  add_noise(i, s, first, count);
+  out.ranges.resize(count);
+  for (size_t b = 0; b < count; ++b) out.ranges[b] = static_cast<float>(std::max(ranges_[b], s.range_min));
   return out;
 }
 
@@ -326,10 +521,15 @@ robot::SensorFrame Simulator::sense(size_t i) const {
   f.velocity = b.velocity;
   f.bumpers = b.bumpers;
   f.stalled = b.stalled;
-  for (const auto& s : world_.robots[i].description.sensors) {
-    using K = robot::SensorDescription::Kind;
-    if (s.kind == K::Laser || s.kind == K::Sonar) f.scans.push_back(scan(i, s));
-    else if (s.kind == K::Fiducial) f.fiducials = fiducials(i, s);
+  const auto& sensors = world_.robots[i].description.sensors;
+  size_t rangers = 0;
+  for (const auto& s : sensors) rangers += is_ranger(s);
+  if (rangers > 0) ranger_beams(i), find_nearby(i);
+  f.scans.reserve(rangers);
+  size_t ranger = 0;
+  for (const auto& s : sensors) {
+    if (is_ranger(s)) f.scans.push_back(scan(i, s, ranger++));
+    else if (s.kind == robot::SensorDescription::Kind::Fiducial) f.fiducials = fiducials(i, s);
   }
   return f;
 }

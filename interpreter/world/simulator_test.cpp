@@ -209,5 +209,186 @@ TEST(Simulator, TheSameSeedGivesTheSameFramesBitForBit) {
   EXPECT_NE(run(7), run(8));
 }
 
+// Robot 0 stands still while robot 1 drives 3 m at 0.4 m/s into its view; robot 0's
+// laser after that, having sensed at every step (so reusing its walls) or only then.
+std::vector<float> laser_after_one_drove_by(bool sensing_all_along) {
+  World w = room();
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  w.robots.push_back(instant(pioneer_at({2, -3, 90 * kDeg})));
+  w.robots[1].description.name = "r1";
+  Simulator sim(w, 1);
+  sim.robot(1).act({0.4, 0});
+  std::vector<float> first = sim.robot(0).sense().scans[0].ranges;
+  for (int i = 0; i < 75; ++i) {
+    if (sensing_all_along) sim.robot(0).sense();
+    sim.step();
+  }
+  EXPECT_NEAR(sim.true_pose(1).y, 0, 1e-9);
+  std::vector<float> now = sim.robot(0).sense().scans[0].ranges;
+  EXPECT_NE(now, first);
+  return now;
+}
+
+TEST(Simulator, ARobotStandingStillStillSeesTheOnesThatMove) {
+  std::vector<float> seen = laser_after_one_drove_by(true);
+  EXPECT_EQ(seen, laser_after_one_drove_by(false));
+  EXPECT_NEAR(seen[90], (2 - 0.1905) / std::cos(0.5 * 180.0 / 179 * kDeg), 1e-5);  // robot 1's side, ahead
+}
+
+TEST(Simulator, ALaserAllAroundSeesARobotBehindAtBothEndsOfItsScan) {
+  World w = room();
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  w.robots.push_back(pioneer_at({-1.5, 0, 0}));  // right behind: bearing 180 degrees
+  w.robots[1].description.name = "r1";
+  auto& laser = w.robots[0].description.sensors[0];
+  laser.fov = 360 * kDeg, laser.samples = 361;  // beams 0 and 360 both point behind
+  Simulator sim(w, 1);
+  robot::RangeScan s = sim.robot(0).sense().scans[0];
+  double front_of_r1 = 1.5 - 0.1875;
+  EXPECT_NEAR(s.ranges[0], front_of_r1, 1e-6);
+  EXPECT_NEAR(s.ranges[360], front_of_r1, 1e-6);
+  EXPECT_NEAR(s.ranges[1], front_of_r1 / std::cos(1 * kDeg), 1e-6);
+  EXPECT_NEAR(s.ranges[359], front_of_r1 / std::cos(1 * kDeg), 1e-6);
+}
+
+// A robot at the centre of the room, its laser's ranges against the wall ahead: over
+// `steps` scans, each reading less the exact one.
+std::vector<double> range_errors(robot::SensorDescription::RangeNoise noise, uint64_t seed, int steps) {
+  World w = room(0.02);
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  w.robots[0].description.sensors[0].noise = noise;
+  Simulator sim(w, seed);
+  std::vector<double> errors;
+  for (int i = 0; i < steps; ++i) {
+    robot::RangeScan s = sim.robot(0).sense().scans[0];
+    for (size_t k = 60; k < 120; ++k) {  // within 30 degrees of ahead, 9.98 m / cos(b) away
+      double b = s.angle_min + static_cast<double>(k) * s.angle_increment;
+      errors.push_back(s.ranges[k] - std::min(8.0, 9.98 / std::cos(b)));
+    }
+    sim.step();
+  }
+  return errors;
+}
+
+double mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return sum / static_cast<double>(v.size());
+}
+
+double deviation(const std::vector<double>& v) {
+  double m = mean(v), sum = 0;
+  for (double x : v) sum += (x - m) * (x - m);
+  return std::sqrt(sum / static_cast<double>(v.size() - 1));
+}
+
+TEST(Simulator, RangesAreExactWithoutNoiseWhateverTheSeed) {
+  EXPECT_EQ(range_errors({}, 1, 3), range_errors({}, 99, 3));
+  for (double e : range_errors({}, 1, 3)) EXPECT_NEAR(e, 0, 1e-6);
+}
+
+TEST(Simulator, ConstantRangeNoiseIsGaussianOfTheGivenVariance) {
+  // The wall ahead is at 9.98 m, beyond the laser's 8 m: bring the laser's reach out.
+  World w = room(0.02);
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  auto& laser = w.robots[0].description.sensors[0];
+  laser.range_max = 20;
+  laser.noise.constant = 0.0004;  // sigma 2 cm
+  Simulator sim(w, 7);
+  std::vector<double> errors;
+  for (int i = 0; i < 200; ++i) {
+    robot::RangeScan s = sim.robot(0).sense().scans[0];
+    for (size_t k = 60; k < 120; ++k) {
+      double b = s.angle_min + static_cast<double>(k) * s.angle_increment;
+      errors.push_back(s.ranges[k] - 9.98 / std::cos(b));
+    }
+    sim.step();
+  }
+  ASSERT_EQ(errors.size(), 12000u);
+  EXPECT_NEAR(mean(errors), 0, 3 * 0.02 / std::sqrt(12000.0));
+  EXPECT_NEAR(deviation(errors), 0.02, 0.02 * 0.05);
+  int beyond_two_sigma = 0;
+  for (double e : errors) beyond_two_sigma += std::abs(e) > 0.04;
+  EXPECT_NEAR(beyond_two_sigma / 12000.0, 0.0455, 0.01);  // as a Gaussian's tails
+}
+
+TEST(Simulator, ProportionalRangeNoiseIsUniformWithinTheFraction) {
+  World w = room(0.02);
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  auto& laser = w.robots[0].description.sensors[0];
+  laser.range_max = 20;
+  laser.noise.proportional = 0.01;
+  Simulator sim(w, 7);
+  std::vector<double> fractions;
+  for (int i = 0; i < 200; ++i) {
+    robot::RangeScan s = sim.robot(0).sense().scans[0];
+    for (size_t k = 60; k < 120; ++k) {
+      double b = s.angle_min + static_cast<double>(k) * s.angle_increment, exact = 9.98 / std::cos(b);
+      fractions.push_back((s.ranges[k] - exact) / exact);
+    }
+    sim.step();
+  }
+  for (double f : fractions) ASSERT_LE(std::abs(f), 0.01 + 1e-6);
+  EXPECT_NEAR(mean(fractions), 0, 3 * 0.01 / std::sqrt(3 * 12000.0));
+  EXPECT_NEAR(deviation(fractions), 0.01 / std::sqrt(3.0), 0.01 / std::sqrt(3.0) * 0.03);  // uniform's
+}
+
+TEST(Simulator, NoiseSparesReadingsThatHitNothingAndStaysWithinTheRange) {
+  // Within 8 m nothing is hit ahead (the wall is at 9.98 m): those readings stay 8 m.
+  for (double e : range_errors({0.01, 0.05, 0}, 3, 5)) EXPECT_EQ(e, 0);
+  World w = room(0.02);
+  w.robots.push_back(pioneer_at({9.5, 0, 0}));  // 0.48 m from the wall ahead
+  w.robots[0].description.sensors[0].noise = {0.04, 0, 0};  // sigma 20 cm
+  w.robots[0].description.sensors[0].range_min = 0.3;
+  Simulator sim(w, 3);
+  for (int i = 0; i < 50; ++i, sim.step()) {
+    robot::SensorFrame f = sim.robot(0).sense();
+    for (float r : f.scans[0].ranges) EXPECT_TRUE(r >= 0.3f && r <= 8.0f) << r;
+  }
+}
+
+TEST(Simulator, NoisyFramesAreTheSameForTheSameSeedAndSenseAlikeWithinAStep) {
+  robot::SensorDescription::RangeNoise noise{0.0001, 0.005, 0.5 * kDeg};
+  World w = room();
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  w.robots.push_back(pioneer_at({-3, 2, 0}));
+  w.robots[1].description.name = "r1";
+  for (auto& r : w.robots) r.description.sensors[0].noise = noise;
+  auto run = [&](uint64_t seed) {
+    Simulator sim(w, seed);
+    sim.robot(0).act({0.3, 0.1});
+    std::vector<float> trace;
+    for (int i = 0; i < 20; ++i) {
+      auto again = sim.robot(1).sense().scans[0].ranges;  // sensing first or twice changes nothing
+      auto a = sim.robot(0).sense().scans[0].ranges, b = sim.robot(1).sense().scans[0].ranges;
+      EXPECT_EQ(again, b);
+      trace.insert(trace.end(), a.begin(), a.end());
+      trace.insert(trace.end(), b.begin(), b.end());
+      sim.step();
+    }
+    return trace;
+  };
+  EXPECT_EQ(run(5), run(5));
+  EXPECT_NE(run(5), run(6));
+}
+
+TEST(Simulator, BearingNoiseMovesTheBeamsOfARobotStandingStill) {
+  World w = room(0.02);
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  auto& laser = w.robots[0].description.sensors[0];
+  laser.range_max = 20;
+  laser.noise.angular = 1;  // radians; Stage's: half of that times the spacing, either way
+  Simulator sim(w, 2);
+  robot::RangeScan first = sim.robot(0).sense().scans[0];
+  sim.step();
+  robot::RangeScan second = sim.robot(0).sense().scans[0];
+  EXPECT_NE(first.ranges, second.ranges);
+  for (size_t k = 60; k < 120; ++k) {  // the wall at 9.98 m, seen off by up to half a degree
+    double b = first.angle_min + static_cast<double>(k) * first.angle_increment, spread = 0.5 * first.angle_increment;
+    double lo = 9.98 / std::cos(std::abs(b) < spread ? 0 : std::abs(b) - spread), hi = 9.98 / std::cos(std::abs(b) + spread);
+    EXPECT_TRUE(first.ranges[k] >= lo - 1e-4 && first.ranges[k] <= hi + 1e-4) << k << ": " << first.ranges[k];
+  }
+}
+
 }  // namespace
 }  // namespace spbd::world

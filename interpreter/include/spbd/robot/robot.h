@@ -75,6 +75,14 @@ struct SensorDescription {
   double fov = 0;                       // radians
   int samples = 0;
   double id_range_max = 0;  // fiducial finders: beyond this an id reads 0 (Stage's range_max_id); 0: range_max
+  // Rangers: the error of each reading, as Stage 4's `noise [range_const range_prop
+  // angular]` (world/README.md says how the simulator draws it); all 0: exact readings.
+  struct RangeNoise {
+    double constant = 0;      // m^2: the variance of a Gaussian added to the range
+    double proportional = 0;  // the range times this, times a uniform draw in [-1, 1), added
+    double angular = 0;       // radians: a beam's bearing moves by half of this times the beam spacing, times [-1, 1)
+    bool any() const { return constant != 0 || proportional != 0 || angular != 0; }
+  } noise = {};
 };
 
 struct RobotDescription {

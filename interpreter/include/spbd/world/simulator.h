@@ -53,15 +53,21 @@ class Simulator {
   void move_object(size_t i);
   bool blocked(size_t robot_index, const std::vector<Point2D>& footprint, std::string& with,
                Point2D& contact) const;
+  struct RangerBeams;
+  struct Nearby;
   robot::SensorFrame sense(size_t robot_index) const;
-  robot::RangeScan scan(size_t robot_index, const robot::SensorDescription& sensor) const;
+  const RangerBeams& ranger_beams(size_t robot_index) const;
+  void find_nearby(size_t robot_index) const;
+  robot::RangeScan scan(size_t robot_index, const robot::SensorDescription& sensor, size_t ranger) const;
+  void add_objects(const RangerBeams& beams, size_t first_beam, size_t count) const;
+  void add_robots(const RangerBeams& beams, Pose2D sensor_at, const robot::RangeScan& scan, size_t first_beam,
+                  size_t count) const;
+  void add_noise(size_t robot_index, const robot::SensorDescription& sensor, size_t first_beam, size_t count) const;
   std::vector<robot::FiducialDetection> fiducials(size_t robot_index, const robot::SensorDescription& s) const;
-  // The nearest hit along a ray: walls, objects, and the robots listed (all if null).
-  double cast(size_t robot_index, Point2D from, double dx, double dy, double max_range, int skip_object,
-              const std::vector<uint32_t>* robots = nullptr) const;
-  std::vector<std::vector<uint32_t>> robots_in_beams(size_t self, Pose2D at, const robot::SensorDescription& s,
-                                                     const robot::RangeScan& scan) const;
+  // The nearest hit along a ray: walls, objects (but `skip_object`) and other robots.
+  double cast(size_t robot_index, Point2D from, double dx, double dy, double max_range, int skip_object) const;
   double uniform();
+  double noise_uniform(size_t robot_index, size_t beam, uint64_t draw) const;
 
   World world_;
   std::unique_ptr<struct RayCasterHolder> rays_;
@@ -69,13 +75,23 @@ class Simulator {
   std::vector<Body> bodies_;              // robots' moving state
   std::vector<std::vector<Point2D>> robot_shapes_;  // footprints in the world, this step
   std::vector<double> robot_radius_;      // of a circle about each robot's origin holding it
+  double largest_robot_radius_ = 0;
   std::vector<double> object_radius_;     // of a circle about each object's origin holding it
   std::vector<Pose2D> object_poses_;
   std::vector<size_t> object_next_waypoint_;
   std::vector<std::vector<std::vector<Point2D>>> object_shapes_;  // in the world, this step
   std::vector<CollisionEvent> collisions_;
   std::mt19937_64 rng_;
+  uint64_t seed_;
   uint64_t steps_ = 0;
+  // What sensing keeps between calls (so a Simulator is not for use from two threads):
+  // each robot's ranger beams and their ranges to the walls, reused while it has not
+  // moved; the robots and objects near the one sensing; a scan's ranges as worked on.
+  mutable std::vector<RangerBeams> ranger_beams_;
+  mutable std::vector<Nearby> nearby_robots_;
+  mutable std::vector<uint32_t> nearby_objects_;
+  mutable std::vector<double> ranges_;
+  mutable std::vector<double> range_maxima_;
 };
 
 }  // namespace spbd::world

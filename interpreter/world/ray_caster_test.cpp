@@ -1,0 +1,139 @@
+// Unit tests of the ray caster: against closed forms, and against a plain cell walk
+// (no leaps) on random grids, so that a leap that skips a wall cannot go unseen.
+#include "world/ray_caster.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+namespace spbd::world {
+namespace {
+
+// The first wall cell along the ray, found cell by cell from the origin (Amanatides &
+// Woo with every crossing computed from the origin, as the caster's last steps do).
+double walk_every_cell(const OccupancyGrid& g, double x, double y, double dx, double dy, double max_range) {
+  const double inv = 1 / g.resolution();
+  double gx = (x - g.origin_x()) * inv, gy = (y - g.origin_y()) * inv, t_max = max_range * inv;
+  int step_x = dx < 0 ? -1 : 1, step_y = dy < 0 ? -1 : 1;
+  double inv_dx = dx != 0 ? 1 / dx : std::numeric_limits<double>::infinity();
+  double inv_dy = dy != 0 ? 1 / dy : std::numeric_limits<double>::infinity();
+  int cx = static_cast<int>(std::floor(gx)), cy = static_cast<int>(std::floor(gy));
+  if (g.occupied(cx, cy)) return 0;
+  for (int n = 0; n < 100000; ++n) {
+    double tx = (cx + (step_x > 0) - gx) * inv_dx, ty = (cy + (step_y > 0) - gy) * inv_dy;
+    bool along_x = tx < ty;
+    double t = along_x ? tx : ty;
+    if (t >= t_max) return max_range;
+    along_x ? cx += step_x : cy += step_y;
+    if (g.occupied(cx, cy)) {
+      double at = along_x ? (cx + (step_x > 0 ? 0 : 1) - gx) / dx : (cy + (step_y > 0 ? 0 : 1) - gy) / dy;
+      return at < t_max ? std::min(at * g.resolution(), max_range) : max_range;
+    }
+  }
+  return max_range;  // left the grid long ago
+}
+
+// A 10 m x 8 m grid of 5 cm cells, its lower-left corner at (-5, -4), with `blocks`
+// random rectangles of wall.
+OccupancyGrid random_walls(std::mt19937& rng, int blocks) {
+  OccupancyGrid g(200, 160, 0.05, -5, -4);
+  std::uniform_int_distribution<int> x(0, 199), y(0, 159), size(1, 12);
+  for (int b = 0; b < blocks; ++b) {
+    int x0 = x(rng), y0 = y(rng), w = size(rng), h = size(rng);
+    for (int j = y0; j < y0 + h; ++j)
+      for (int i = x0; i < x0 + w; ++i) g.set_occupied(i, j, true);
+  }
+  return g;
+}
+
+TEST(RayCaster, LeapsNeverSkipAWallCellOfRandomGrids) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> x(-6, 6), y(-5, 5), angle(-std::numbers::pi, std::numbers::pi), range(0.1, 12);
+  int hits = 0;
+  for (int grid = 0; grid < 20; ++grid) {
+    OccupancyGrid g = random_walls(rng, 10 + 10 * grid);
+    RayCaster caster(g);
+    for (int ray = 0; ray < 2000; ++ray) {
+      double a = angle(rng), ox = x(rng), oy = y(rng), max_range = range(rng);
+      double expected = walk_every_cell(g, ox, oy, std::cos(a), std::sin(a), max_range);
+      ASSERT_EQ(caster.cast(ox, oy, std::cos(a), std::sin(a), max_range), expected)
+          << "grid " << grid << " ray from (" << ox << ", " << oy << ") at " << a;
+      hits += expected < max_range;
+    }
+  }
+  EXPECT_GT(hits, 10000);  // most rays meet a wall: the walls were tested, not just free space
+}
+
+TEST(RayCaster, ManyRaysAtOnceGiveWhatEachGivesAlone) {
+  std::mt19937 rng(5);
+  OccupancyGrid g = random_walls(rng, 80);
+  RayCaster caster(g);
+  std::uniform_real_distribution<double> x(-6, 6), y(-5, 5), angle(-std::numbers::pi, std::numbers::pi);
+  std::vector<RayQuery> rays;
+  for (int k = 0; k < 501; ++k) {
+    double a = angle(rng);
+    rays.push_back({x(rng), y(rng), std::cos(a), std::sin(a), 4.0 + k % 7});
+  }
+  std::vector<double> ranges(rays.size(), -1);
+  caster.cast(rays, ranges);
+  for (size_t k = 0; k < rays.size(); ++k)
+    EXPECT_EQ(ranges[k], caster.cast(rays[k].x, rays[k].y, rays[k].dx, rays[k].dy, rays[k].max_range)) << "ray " << k;
+}
+
+TEST(RayCaster, AWallAheadIsHitWhereTheGeometrySays) {
+  OccupancyGrid g(400, 400, 0.05, -10, -10);
+  for (int y = 0; y < 400; ++y)
+    for (int x = 300; x < 310; ++x) g.set_occupied(x, y, true);  // its face at x = 5 m
+  RayCaster caster(g);
+  for (double deg = -80; deg <= 80; deg += 0.37) {
+    double a = deg * std::numbers::pi / 180;
+    double expected = 5.0 / std::cos(a);
+    double got = caster.cast(0, 0, std::cos(a), std::sin(a), 100);
+    if (std::abs(std::sin(a) * expected) < 9.9) {  // the wall ends at y = +-10
+      EXPECT_NEAR(got, expected, 1e-9) << deg << " degrees";
+    }
+  }
+  EXPECT_EQ(caster.cast(0, 0, -1, 0, 8), 8);                    // away from it: nothing within 8 m
+  EXPECT_EQ(caster.cast(0, 0, 1, 0, 4.99), 4.99);              // short of it
+  EXPECT_EQ(caster.cast(5.2, 0, 1, 0, 8), 0);                   // from inside the wall
+}
+
+TEST(RayCaster, RaysFromOutsideTheGridEnterItOrMissIt) {
+  OccupancyGrid g(100, 100, 0.1, 0, 0);  // 10 m x 10 m at the origin
+  for (int y = 0; y < 100; ++y) g.set_occupied(50, y, true);  // a wall at x = 5 m
+  RayCaster caster(g);
+  EXPECT_NEAR(caster.cast(-3, 5.05, 1, 0, 20), 8.0, 1e-12);   // enters at x = 0, hits at 5
+  EXPECT_EQ(caster.cast(-3, 5.05, -1, 0, 20), 20);            // heads away
+  EXPECT_EQ(caster.cast(-3, 12, 1, 0, 20), 20);                // passes above the grid
+  EXPECT_EQ(caster.cast(-3, 5.05, 1, 0, 7.5), 7.5);            // the wall is beyond its range
+  EXPECT_NEAR(caster.cast(12, 5.05, -1, 0, 20), 6.9, 1e-12);  // from the other side: its face at 5.1
+}
+
+TEST(RayCaster, AGridWithoutWallsOrCellsSeesNothing) {
+  OccupancyGrid open(50, 50, 0.1, 0, 0), none;
+  RayCaster open_caster(open), no_caster(none);
+  EXPECT_EQ(open_caster.cast(2, 2, 0.6, 0.8, 30), 30);
+  EXPECT_EQ(no_caster.cast(2, 2, 0.6, 0.8, 30), 30);
+  EXPECT_GT(open_caster.clearance(2, 2), 20 * 0.1);
+}
+
+TEST(RayCaster, ClearanceIsALowerBoundOfTheDistanceToTheNearestWall) {
+  OccupancyGrid g(200, 200, 0.05, 0, 0);
+  g.set_occupied(100, 100, true);  // one wall cell, [5, 5.05] x [5, 5.05]
+  RayCaster caster(g);
+  EXPECT_EQ(caster.clearance(5.02, 5.02), 0);
+  for (double x : {3.0, 4.0, 4.9, 5.5, 7.2})
+    for (double y : {1.0, 4.97, 6.0}) {
+      double dx = std::max({5.0 - x, 0.0, x - 5.05}), dy = std::max({5.0 - y, 0.0, y - 5.05});
+      double nearest = std::hypot(dx, dy);  // from (x, y) itself
+      double c = caster.clearance(x, y);
+      EXPECT_LE(c, nearest + 1e-12) << x << ", " << y;
+      EXPECT_GE(c, nearest - 2 * 0.05 * std::numbers::sqrt2) << x << ", " << y;  // at most a cell's diagonal each way
+    }
+}
+
+}  // namespace
+}  // namespace spbd::world
