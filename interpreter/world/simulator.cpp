@@ -363,9 +363,11 @@ double approximate_atan2(double y, double x) {
 }
 
 // The beams k in [0, n) of a scan (bearing angle_min + k * increment) that pass within
-// `half` of bearing `centre` (all relative to the sensor), in up to three runs (the
-// bearing may be seen a turn either way), as [first, last] pairs.
+// `half` of bearing `centre` (all relative to the sensor, centre in (-3 pi, 3 pi)), in up
+// to three runs (the bearing may be seen a turn either way), as [first, last] pairs.
 int beams_within(double centre, double half, double angle_min, double increment, size_t n, size_t (&runs)[3][2]) {
+  if (centre > std::numbers::pi) centre -= 2 * std::numbers::pi;
+  else if (centre < -std::numbers::pi) centre += 2 * std::numbers::pi;
   int count = 0;
   for (double turn : {-2 * std::numbers::pi, 0.0, 2 * std::numbers::pi}) {
     double first = std::ceil((centre + turn - half - angle_min) / increment);
@@ -419,7 +421,7 @@ void Simulator::add_robots(const RangerBeams& beams, Pose2D at, const robot::Ran
     if (scan.angle_increment > 0 && d2 > r * r) {
       double centre = approximate_atan2(vy, vx) - at.yaw;
       double half = approximate_atan2(r, std::sqrt(d2 - r * r)) + kMargin;
-      count = beams_within(std::remainder(centre, 2 * std::numbers::pi), half, scan.angle_min, scan.angle_increment, n, runs);
+      count = beams_within(centre, half, scan.angle_min, scan.angle_increment, n, runs);
     }
     double nearest = std::sqrt(d2) - r;  // of the robot's circle from the sensor
     for (int run = 0; run < count; ++run) {
@@ -492,8 +494,9 @@ std::vector<robot::FiducialDetection> Simulator::fiducials(size_t i, const robot
   std::vector<robot::FiducialDetection> out;
   Pose2D at = compose(bodies_[i].pose, s.mount);
   auto consider = [&](Pose2D target, int id, int skip_object) {
+    if (id <= 0) return;  // nothing to see: no hypot for each robot without a marker
     double dx = target.x - at.x, dy = target.y - at.y, range = std::hypot(dx, dy);
-    if (id <= 0 || range > s.range_max || range < 1e-9) return;
+    if (range > s.range_max || range < 1e-9) return;
     double bearing = normalize_angle(std::atan2(dy, dx) - at.yaw);
     if (std::abs(bearing) > s.fov / 2) return;
     // Occluded by walls and by other things; the target's own shape does not count.
