@@ -157,27 +157,26 @@ void Playback::Impl::sense() {
 }
 
 // Tests, outermost first, every running block's break conditions, then its branches;
-// the first that holds acts. True when one held.
-bool Playback::Impl::watch_over_blocks() {
+// the first that holds acts.
+void Playback::Impl::watch_over_blocks() {
   for (size_t i = 0; i < frames_.size(); ++i) {
     const program::Block* block = frames_[i].block;
     if (!block) continue;
     for (const Guard& g : block->breaks) {
       bool held = holds(g, frames_[i].bindings.get());
-      if (outcome_ != Outcome::Running) return true;
-      if (held) return break_at(i, g), true;
+      if (outcome_ != Outcome::Running) return;
+      if (held) return break_at(i, g);
     }
     for (const program::Branch& b : block->branches) {
       bool held = holds(b.when, frames_[i].bindings.get());
-      if (outcome_ != Outcome::Running) return true;
-      if (held) return branch_at(i, b), true;
+      if (outcome_ != Outcome::Running) return;
+      if (held) return branch_at(i, b);
     }
   }
-  return false;
 }
 
 // The block of frame i ends, and so does every loop that was repeating it; the
-// enclosing sequence goes on with its next step on the next tick.
+// enclosing sequence goes on with its next step, in the same tick.
 void Playback::Impl::break_at(size_t i, const Guard& g) {
   std::string ended = frames_[i].task && &frames_[i].task->body == frames_[i].block ? frames_[i].task->name : "the block";
   frames_.resize(i + 1);

@@ -62,7 +62,7 @@ class Playback::Impl {
   std::optional<program::Value> resolve(const program::Value& v, const Bindings* bindings);
   void push_task(const program::Task& task, std::shared_ptr<const Bindings> bindings);
   void sense();
-  bool watch_over_blocks();
+  void watch_over_blocks();
   void break_at(size_t i, const program::Guard& g);
   void branch_at(size_t i, const program::Branch& b);
   void leave_step();

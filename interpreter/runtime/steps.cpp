@@ -1,5 +1,6 @@
 // What each kind of step does when it begins and while it holds the robot; guards.
 #include <algorithm>
+#include <cmath>
 
 #include "runtime/playback_impl.h"
 
@@ -79,8 +80,15 @@ bool Playback::Impl::enter(const Step& step, Frame& frame) {
       if (step.block->kind == program::Block::Kind::Loop && step.block->count) {
         auto count = resolve(*step.block->count, frame.bindings.get());
         if (!count) return false;
+        double n = count->number;
+        if (count->kind != program::Value::Kind::Number || n < 0 || n != std::floor(n) || n > 1e9) {
+          finish(Outcome::Error, "the count of 'loop' must be a whole number, 0 or more; it is " + count->text,
+                 step.block->count->where);
+          return false;
+        }
+        if (n == 0) return step_completed(), false;  // repeats nothing
         Frame loop = Frame::of_block(*step.block, frame.task, frame.bindings);
-        loop.count = std::lround(count->number);
+        loop.count = static_cast<long>(n);
         frames_.push_back(std::move(loop));
         return false;
       }
