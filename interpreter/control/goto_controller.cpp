@@ -36,14 +36,18 @@ TickResult GotoController::steer(const Pose2D& pose, const robot::SensorFrame& f
   advance(at);
   std::vector<Point2D> hits = unknown_hits(pose, frame);
   if (blocks_the_way(hits, at)) {
-    if (replans_ >= options_.max_replans)
-      return failed("the way to " + describe_point(goal_) + " stays blocked by something that is not on the map (after " +
-                    std::to_string(replans_) + " new plans)");
+    if (replans_ >= options_.max_replans) return failed(still_blocked());
     ++replans_;
     planner_.add_obstacles(hits);
     if (auto why = replan(at)) return failed(*why);
   }
   return running(pursue(pose));
+}
+
+std::string GotoController::still_blocked() const {
+  std::string reason = "the way to " + describe_point(goal_) + " is blocked by something that is not on the map";
+  if (replans_ > 0) reason += ", even after " + std::to_string(replans_) + (replans_ == 1 ? " new plan" : " new plans");
+  return reason;
 }
 
 // The segment nearest the robot, looking only ahead and only as far as twice the

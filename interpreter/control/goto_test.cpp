@@ -26,6 +26,7 @@ TEST(Goto, ReachesGoalsAroundThePillarOfTheHall) {
     GotoController go(hall.planner, goal, limits_of(hall.world));
     testing::Run run = drive(sim, go, 60);
     ASSERT_EQ(run.status, Status::Done) << go.describe() << ": " << run.reason;
+    EXPECT_LT(run.seconds, 30) << go.describe();  // each leg is under 7 m, at up to 0.5 m/s
     EXPECT_LT(distance(position(run.pose), goal), 0.10) << go.describe();
     EXPECT_TRUE(run.within_limits);
     EXPECT_TRUE(run.stopped_at_end);
@@ -42,22 +43,43 @@ TEST(Goto, ThePathGoesAroundThePillar) {
   EXPECT_LT(plan.length(), 4.8);
 }
 
+// The hall with a box on the way from the start to (8, 0.5) that the planner's map lacks.
+struct HallWithABox {
+  world::World world = [] {
+    world::World w = testing::patrol_world();
+    world::WorldObject box;
+    box.name = "box";
+    box.pose = {4, 0.2, 0};
+    box.shapes = {{{-0.3, -0.3}, {0.3, -0.3}, {0.3, 0.3}, {-0.3, 0.3}}};
+    w.objects.push_back(box);
+    return w;
+  }();
+  Planner planner{testing::static_map(world, {"box"}), world.robots.at(0).description.radius};
+};
+
 TEST(Goto, PlansAgainAroundABoxThatIsNotOnTheMap) {
-  world::World w = testing::patrol_world();
-  world::WorldObject box;
-  box.name = "box";
-  box.pose = {4, 0.2, 0};
-  box.shapes = {{{-0.3, -0.3}, {0.3, -0.3}, {0.3, 0.3}, {-0.3, 0.3}}};
-  w.objects.push_back(box);
-  Planner planner(testing::static_map(w, {"box"}), w.robots.at(0).description.radius);
-  ASSERT_TRUE(planner.plan({0, 0}, {8, 0.5}).straight) << "the planner should not know of the box";
-  world::Simulator sim(w, 1);
-  GotoController go(planner, {8, 0.5}, limits_of(w));
+  HallWithABox hall;
+  ASSERT_TRUE(hall.planner.plan({0, 0}, {8, 0.5}).straight) << "the planner should not know of the box";
+  world::Simulator sim(hall.world, 1);
+  GotoController go(hall.planner, {8, 0.5}, limits_of(hall.world));
   testing::Run run = drive(sim, go, 60);
   ASSERT_EQ(run.status, Status::Done) << run.reason;
   EXPECT_GE(go.replans(), 1);
+  EXPECT_FALSE(go.planner().segment_free({0, 0}, {8, 0.5})) << "the box is on the controller's map now";
+  EXPECT_TRUE(hall.planner.segment_free({0, 0}, {8, 0.5})) << "but not on the map it was given";
   EXPECT_LT(distance(position(run.pose), {8, 0.5}), 0.10);
   EXPECT_TRUE(sim.collisions().empty()) << "hit " << sim.collisions().front().with;
+}
+
+TEST(Goto, GivesUpAfterTheReplansAllowed) {
+  HallWithABox hall;
+  world::Simulator sim(hall.world, 1);
+  GotoController go(hall.planner, {8, 0.5}, limits_of(hall.world), {.max_replans = 0});
+  testing::Run run = drive(sim, go, 60);
+  ASSERT_EQ(run.status, Status::Failed);
+  EXPECT_EQ(run.reason, "the way to (8.00, 0.50) is blocked by something that is not on the map");
+  EXPECT_TRUE(run.stopped_at_end);
+  EXPECT_TRUE(sim.collisions().empty());
 }
 
 TEST(Goto, GivesUpWhenTheBoxClosesTheOnlyWay) {

@@ -80,6 +80,22 @@ TEST(Planner, PlansAroundAWall) {
   EXPECT_GT(highest, 2.0);
 }
 
+// Five walls across a room, their gaps at alternate ends: the way runs back and forth,
+// about four times as long as the straight line.
+TEST(Planner, FindsTheWayThroughASerpentine) {
+  world::OccupancyGrid g = room(-5, -5, 10, 10);
+  for (int i = 0; i < 5; ++i) {
+    double y = -3.3 + 1.65 * i;
+    if (i % 2 == 0) fill(g, -5, y - 0.05, 3.8, y + 0.05);
+    else fill(g, -3.8, y - 0.05, 5, y + 0.05);
+  }
+  Planner planner(g, kPioneer);
+  Plan plan = planner.plan({-4, -4.3}, {4, 4.3});
+  expect_path_is_free(planner, plan, {-4, -4.3}, {4, 4.3});
+  EXPECT_GT(plan.length(), 40.0);
+  EXPECT_LT(plan.iterations, planner.options().max_iterations);
+}
+
 TEST(Planner, AnEnclosedGoalHasNoWayWithTheReason) {
   world::OccupancyGrid g = room(-5, -3, 10, 6);
   fill(g, 1, -1, 4, -0.9), fill(g, 1, 0.9, 4, 1), fill(g, 1, -1, 1.1, 1), fill(g, 3.9, -1, 4, 1);  // a closed box

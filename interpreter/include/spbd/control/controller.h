@@ -86,7 +86,7 @@ class Controller {
 
 struct TurnOptions {
   double tolerance = 0.035;  // radians (2 degrees) from the target heading or angle
-  ControllerOptions common;
+  ControllerOptions common = {};
 };
 
 // turn_to(a): face heading `a` (radians in the world frame), turning the shorter way.
@@ -126,7 +126,7 @@ class TurnByController : public Controller {
 struct MoveOptions {
   double tolerance = 0.02;    // metres from the distance asked
   double heading_gain = 2.0;  // rad/s per radian of drift from the starting heading
-  ControllerOptions common;
+  ControllerOptions common = {};
 };
 
 // move_by(d): straight ahead for d > 0, straight back for d < 0, along the heading the
@@ -156,7 +156,7 @@ struct GotoOptions {
   int max_replans = 5;           // replans for obstacles not on the map before the command fails
   double horizon = 3.0;          // metres of the path ahead that the laser watches
   double map_tolerance = 0.10;   // metres: a laser hit this close to the map's obstacles is one of them
-  ControllerOptions common;
+  ControllerOptions common = {};
 };
 
 // goto(x, y): plan a path, follow it by pure pursuit, slow down for the goal, and plan
@@ -177,6 +177,7 @@ class GotoController : public Controller {
 
  private:
   std::optional<std::string> replan(Point2D from);
+  std::string still_blocked() const;
   void advance(Point2D at);
   Point2D lookahead_point(Point2D at) const;
   double remaining(Point2D at) const;
