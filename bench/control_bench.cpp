@@ -2,6 +2,7 @@
 // planner's map): building the planner's map, and plans of three kinds of goal.
 #include <benchmark/benchmark.h>
 
+#include "control/free_space.h"
 #include "control/test_worlds.h"
 #include "spbd/control/planner.h"
 
@@ -45,6 +46,16 @@ void BM_PlanAroundPillar(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PlanAroundPillar)->Unit(benchmark::kMillisecond)->Repetitions(7)->ReportAggregatesOnly(true);
+
+// The flood fill alone, as plan() runs it before a search, (3, 2) to (7, 2): the part of
+// BM_PlanAroundPillar that is not OMPL's.
+void BM_FloodFill(benchmark::State& state) {
+  spbd::control::ClearanceMap map(hall_map());
+  spbd::control::FreeSpace space(map, kPioneer + spbd::control::PlannerOptions{}.margin);
+  space.allow_near({3, 2}), space.allow_near({7, 2});
+  for (auto _ : state) benchmark::DoNotOptimize(space.connected({3, 2}, {7, 2}));
+}
+BENCHMARK(BM_FloodFill)->Unit(benchmark::kMillisecond)->Repetitions(7)->ReportAggregatesOnly(true);
 
 // From the start to the far corner past the pillar and the target.
 void BM_PlanAcrossTheHall(benchmark::State& state) {
