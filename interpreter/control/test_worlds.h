@@ -48,9 +48,14 @@ inline world::OccupancyGrid static_map(const world::World& w, const std::vector<
     if (o.motion || !o.obstacle_return || std::find(leave_out.begin(), leave_out.end(), o.name) != leave_out.end()) continue;
     for (const auto& shape : o.shapes) {
       std::vector<Point2D> poly;
-      for (Point2D p : shape) poly.push_back(to_world(o.pose, p));
-      for (int cy = 0; cy < g.height(); ++cy)
-        for (int cx = 0; cx < g.width(); ++cx) {
+      double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+      for (Point2D p : shape) {
+        poly.push_back(to_world(o.pose, p));
+        x0 = std::min(x0, poly.back().x), y0 = std::min(y0, poly.back().y);
+        x1 = std::max(x1, poly.back().x), y1 = std::max(y1, poly.back().y);
+      }
+      for (int cy = std::max(0, g.cell_y(y0)); cy <= std::min(g.height() - 1, g.cell_y(y1)); ++cy)
+        for (int cx = std::max(0, g.cell_x(x0)); cx <= std::min(g.width() - 1, g.cell_x(x1)); ++cx) {
           Point2D c{g.origin_x() + (cx + 0.5) * g.resolution(), g.origin_y() + (cy + 0.5) * g.resolution()};
           if (inside(poly, c)) g.set_occupied(cx, cy, true);
         }
