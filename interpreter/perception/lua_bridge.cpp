@@ -339,8 +339,20 @@ void push_frame(lua_State* L, const robot::SensorFrame& f) {
   lua_setfield(L, -2, "scans");
 }
 
+// ctx.occupied(x, y): whether the map shows an obstacle at (x, y), world coordinates.
+int lua_occupied(lua_State* L) {
+  auto* map = static_cast<const world::OccupancyGrid*>(lua_touserdata(L, lua_upvalueindex(1)));
+  lua_pushboolean(L, map->occupied_at(luaL_checknumber(L, 1), luaL_checknumber(L, 2)));
+  return 1;
+}
+
 void push_context(lua_State* L, const Context& c, const std::array<double, 4>& reach) {
-  lua_createtable(L, 0, 4);
+  lua_createtable(L, 0, 5);
+  if (c.map) {
+    lua_pushlightuserdata(L, const_cast<world::OccupancyGrid*>(c.map));
+    lua_pushcclosure(L, lua_occupied, 1);
+    lua_setfield(L, -2, "occupied");
+  }
   push_pose(L, c.origin.start());
   lua_setfield(L, -2, "start");
   set_number(L, "turned", c.origin.turned());

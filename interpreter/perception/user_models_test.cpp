@@ -204,6 +204,23 @@ TEST(UserModels, AMissingFileIsAnError) {
   EXPECT_NE(created.errors[0].text().find("/nonexistent/models.lua"), std::string::npos);
 }
 
+TEST(UserModels, AModelMayReadTheMap) {
+  Loaded l("facing_wall.lua", R"lua(model "wallAhead" {
+  signature = "wallAhead(d: distance)",
+  test = function(args, frame, ctx)
+    local pose = frame.pose
+    return ctx.occupied ~= nil and ctx.occupied(pose.x + args[1] * math.cos(pose.yaw), pose.y + args[1] * math.sin(pose.yaw))
+  end,
+})lua");
+  world::OccupancyGrid map(100, 100, 0.1, 0, 0);  // 10 m square; a wall along x = 5
+  for (int y = 0; y < 100; ++y) map.set_occupied(50, y, true);
+  EXPECT_FALSE(l.p->test(atom("wallAhead", {n(4)})).holds);  // no map yet
+  l.ctx.map = &map;
+  l.p->look(l.frame, l.ctx);  // at (1, 2) facing +x
+  EXPECT_TRUE(l.p->test(atom("wallAhead", {n(4.05)})).holds);
+  EXPECT_FALSE(l.p->test(atom("wallAhead", {n(3)})).holds);
+}
+
 TEST(UserModels, PrintGoesToTheLog) {
   Loaded l("chatty.lua", "print('tuning', 3)\n");
   EXPECT_EQ(l.p->take_printed(), std::vector<std::string>{"tuning\t3"});

@@ -27,6 +27,7 @@ Playback::Impl::Impl(const program::Program& program, perception::Perception& pe
       source_(options_.file_name, program.tree ? program.tree->text() : std::string_view{}) {
   context_.robot = &robot_.description();
   context_.objects = options_.objects;
+  context_.map = options_.map;
 }
 
 Playback::Impl::~Impl() {

@@ -144,3 +144,38 @@ TEST(Semantics, AModelErrorEndsPlaybackWithWhereItWas) {
 
 }  // namespace
 }  // namespace spbd::runtime
+
+namespace spbd::runtime {
+namespace {
+
+// A robot whose sensor data stops coming: its frames keep the time of the first.
+class FrozenRobot : public testing::FakeRobot {
+ public:
+  robot::SensorFrame sense() override {
+    robot::SensorFrame f = FakeRobot::sense();
+    if (!first_) first_ = f.time;
+    f.time = *first_;
+    return f;
+  }
+
+ private:
+  std::optional<double> first_;
+};
+
+TEST(Semantics, SensorDataOlderThanTheTimeoutStopsTheRobot) {
+  program::CheckResult checked = program::check_text("task a { forward until movedBy(50) }");
+  auto created = perception::Perception::create();
+  FrozenRobot robot;
+  PlaybackOptions options;
+  options.sensor_timeout = 0.5;
+  Playback playback(checked.program, *created.perception, robot, options);
+  playback.begin("a");
+  Result r = playback.run();
+  EXPECT_EQ(r.outcome, Outcome::Error);
+  EXPECT_NE(r.reason.find("no new sensor data"), std::string::npos) << r.reason;
+  EXPECT_EQ(robot.velocity().linear, 0);
+  EXPECT_LT(robot.pose().x, 0.3);  // it stopped within the timeout (0.5 s at 0.3 m/s)
+}
+
+}  // namespace
+}  // namespace spbd::runtime

@@ -20,7 +20,8 @@
 --          are 4 pi); ctx.robot {radius, reach = {front, back, left, right}}: how far
 --          the footprint reaches from the robot's centre on each side; ctx.objects, a
 --          list of {name, id, x, y} (id: its fiducial, 0 for none; x, y: where it is,
---          when the world knows it, else nil).
+--          when the world knows it, else nil); ctx.occupied(x, y), when the robot has a
+--          map of its room: whether the map shows an obstacle at (x, y).
 --   p      the model's parameters, as declared and then tuned.
 -- test(args, frame, ctx, p) is also given the atom's arguments: numbers in metres and
 -- radians, words as strings ("front", "center", "near", an object's name, "robot"),

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "spbd/robot/robot.h"
+#include "spbd/world/occupancy_grid.h"
 
 namespace spbd::perception {
 
@@ -70,6 +71,7 @@ struct Context {
   const robot::RobotDescription* robot = nullptr;  // its footprint sets each side's reach
   std::vector<WorldObject> objects;
   MotionOrigin origin;
+  const world::OccupancyGrid* map = nullptr;       // the room's map, when there is one
 };
 
 // The pose models use: the true (or tracked) pose when the robot knows it, else odometry.
