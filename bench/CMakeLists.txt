@@ -19,3 +19,8 @@ target_link_libraries(spbd_bench_control PRIVATE benchmark::benchmark spbd_inter
 # Perception: every standard predicate on one frame, natively and through Lua; creating it.
 add_executable(spbd_bench_perception perception_bench.cpp)
 target_link_libraries(spbd_bench_perception PRIVATE benchmark::benchmark spbd_interpreter spbd_warnings)
+
+# Playback: brave patrolling for 300 s of robot time, with sensing and planning.
+add_executable(spbd_bench_playback playback_bench.cpp)
+target_compile_definitions(spbd_bench_playback PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(spbd_bench_playback PRIVATE benchmark::benchmark spbd_interpreter spbd_warnings)
