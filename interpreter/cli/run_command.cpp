@@ -139,11 +139,13 @@ Run add_run(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
   cmd->add_option("file", o->file, "the .task file")->required();
   cmd->add_option("--task", o->task, "the task to run (default: the file's last task)");
-  cmd->add_option("--arg", o->args, "name=value: an argument of the task (metres, degrees, words)");
+  cmd->add_option("--arg", o->args, "name=value: an argument of the task (metres, degrees, words); repeatable")
+      ->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("--world", o->world, "a Stage worldfile (.world) or a ROS map (.yaml)")->required();
   cmd->add_option("--start", o->start, "x,y,a: where the robot starts on a map (metres, degrees)")
       ->delimiter(',')->expected(3);
-  cmd->add_option("--models", o->models, "a Lua file of predicate models: tunings, your own predicates");
+  cmd->add_option("--models", o->models, "a Lua file of predicate models: tunings, your own predicates; repeatable")
+      ->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("--seed", o->seed, "the seed of all randomness (default 1)");
   cmd->add_option("--max-time", o->max_time, "seconds of robot time before it times out (default 600)")
       ->check(CLI::PositiveNumber);

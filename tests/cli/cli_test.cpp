@@ -192,3 +192,28 @@ TEST_F(Cli, SimRendersTheOverheadView) {
 }
 
 }  // namespace
+
+namespace {
+
+const std::string kHall = std::string(SPBD_SOURCE_DIR) + "/examples/worlds/patrol.world";
+
+TEST_F(Cli, RunTakesRepeatedOptionsBeforeTheFile) {
+  file("sq.task", "task square(side = 1.0) {\n  loop 4 {\n    forward until movedBy(side)\n"
+                  "    turn_left until turnedBy(90)\n  }\n}\n");
+  file("a.lua", "tune(\"at\", { tolerance = 0.3 })\n");
+  file("b.lua", "tune(\"near\", { max = 2 })\n");
+  Outcome o = spbd("run --arg side=0.4 --models a.lua --models b.lua sq.task --world '" + kHall + "' --max-time 60");
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find("completed"), std::string::npos);
+  EXPECT_EQ(spbd("run --arg side=0.4 sq.task --arg nope=1 --world '" + kHall + "'").status, 2);
+}
+
+TEST_F(Cli, RunReportsAModelErrorWithItsPlaceAndExitsOne) {
+  file("t.task", "task t {\n  forward until objectSpotted(ghost, center)\n}\n");
+  Outcome o = spbd("run t.task --world '" + kHall + "'");
+  EXPECT_EQ(o.status, 1);
+  EXPECT_NE(o.out.find("t.task:2:17"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("no object named 'ghost'"), std::string::npos) << o.out;
+}
+
+}  // namespace
