@@ -55,7 +55,7 @@ void Playback::Impl::emit(TraceEvent::Kind kind, program::SourceRange where, std
   e.kind = kind;
   e.time = now_;
   e.pose = perception::best_pose(frame_);
-  e.task = frames_.empty() || !frames_.back().task ? "" : frames_.back().task->name;
+  e.task = frames_.empty() || !frames_.back().task ? top_task_ : frames_.back().task->name;
   e.where = place(where);
   e.text = std::move(text);
   if (sink_) sink_(e);
@@ -87,6 +87,7 @@ void Playback::Impl::begin(const std::string& name, const std::map<std::string, 
       return finish(Outcome::Error, "the task " + name + " has no parameter '" + param + "'");
   auto bindings = bind(*task, args, {}, {});
   if (!bindings) return;
+  top_task_ = name;
   emit(TraceEvent::Kind::Start, task->where, "run " + name);
   push_task(*task, std::move(bindings));
 }

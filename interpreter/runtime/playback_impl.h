@@ -108,6 +108,7 @@ class Playback::Impl {
   double stale_since_ = 0;
   Outcome outcome_ = Outcome::Running;
   std::string reason_;
+  std::string top_task_;  // the task begun: named by the events after it has ended
 };
 
 }  // namespace spbd::runtime
