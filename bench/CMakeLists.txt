@@ -11,8 +11,10 @@ add_executable(spbd_bench_sim sim_bench.cpp)
 target_compile_definitions(spbd_bench_sim PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(spbd_bench_sim PRIVATE benchmark::benchmark spbd_interpreter spbd_warnings)
 
-# Planning (control/) in the example hall; its maps come from control's test helpers.
+# Planning (control/) in the example hall, whose maps come from control's test helpers,
+# and across the cave of Stage's simple.world (../shared/stage-worlds).
 add_executable(spbd_bench_control control_bench.cpp)
+target_compile_definitions(spbd_bench_control PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(spbd_bench_control PRIVATE ${PROJECT_SOURCE_DIR}/interpreter)
 target_link_libraries(spbd_bench_control PRIVATE benchmark::benchmark spbd_interpreter spbd_warnings)
 
