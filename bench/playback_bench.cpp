@@ -1,7 +1,8 @@
-// Benchmarks of playback: the interpreter's cost per tick on a deep program, and brave patrolling (examples/t04) for 300 s of robot time in the
-// example hall, with sensing (laser, fiducials), the predicate models, planning and path
-// following; the intruder carries no fiducial, so the robot patrols all the while.
-// Target (issue 5): at most 0.5 s of wall time.
+// Benchmarks of playback. The interpreter's own cost per tick on a deep generated
+// program (target, issue 5: at most 50 ns per active node). Brave patrolling
+// (examples/t04) for 300 s of robot time in the example hall, with sensing (laser,
+// fiducials), the predicate models, planning and path following; the intruder carries
+// no fiducial, so the robot patrols all the while (target: at most 0.5 s of wall time).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
