@@ -163,10 +163,16 @@ function sector(x, y, radius, from, to)
 end
 function label(x, y, text) return { kind = "label", x = x, y = y, text = text } end
 
--- The wedge that a side's sector covers around the robot, out to `distance` beyond
--- its footprint, in world coordinates.
-function side_sector(frame, ctx, side, half_width, distance)
-  local pose = frame.pose
-  local direction = pose.yaw + SIDE_ANGLE[side]
-  return sector(pose.x, pose.y, ctx.robot.reach[side] + distance, direction - half_width, direction + half_width)
+-- The wedges that a side's sector covers around the robot, out to `distance` beyond
+-- its footprint, in world coordinates: the side named, or all four for "_".
+function side_sectors(frame, ctx, side, half_width, distance)
+  local pose, shapes = frame.pose, {}
+  for _, s in ipairs(SIDES) do
+    if side == "_" or side == s then
+      local direction = pose.yaw + SIDE_ANGLE[s]
+      shapes[#shapes + 1] = sector(pose.x, pose.y, ctx.robot.reach[s] + distance, direction - half_width,
+                                   direction + half_width)
+    end
+  end
+  return shapes
 end

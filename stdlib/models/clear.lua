@@ -26,12 +26,6 @@ model "clear" {
     return out
   end,
   draw = function(args, frame, ctx, p)
-    local shapes = {}
-    for _, side in ipairs(SIDES) do
-      if args[1] == "_" or args[1] == side then
-        shapes[#shapes + 1] = side_sector(frame, ctx, side, p.sector, p.distance)
-      end
-    end
-    return shapes
+    return side_sectors(frame, ctx, args[1], p.sector, p.distance)
   end,
 }

@@ -25,13 +25,7 @@ model "obstacle" {
   end,
   draw = function(args, frame, ctx, p)
     local reach = args[2] == "near" and p.near or p.far
-    local shapes = {}
-    for _, side in ipairs(SIDES) do
-      if args[1] == "_" or args[1] == side then
-        shapes[#shapes + 1] = side_sector(frame, ctx, side, p.sector, reach)
-      end
-    end
-    return shapes
+    return side_sectors(frame, ctx, args[1], p.sector, reach)
   end,
 }
 
