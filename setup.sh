@@ -17,6 +17,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev          # unit and golden tests
   libbenchmark-dev                   # bench/
   libcli11-dev                       # the spbd command line
+  nlohmann-json3-dev                 # recordings, edits as JSON, JSON traces read back
   libopencv-dev libopencv-contrib-dev  # world bitmaps, the overhead view, ArUco markers
   libeigen3-dev                      # geometry
   liblua5.4-dev                      # predicate models (stdlib/models/*.lua), embedded

@@ -1,6 +1,6 @@
 # The interpreter library (syntax, program, ...) and the spbd executable.
 # Every .cpp of the library's parts, less the unit tests beside them.
-set(SPBD_PARTS syntax program storage robot world perception control runtime)
+set(SPBD_PARTS syntax program storage robot world perception control runtime demo)
 set(SPBD_SOURCES)
 foreach(part ${SPBD_PARTS})
   file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
@@ -37,7 +37,7 @@ target_link_libraries(spbd_ompl INTERFACE ${OMPL_LIBRARIES})
 target_include_directories(spbd_interpreter
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(spbd_interpreter PRIVATE spbd_warnings ${OpenCV_LIBS} PkgConfig::Lua spbd_ompl)
+target_link_libraries(spbd_interpreter PRIVATE spbd_warnings ${OpenCV_LIBS} PkgConfig::Lua spbd_ompl nlohmann_json::nlohmann_json)
 target_include_directories(spbd_interpreter SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # Unit tests sit beside the code they test: every *_test.cpp of a part builds into that
