@@ -35,6 +35,7 @@ void MotionOrigin::begin(const robot::Pose2D& pose) {
   start_ = pose;
   last_yaw_ = pose.yaw;
   turned_ = 0;
+  ++changes_;
 }
 
 // Adds the smallest turn from the last heading: frames come at 10 Hz or faster, and no
@@ -42,6 +43,7 @@ void MotionOrigin::begin(const robot::Pose2D& pose) {
 void MotionOrigin::follow(const robot::Pose2D& pose) {
   turned_ += wrap(pose.yaw - last_yaw_);
   last_yaw_ = pose.yaw;
+  ++changes_;
 }
 
 robot::Pose2D best_pose(const robot::SensorFrame& frame) {

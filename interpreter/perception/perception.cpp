@@ -138,9 +138,10 @@ std::optional<ModelError> Perception::Impl::check(const Atom& atom, size_t i) co
 }
 
 std::optional<ModelError> Perception::Impl::push_lua_frame() {
-  if (lua_frame_ready_) return std::nullopt;
+  if (lua_frame_ready_ && lua_frame_origin_ == context_->origin.changes()) return std::nullopt;
   if (auto e = push_frame_tables(lua_, *frame_, *context_, scene_->reach)) return error_from(*e, {});
   lua_frame_ready_ = true;
+  lua_frame_origin_ = context_->origin.changes();
   return std::nullopt;
 }
 

@@ -56,6 +56,7 @@ class Perception::Impl {
   BeamDirections beams_;
   std::optional<Scene> scene_;
   bool lua_frame_ready_ = false;
+  unsigned long lua_frame_origin_ = 0;  // context_->origin.changes() when the frame was pushed
 };
 
 }  // namespace spbd::perception

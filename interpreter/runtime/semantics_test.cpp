@@ -48,10 +48,12 @@ std::vector<Example> examples(const std::string& doc) {
   return out;
 }
 
-std::string run(const std::string& text) {
+std::string run(const std::string& text, bool native = true) {
   program::CheckResult checked = program::check_text(text);
   if (!checked.ok()) return "does not check: " + checked.diagnostics[0].message + "\n";
-  auto created = perception::Perception::create();
+  perception::Options models;
+  models.native = native;
+  auto created = perception::Perception::create(models);
   testing::FakeRobot robot;
   PlaybackOptions options;
   options.max_time = 60;
@@ -80,6 +82,22 @@ TEST(Semantics, EveryExampleOfTheDocumentGivesItsTrace) {
     else EXPECT_EQ(trace, it->trace) << "in the example \"" << it->heading << "\"";
   }
   if (update) std::ofstream(document()) << doc;
+}
+
+// The Lua models are the specification of the native twins: through them alone, every
+// example plays back the same, tick for tick. A step that begins in the same tick as
+// the one before it ended measures its movedBy/turnedBy from its own start in Lua too.
+TEST(Semantics, EveryExampleGivesTheSameTraceThroughTheLuaModels) {
+  std::ifstream in(document());
+  ASSERT_TRUE(in) << document();
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  for (const Example& e : examples(buffer.str()))
+    EXPECT_EQ(run(e.task, false), run(e.task, true)) << "in the example \"" << e.heading << "\"";
+  const char* back_to_back =
+      "task a {\n  forward until movedBy(0.5)\n  forward until movedBy(0.5)\n"
+      "  turn_left until turnedBy(45)\n  turn_left until turnedBy(45)\n}\n";
+  EXPECT_EQ(run(back_to_back, false), run(back_to_back, true));
 }
 
 TEST(Semantics, TheRobotIsStoppedHoweverPlaybackEnds) {

@@ -59,11 +59,15 @@ class MotionOrigin {
   void follow(const robot::Pose2D& pose);
   const robot::Pose2D& start() const { return start_; }
   double turned() const { return turned_; }  // signed, radians, unwrapped
+  // Counts begin() and follow() calls: what Perception has seen of the origin is stale
+  // when this has moved on (a motor state may begin between two tests of one tick).
+  unsigned long changes() const { return changes_; }
 
  private:
   robot::Pose2D start_;
   double last_yaw_ = 0;
   double turned_ = 0;
+  unsigned long changes_ = 0;
 };
 
 // What a model knows beyond the frame.
