@@ -84,11 +84,14 @@ std::string chain(int depth) {
 
 // One tick of a deep program: every frame's breaks tested (natively), then the leaf's
 // guard. Reported per active node: the frames plus the atoms tested.
+// Range 1: 1 native models, 0 the Lua models alone.
 void BM_TickOverhead(benchmark::State& state) {
   int depth = static_cast<int>(state.range(0));
   program::CheckResult checked = program::check_text(chain(depth));
   if (!checked.ok()) return state.SkipWithError("the generated program does not check");
-  auto created = perception::Perception::create();
+  perception::Options models;
+  models.native = state.range(1) != 0;
+  auto created = perception::Perception::create(models);
   StillRobot robot;
   runtime::Playback playback(checked.program, *created.perception, robot);
   playback.begin("t0");
@@ -103,6 +106,6 @@ void BM_TickOverhead(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_TickOverhead)->Arg(100)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly();
+BENCHMARK(BM_TickOverhead)->Args({100, 1})->Args({100, 0})->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly();
 BENCHMARK(BM_BravePatrolling300s)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly();
 BENCHMARK_MAIN();

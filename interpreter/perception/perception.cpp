@@ -114,6 +114,7 @@ std::optional<size_t> Perception::Impl::index_of(std::string_view name) const {
 }
 
 void Perception::Impl::tuned(size_t i, const std::string& param, double value) {
+  ++looks_;  // earlier verdicts were made with the old value
   infos_[i].params[param] = value;
   if (natives_[i]) natives_[i]->configure(infos_[i].params);
 }
@@ -121,6 +122,7 @@ void Perception::Impl::tuned(size_t i, const std::string& param, double value) {
 void Perception::Impl::look(const robot::SensorFrame& frame, const Context& context) {
   frame_ = &frame;
   context_ = &context;
+  ++looks_;
   scene_.emplace(frame, context, beams_);
   lua_frame_ready_ = false;
 }
@@ -145,7 +147,34 @@ std::optional<ModelError> Perception::Impl::push_lua_frame() {
   return std::nullopt;
 }
 
+size_t AtomHash::operator()(const Atom& atom) const {
+  size_t h = std::hash<std::string>()(atom.predicate);
+  for (const Arg& a : atom.args) {
+    size_t k = a.kind == Arg::Kind::Number ? std::hash<double>()(a.number)
+               : a.kind == Arg::Kind::Word ? std::hash<std::string>()(a.word)
+                                           : 0x9e3779b9u;
+    h ^= k + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+  }
+  return h;
+}
+
 Verdict Perception::Impl::test(const Atom& atom) {
+  if (!scene_) return evaluate(atom);
+  unsigned long origin = context_->origin.changes();
+  auto found = verdicts_.find(atom);
+  if (found != verdicts_.end() && found->second.look == looks_ && found->second.origin == origin)
+    return found->second.verdict;
+  Verdict v = evaluate(atom);
+  if (found != verdicts_.end()) {
+    found->second = {v, looks_, origin};
+  } else {
+    if (verdicts_.size() >= 4096) verdicts_.clear();  // a program of generated atoms
+    verdicts_.emplace(atom, CachedVerdict{v, looks_, origin});
+  }
+  return v;
+}
+
+Verdict Perception::Impl::evaluate(const Atom& atom) {
   auto i = index_of(atom.predicate);
   if (!i) return {false, atom_error(atom, "there is no model of the predicate '" + atom.predicate + "'")};
   if (auto e = check(atom, *i)) return {false, e};

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -12,6 +13,18 @@
 #include "spbd/perception/perception.h"
 
 namespace spbd::perception {
+
+// An atom's hash, for the verdicts of one tick.
+struct AtomHash {
+  size_t operator()(const Atom& atom) const;
+};
+
+// A verdict, and the moment it holds for: the look() and the motion origin it was made in.
+struct CachedVerdict {
+  Verdict verdict;
+  unsigned long look = 0;
+  unsigned long origin = 0;
+};
 
 // What model "name" { ... } declared, checked.
 struct Declaration {
@@ -43,6 +56,7 @@ class Perception::Impl {
   void set_up_native(size_t i);
   std::optional<ModelError> check(const Atom& atom, size_t i) const;
   std::optional<ModelError> push_lua_frame();
+  Verdict evaluate(const Atom& atom);
 
   Options options_;
   LuaSandbox lua_;
@@ -57,6 +71,10 @@ class Perception::Impl {
   std::optional<Scene> scene_;
   bool lua_frame_ready_ = false;
   unsigned long lua_frame_origin_ = 0;  // context_->origin.changes() when the frame was pushed
+  // Each atom is tested once a tick: guards and the break conditions of nested tasks
+  // repeat atoms. A tuning or a new look() starts afresh; so does a new motion origin.
+  unsigned long looks_ = 0;
+  std::unordered_map<Atom, CachedVerdict, AtomHash> verdicts_;
 };
 
 }  // namespace spbd::perception

@@ -229,3 +229,44 @@ TEST(UserModels, PrintGoesToTheLog) {
 
 }  // namespace
 }  // namespace spbd::perception
+
+namespace spbd::perception {
+namespace {
+
+using namespace testing;
+
+// Guards and the break conditions of nested tasks repeat atoms: each is tested once a
+// tick, and tested again after a new look(), a new motion origin or a tuning.
+TEST(UserModels, AnAtomIsTestedOnceATickUnlessTheOriginOrATuningChanges) {
+  Loaded l("counted.lua", R"lua(
+model "counted" {
+  signature = "counted(d: distance)",
+  params = { scale = 1 },
+  test = function(args, frame, ctx, p)
+    print("tested")
+    return math.abs(frame.pose.x - ctx.start.x) * p.scale >= args[1]
+  end,
+}
+)lua");
+  auto tested = [&] { return l.p->take_printed().size(); };
+  Atom far = atom("counted", {Arg::of(0.5)});
+  l.ctx.origin.begin({0, 2, 0});
+  EXPECT_TRUE(l.p->test(far).holds);
+  EXPECT_TRUE(l.p->test(far).holds);
+  EXPECT_EQ(tested(), 1u);
+  EXPECT_TRUE(l.p->test(atom("counted", {Arg::of(0.25)})).holds);  // another atom
+  EXPECT_EQ(tested(), 1u);
+  l.ctx.origin.begin(l.frame.true_pose.value_or(l.frame.odometry));  // a motor state begins in this tick
+  EXPECT_FALSE(l.p->test(far).holds);
+  EXPECT_EQ(tested(), 1u);
+  ASSERT_TRUE(l.p->tune("counted", "scale", 1000));
+  EXPECT_FALSE(l.p->test(far).holds);
+  EXPECT_EQ(tested(), 1u);
+  l.p->look(l.frame, l.ctx);
+  EXPECT_FALSE(l.p->test(far).holds);
+  EXPECT_FALSE(l.p->test(far).holds);
+  EXPECT_EQ(tested(), 1u);
+}
+
+}  // namespace
+}  // namespace spbd::perception
