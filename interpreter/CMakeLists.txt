@@ -1,6 +1,6 @@
 # The interpreter library (syntax, program, ...) and the spbd executable.
 # Every .cpp of the library's parts, less the unit tests beside them.
-set(SPBD_PARTS syntax program storage robot world perception control runtime demo)
+set(SPBD_PARTS syntax program storage robot world perception control runtime demo session repl)
 set(SPBD_SOURCES)
 foreach(part ${SPBD_PARTS})
   file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
@@ -60,6 +60,9 @@ foreach(part ${SPBD_PARTS})
 endforeach()
 
 # The spbd executable: argument parsing and one file per subcommand, over the library.
-add_executable(spbd cli/main.cpp cli/check_command.cpp cli/fmt_command.cpp cli/sim_command.cpp cli/run_command.cpp)
+add_executable(spbd cli/main.cpp cli/check_command.cpp cli/fmt_command.cpp cli/sim_command.cpp cli/run_command.cpp
+                    cli/repl_command.cpp)
 target_include_directories(spbd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spbd PRIVATE spbd_interpreter spbd_warnings CLI11::CLI11)
+# The REPL's world when none is given: the example hall of the source tree.
+target_compile_definitions(spbd PRIVATE SPBD_EXAMPLE_WORLD="${PROJECT_SOURCE_DIR}/examples/worlds/patrol.world")

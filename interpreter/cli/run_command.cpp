@@ -44,13 +44,8 @@ int exit_status(runtime::Outcome outcome) {
 std::optional<program::CheckResult> read_program(const RunOptions& o, const perception::Perception& p) {
   storage::ReadResult read = storage::read_file(o.file, kMaxTaskFileBytes);
   if (!read.text) return std::cerr << "spbd run: " << read.error << "\n", std::nullopt;
-  std::vector<syntax::Diagnostic> ignored;
-  program::Catalog catalog = program::Catalog::standard();
-  program::Catalog models = program::Catalog::parse(p.catalog_text(), ignored);
-  for (const program::PredicateSignature& s : models.all())
-    if (!catalog.find(s.name)) catalog.add(s);  // the user's own predicates
   std::string text = *read.text;
-  program::CheckResult checked = program::check_text(std::move(text), catalog);
+  program::CheckResult checked = program::check_text(std::move(text), runtime::catalog_of(p));
   syntax::SourceText source(o.file, *read.text);
   std::cerr << syntax::render_all(checked.diagnostics, source);
   if (!checked.ok()) return std::nullopt;

@@ -1,4 +1,5 @@
-// Arguments typed by a user (spbd run --arg, the REPL's run), as playback binds them.
+// Arguments typed by a user (spbd run --arg, the REPL's run), as playback binds them;
+// the predicates a program may name.
 #include <charconv>
 #include <numbers>
 
@@ -45,6 +46,15 @@ std::optional<program::Value> argument_value(const program::Task& task, const st
     return std::nullopt;
   }
   return v;
+}
+
+program::Catalog catalog_of(const perception::Perception& perception) {
+  program::Catalog catalog = program::Catalog::standard();
+  std::vector<syntax::Diagnostic> ignored;  // the models' signatures were checked when declared
+  program::Catalog models = program::Catalog::parse(perception.catalog_text(), ignored);
+  for (const program::PredicateSignature& s : models.all())
+    if (!catalog.find(s.name)) catalog.add(s);
+  return catalog;
 }
 
 }  // namespace spbd::runtime

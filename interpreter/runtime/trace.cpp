@@ -55,8 +55,12 @@ std::string_view kind_name(TraceEvent::Kind kind) {
   return names[static_cast<size_t>(kind)];
 }
 
+std::string pose_text(const robot::Pose2D& p) {
+  return "(" + fixed(p.x, 2) + ", " + fixed(p.y, 2) + ", " + fixed(degrees(p.yaw), 0) + ")";
+}
+
 std::string to_text(const TraceEvent& e) {
-  std::string pose = "(" + fixed(e.pose.x, 2) + ", " + fixed(e.pose.y, 2) + ", " + fixed(degrees(e.pose.yaw), 0) + ")";
+  std::string pose = pose_text(e.pose);
   std::string line = fixed(e.time, 1);
   line.insert(0, line.size() < 7 ? 7 - line.size() : 0, ' ');
   line += "  " + pose;

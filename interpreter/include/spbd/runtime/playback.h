@@ -50,6 +50,8 @@ struct TraceEvent {
   std::string text;         // what happened, for a person
 };
 std::string_view kind_name(TraceEvent::Kind kind);
+// "(1.02, -0.50, 90)": metres with two decimals, whole degrees in (-180, 180], as traces write poses.
+std::string pose_text(const robot::Pose2D& pose);
 // "  12.30  [pose]  where  text", one line.
 std::string to_text(const TraceEvent& event);
 // One JSON object: {"t": 12.3, "event": "step", "task": ..., "where": ..., "text": ..., "pose": [x, y, a_deg]}
@@ -66,6 +68,9 @@ struct Result {
 // Nullopt, with `error` set, when the task has no such parameter or the text does not fit.
 std::optional<program::Value> argument_value(const program::Task& task, const std::string& name,
                                              const std::string& text, std::string& error);
+
+// The predicates a program may use with these models: the standard ones and the user's own.
+program::Catalog catalog_of(const perception::Perception& perception);
 
 class Playback {
  public:

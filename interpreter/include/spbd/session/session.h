@@ -1,0 +1,101 @@
+// A session: one world with its simulated robot, the predicate models, a .task
+// document, and the playback in progress. What the REPL and the studio share: each is
+// a front end that turns what the user types or touches into these calls.
+//
+// Every call answers with a Reply: whether it worked, and text for a person (a
+// diagnostic with file:line:col, a trace line, a list of facts). No call throws for
+// bad input; none leaves the robot moving when a playback ends.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spbd/robot/robot.h"
+#include "spbd/runtime/playback.h"
+
+namespace spbd::session {
+
+struct Options {
+  std::string world;                   // a Stage worldfile or a ROS map (.yaml)
+  std::optional<robot::Pose2D> start;  // on a map: where the robot starts
+  std::vector<std::string> model_files;
+  uint64_t seed = 1;
+  double max_time = 600;               // seconds of robot time a playback may take
+};
+
+struct Reply {
+  bool ok = true;
+  std::string text;  // for a person; may be empty; ends with a newline when not
+};
+
+// Where a piece of typed text came from, for diagnostics: "repl:12", the column of its
+// first byte in that line (1-based), and the whole line as typed (for the caret).
+struct TypedAt {
+  std::string name = "repl";
+  int line = 1;
+  int column = 1;
+  std::string typed;  // the whole line; empty: the text itself, from column 1
+};
+
+// How far to advance a playback.
+struct Advance {
+  enum class Until { End, Ticks, Transition, Seconds };
+  Until until = Until::End;
+  double amount = 0;  // ticks or seconds
+};
+
+class Session {
+ public:
+  // Loads the world and the models; errors (with file:line:col) in the reply, and no session.
+  static std::unique_ptr<Session> open(const Options& options, Reply& reply);
+  ~Session();
+
+  // --- the document --------------------------------------------------------------
+  Reply load(const std::string& path);
+  Reply save(const std::string& path = "");        // "": where it was loaded from
+  Reply check() const;
+  Reply formatted() const;                          // the canonical text, or why not
+  // Defines or redefines the tasks of `text` (one or more `task` definitions), exactly
+  // as typed: a task of the same name is replaced in place, a new one appended.
+  Reply define(const std::string& text, const TypedAt& at);
+  const std::string& path() const;
+  const std::string& text() const;
+  std::vector<std::string> task_names() const;
+  std::vector<std::string> predicate_names() const;
+
+  // --- playback ------------------------------------------------------------------
+  // Begins a task of the document; `args` as "name=value" (text units). Stops what ran.
+  Reply begin(const std::string& task, const std::vector<std::string>& args);
+  // Begins one command: "goto" (x, y), "move_by" (d), "turn_by" (a), "turn_to" (a), in
+  // metres and degrees; advance() then carries it out.
+  Reply drive(const std::string& command, const std::vector<double>& values);
+  // Advances the playback; `cancelled` is polled every tick (Ctrl-C): the playback
+  // pauses, the robot is stopped and waits. The reply says how it ended or where it is.
+  Reply advance(const Advance& how, const std::function<bool()>& cancelled = {});
+  Reply stop();
+  bool running() const;   // a playback has begun and not ended (paused or not)
+  std::string running_task() const;
+  // Each trace event as it happens.
+  void on_event(std::function<void(const runtime::TraceEvent&)> sink);
+
+  // --- the robot and its world -----------------------------------------------------
+  // `atom` as typed ("near(robot, _)"): whether it holds; with `_`, which atoms hold.
+  Reply query(const std::string& atom, const TypedAt& at);
+  Reply facts();           // every atom that holds now, with measured values
+  Reply show() const;      // pose, time, the running tasks, the last trace lines
+  Reply render(const std::string& png_path) const;
+  double time() const;     // robot time, seconds
+  robot::Pose2D pose() const;
+
+  class Impl;
+
+ private:
+  explicit Session(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace spbd::session

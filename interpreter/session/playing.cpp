@@ -1,0 +1,134 @@
+// The session's playback: beginning a task or a drive command, advancing it tick by
+// tick (to the end, a number of ticks or seconds, or the next transition), pausing
+// when the user cancels, stopping. The robot is stopped whenever playback pauses or ends.
+#include <cmath>
+
+#include "session/session_impl.h"
+#include "spbd/perception/world_objects.h"
+
+namespace spbd::session {
+
+namespace {
+
+Reply failure(std::string text) {
+  if (!text.empty() && text.back() != '\n') text += '\n';
+  return {false, std::move(text)};
+}
+
+}  // namespace
+
+Reply Session::begin(const std::string& task, const std::vector<std::string>& args) {
+  if (impl_->text.empty()) return failure("there are no tasks yet: define one (task name { ... }) or load FILE.task");
+  if (!impl_->checked->ok()) return failure("the tasks have errors; check shows them");
+  const program::Task* t = impl_->checked->program.find(task);
+  if (!t) {
+    std::string names;
+    for (const std::string& n : task_names()) names += (names.empty() ? "" : ", ") + n;
+    return failure("there is no task named '" + task + "'" + (names.empty() ? "" : " (tasks: " + names + ")"));
+  }
+  std::map<std::string, program::Value> bound;
+  for (const std::string& a : args) {
+    size_t eq = a.find('=');
+    if (eq == std::string::npos) return failure("an argument is name=value, not '" + a + "'");
+    std::string error;
+    auto v = runtime::argument_value(*t, a.substr(0, eq), a.substr(eq + 1), error);
+    if (!v) return failure(error);
+    bound[a.substr(0, eq)] = *v;
+  }
+  return impl_->begin_program(impl_->checked, task, bound, impl_->path.empty() ? "session" : impl_->path);
+}
+
+Reply Session::drive(const std::string& command, const std::vector<double>& values) {
+  std::string args;
+  for (double v : values) args += (args.empty() ? "" : ", ") + number_text(v);
+  std::string text = "task drive { " + command + "(" + args + ") }\n";
+  auto checked = std::make_shared<const program::CheckResult>(program::check_text(text, impl_->catalog));
+  if (!checked->ok()) return failure(checked->diagnostics.front().message);
+  return impl_->begin_program(checked, "drive", {}, "");
+}
+
+Reply Session::Impl::begin_program(std::shared_ptr<const program::CheckResult> program, const std::string& task,
+                                   const std::map<std::string, program::Value>& args, const std::string& file_name) {
+  playback.reset();  // stops the robot if something ran
+  playing = std::move(program);
+  runtime::PlaybackOptions o;
+  o.max_time = options.max_time;
+  o.map = &map;
+  o.objects = perception::objects_of(sim.world());
+  o.seed = options.seed;
+  o.file_name = file_name.empty() ? "drive" : file_name;
+  playback = std::make_unique<runtime::Playback>(playing->program, perception, sim.robot(0), o);
+  double begun_at = sim.time();
+  bool driving = file_name.empty();
+  playback->on_event([this, begun_at, driving](runtime::TraceEvent e) {
+    e.time += begun_at;  // the session's robot time, as its prompt shows
+    if (driving && e.kind == runtime::TraceEvent::Kind::Start) return;  // "run drive": the wrapper task
+    if (driving) e.where.clear();
+    if (e.kind == runtime::TraceEvent::Kind::Holds || e.kind == runtime::TraceEvent::Kind::Break ||
+        e.kind == runtime::TraceEvent::Kind::Branch)
+      transition_seen = true;
+    trace_lines.push_back(runtime::to_text(e));
+    if (trace_lines.size() > kTraceLinesKept) trace_lines.pop_front();
+    if (sink) sink(e);
+  });
+  playback->begin(task, args);
+  if (playback->outcome() != runtime::Outcome::Running) return end_of(playback->result());
+  return {true, ""};
+}
+
+Reply Session::advance(const Advance& how, const std::function<bool()>& cancelled) {
+  auto& pb = impl_->playback;
+  if (!pb || pb->outcome() != runtime::Outcome::Running) return failure("nothing is running: run NAME first");
+  double until = time() + how.amount;
+  long ticks = 0;
+  impl_->transition_seen = false;
+  while (true) {
+    runtime::Outcome o = pb->tick();
+    robot::Pose2D p = pose();
+    impl_->trail.push_back({p.x, p.y});
+    ++ticks;
+    if (o != runtime::Outcome::Running) return impl_->end_of(pb->result());
+    bool done = (how.until == Advance::Until::Ticks && ticks >= std::lround(how.amount)) ||
+                (how.until == Advance::Until::Seconds && time() >= until - 1e-9) ||
+                (how.until == Advance::Until::Transition && impl_->transition_seen);
+    bool interrupted = cancelled && cancelled();
+    if (done || interrupted) {
+      impl_->sim.robot(0).stop();
+      return {true, std::string(interrupted ? "paused" : "at") + " " + number_text(time()) + " s, " +
+                        runtime::pose_text(p) + ": " + running_task() + "\n"};
+    }
+  }
+}
+
+Reply Session::Impl::end_of(const runtime::Result& result) {
+  std::string said = std::string(runtime::outcome_name(result.outcome));
+  if (!result.reason.empty() && result.reason.rfind(said, 0) == 0) said = result.reason;  // "stopped by the user"
+  else if (!result.reason.empty()) said += ": " + result.reason;
+  said += " at " + number_text(sim.time()) + " s, " + runtime::pose_text(perception::best_pose(sim.robot(0).sense())) + "\n";
+  bool good = result.outcome == runtime::Outcome::Completed || result.outcome == runtime::Outcome::Broken;
+  playback.reset();
+  sim.robot(0).stop();
+  context.origin.begin(perception::best_pose(sim.robot(0).sense()));
+  return {good, said};
+}
+
+Reply Session::stop() {
+  if (!impl_->playback) return {true, ""};
+  impl_->playback->stop();
+  return impl_->end_of(impl_->playback->result());
+}
+
+bool Session::running() const { return impl_->playback != nullptr; }
+
+std::string Session::running_task() const {
+  if (!impl_->playback) return "";
+  std::vector<std::string> where = impl_->playback->where();
+  return where.empty() ? "" : where.back();
+}
+
+void Session::on_event(std::function<void(const runtime::TraceEvent&)> sink) { impl_->sink = std::move(sink); }
+
+double Session::time() const { return impl_->sim.time(); }
+robot::Pose2D Session::pose() const { return impl_->sim.true_pose(0); }
+
+}  // namespace spbd::session

@@ -1,0 +1,189 @@
+// The session's world and document: opening, loading, saving, checking, formatting,
+// and defining tasks exactly as typed.
+#include <cmath>
+#include <cstdio>
+
+#include "session/session_impl.h"
+#include "spbd/perception/world_objects.h"
+#include "spbd/runtime/playback.h"
+#include "spbd/storage/files.h"
+#include "spbd/syntax/format.h"
+#include "spbd/syntax/parser.h"
+#include "spbd/syntax/views.h"
+#include "spbd/world/loader.h"
+
+namespace spbd::session {
+
+namespace {
+
+constexpr size_t kMaxTaskFileBytes = size_t{64} << 20;
+
+Reply failure(std::string text) {
+  if (!text.empty() && text.back() != '\n') text += '\n';
+  return {false, std::move(text)};
+}
+
+// The tasks of a parsed text, with their byte ranges.
+struct TaskText {
+  std::string name;
+  syntax::Span span;
+};
+
+std::vector<TaskText> tasks_of(const syntax::SyntaxTree& tree) {
+  std::vector<TaskText> out;
+  for (syntax::TaskView t : syntax::FileView(tree.root()).tasks()) out.push_back({std::string(t.name()), t.span()});
+  return out;
+}
+
+}  // namespace
+
+std::string number_text(double n) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", std::abs(n) < 0.005 ? 0.0 : n);
+  std::string s = buf;
+  while (s.back() == '0') s.pop_back();
+  if (s.back() == '.') s.pop_back();
+  return s;
+}
+
+Session::Impl::Impl(Options o, world::World w, perception::Perception p)
+    : options(std::move(o)), sim(std::move(w), options.seed), map(world::map_of(sim.world())),
+      perception(std::move(p)), catalog(runtime::catalog_of(perception)) {
+  context.robot = &sim.robot(0).description();
+  context.objects = perception::objects_of(sim.world());
+  context.map = &map;
+  context.origin.begin(perception::best_pose(sim.robot(0).sense()));
+  recheck();
+}
+
+void Session::Impl::recheck() {
+  checked = std::make_shared<const program::CheckResult>(program::check_text(text, catalog));
+}
+
+std::unique_ptr<Session> Session::open(const Options& options, Reply& reply) {
+  perception::Options models;
+  models.model_files = options.model_files;
+  auto created = perception::Perception::create(models);
+  std::string errors;
+  for (const perception::ModelError& e : created.errors) errors += e.text() + "\n";
+  if (!created.perception) return reply = failure(errors), nullptr;
+  world::WorldDiagnostics ds;
+  world::LoadOptions load;
+  load.start = options.start;
+  std::optional<world::World> w = world::load_world(options.world, load, ds);
+  reply.text = ds.render();
+  if (!w) return reply.ok = false, nullptr;
+  if (w->robots.empty()) return reply = failure(reply.text + options.world + ": the world has no robot"), nullptr;
+  auto impl = std::make_unique<Impl>(options, std::move(*w), std::move(*created.perception));
+  return std::unique_ptr<Session>(new Session(std::move(impl)));
+}
+
+Session::Session(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Session::~Session() = default;
+
+Reply Session::load(const std::string& path) {
+  storage::ReadResult read = storage::read_file(path, kMaxTaskFileBytes);
+  if (!read.text) return failure(read.error);
+  stop();
+  impl_->path = path;
+  impl_->text = std::move(*read.text);
+  impl_->recheck();
+  Reply r = check();
+  r.text = "loaded " + path + " (" + std::to_string(task_names().size()) + " tasks)\n" + r.text;
+  return r;
+}
+
+Reply Session::save(const std::string& path) {
+  std::string to = path.empty() ? impl_->path : path;
+  if (to.empty()) return failure("save where? the session has no file yet: save FILE.task");
+  std::string error = storage::save_atomically(to, impl_->text);
+  if (!error.empty()) return failure(error);
+  impl_->path = to;
+  return {true, "saved " + to + "\n"};
+}
+
+Reply Session::check() const {
+  const auto& ds = impl_->checked->diagnostics;
+  syntax::SourceText source(impl_->path.empty() ? "session" : impl_->path, impl_->text);
+  std::string text = syntax::render_all(ds, source);
+  if (impl_->text.empty()) return {true, "no tasks yet: type one (task name { ... }) or load FILE.task\n"};
+  return {impl_->checked->ok(), text.empty() ? "no problems\n" : text};
+}
+
+Reply Session::formatted() const {
+  if (impl_->text.empty()) return {true, "no tasks yet\n"};
+  if (!impl_->checked->program.tree) return failure("nothing to format");
+  std::optional<std::string> text = syntax::format(*impl_->checked->program.tree);
+  if (!text) return failure("the text has syntax errors; check shows them");
+  return {true, *text};
+}
+
+Reply Session::define(const std::string& typed, const TypedAt& at) {
+  syntax::ParseResult parsed = syntax::parse(typed);
+  if (!parsed.ok()) return failure(impl_->render_typed(parsed.diagnostics, 0, typed, at));
+  std::vector<TaskText> defined = tasks_of(*parsed.tree);
+  if (defined.empty()) return failure(at.name + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
+                                      ": error: expected a task definition: task name { ... }");
+  stop();
+  std::string& doc = impl_->text;
+  std::string said;
+  for (const TaskText& d : defined) {
+    std::string body = typed.substr(d.span.begin, d.span.end - d.span.begin);
+    syntax::ParseResult current = syntax::parse(doc);
+    std::optional<syntax::Span> old;
+    for (const TaskText& t : tasks_of(*current.tree))
+      if (t.name == d.name) old = t.span;
+    if (old) {
+      doc.replace(old->begin, old->end - old->begin, body);
+    } else {
+      if (!doc.empty() && doc.back() != '\n') doc += '\n';
+      if (!doc.empty()) doc += '\n';
+      doc += body + "\n";
+    }
+    said += (old ? "redefined " : "defined ") + d.name + "\n";
+  }
+  impl_->recheck();
+  Reply problems = check();
+  if (!impl_->checked->ok()) return failure(said + problems.text);
+  return {true, said};
+}
+
+const std::string& Session::path() const { return impl_->path; }
+const std::string& Session::text() const { return impl_->text; }
+
+std::vector<std::string> Session::task_names() const {
+  std::vector<std::string> names;
+  if (impl_->checked->program.tree)
+    for (const TaskText& t : tasks_of(*impl_->checked->program.tree)) names.push_back(t.name);
+  return names;
+}
+
+std::vector<std::string> Session::predicate_names() const {
+  std::vector<std::string> names;
+  for (const perception::ModelInfo& m : impl_->perception.models()) names.push_back(m.name);
+  return names;
+}
+
+// The fragment placed where it was typed (blank lines, then the line it was typed in),
+// so that a diagnostic's line and column are those of the typed line.
+std::string Session::Impl::render_typed(const std::vector<syntax::Diagnostic>& ds, size_t fragment_begin,
+                                        const std::string& fragment, const TypedAt& at) const {
+  size_t lines_before = static_cast<size_t>(std::max(at.line - 1, 0));
+  std::string line = at.typed.empty() ? fragment : at.typed;
+  size_t column = at.typed.empty() ? 0 : static_cast<size_t>(std::max(at.column - 1, 0));
+  std::string placed = std::string(lines_before, '\n') + line;
+  syntax::SourceText source(at.name, placed);
+  std::string out;
+  for (syntax::Diagnostic d : ds) {
+    auto shift = [&](uint32_t offset) {
+      long o = static_cast<long>(offset) - static_cast<long>(fragment_begin);
+      return static_cast<uint32_t>(std::clamp<long>(o, 0, static_cast<long>(fragment.size())) + lines_before + column);
+    };
+    d.begin = shift(d.begin), d.end = shift(d.end);
+    for (auto& n : d.notes) n.offset = shift(n.offset);
+    out += syntax::render(d, source);
+  }
+  return out;
+}
+
+}  // namespace spbd::session

@@ -1,0 +1,57 @@
+// The session's insides, shared by its three files: the document (session.cpp), playback
+// and driving (playing.cpp), and what the robot perceives and shows (looking.cpp).
+#pragma once
+
+#include <deque>
+#include <memory>
+
+#include "spbd/perception/perception.h"
+#include "spbd/program/program.h"
+#include "spbd/session/session.h"
+#include "spbd/syntax/diagnostic.h"
+#include "spbd/world/occupancy_grid.h"
+#include "spbd/world/simulator.h"
+
+namespace spbd::session {
+
+inline constexpr size_t kTraceLinesKept = 200;
+
+class Session::Impl {
+ public:
+  Impl(Options options, world::World world, perception::Perception perception);
+
+  Options options;
+  world::Simulator sim;
+  world::OccupancyGrid map;
+  perception::Perception perception;
+  perception::Context context;                // for queries outside a playback
+  robot::SensorFrame frame;                   // what queries look at
+  program::Catalog catalog;
+
+  std::string path;                           // the document's file, "" before a save
+  std::string text;                           // the document, exactly as loaded or typed
+  std::shared_ptr<const program::CheckResult> checked;  // the document, checked
+
+  // The playback in progress and the program it runs (the document, or a drive).
+  std::shared_ptr<const program::CheckResult> playing;
+  std::unique_ptr<runtime::Playback> playback;
+  std::function<void(const runtime::TraceEvent&)> sink;
+  std::deque<std::string> trace_lines;        // the last ones, for show()
+  std::vector<robot::Point2D> trail;          // where the robot went, for render()
+  bool transition_seen = false;               // advance(Transition) waits for one
+
+  void recheck();
+  Reply begin_program(std::shared_ptr<const program::CheckResult> program, const std::string& task,
+                      const std::map<std::string, program::Value>& args, const std::string& file_name);
+  Reply end_of(const runtime::Result& result);
+  void look();
+  // A fragment typed by the user, put inside `before` + fragment + `after` to parse it:
+  // its diagnostics rendered at the fragment's place in the typed line.
+  std::string render_typed(const std::vector<syntax::Diagnostic>& ds, size_t fragment_begin,
+                           const std::string& fragment, const TypedAt& at) const;
+};
+
+// `n` with at most two decimals, no trailing zeros: 1.5, 2, -0.25.
+std::string number_text(double n);
+
+}  // namespace spbd::session
