@@ -54,9 +54,9 @@ void LineEditor::raw(bool on) {
     r.c_iflag &= ~static_cast<tcflag_t>(IXON | ICRNL);
     r.c_cc[VMIN] = 1;
     r.c_cc[VTIME] = 0;
-    if (tcsetattr(in_, TCSAFLUSH, &r) == 0) raw_ = true;
+    if (tcsetattr(in_, TCSADRAIN, &r) == 0) raw_ = true;  // keeps what was typed ahead
   } else {
-    tcsetattr(in_, TCSAFLUSH, &saved_->mode);
+    tcsetattr(in_, TCSADRAIN, &saved_->mode);
     raw_ = false;
   }
 }
