@@ -26,3 +26,9 @@ target_link_libraries(spbd_bench_perception PRIVATE benchmark::benchmark spbd_in
 add_executable(spbd_bench_playback playback_bench.cpp)
 target_compile_definitions(spbd_bench_playback PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(spbd_bench_playback PRIVATE benchmark::benchmark spbd_interpreter spbd_warnings)
+
+# The REPL: opening a session on the example hall, and the commands that do not advance
+# robot time (targets, issue 7: start within 300 ms, the prompt back within 50 ms).
+add_executable(spbd_bench_repl repl_bench.cpp)
+target_compile_definitions(spbd_bench_repl PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(spbd_bench_repl PRIVATE benchmark::benchmark spbd_interpreter spbd_warnings)
