@@ -48,6 +48,7 @@ foreach(part ${SPBD_PARTS})
   if(part_tests)
     add_executable(spbd_${part}_tests ${part_tests})
     target_include_directories(spbd_${part}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(spbd_${part}_tests PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_include_directories(spbd_${part}_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     target_link_libraries(spbd_${part}_tests PRIVATE spbd_interpreter spbd_warnings GTest::gtest_main ${OpenCV_LIBS}
                                                      PkgConfig::Lua)
