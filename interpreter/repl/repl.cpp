@@ -112,7 +112,11 @@ std::vector<Repl::Word> Repl::words_of(const std::string& line) {
     while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
     if (i >= line.size() || line[i] == '#') break;
     size_t start = i;
-    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    int depth = 0;  // an atom with spaces, "at(1.02, 0.00)", is one word
+    while (i < line.size() && (depth > 0 || !std::isspace(static_cast<unsigned char>(line[i])))) {
+      depth += line[i] == '(' ? 1 : line[i] == ')' && depth > 0 ? -1 : 0;
+      ++i;
+    }
     out.push_back({line.substr(start, i - start), static_cast<int>(start) + 1});
   }
   return out;
