@@ -2,16 +2,14 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
-#include <numbers>
 #include <thread>
 
 #include "cli/commands.h"
-#include "spbd/perception/world_objects.h"
+#include "cli/simulation.h"
 #include "spbd/program/program.h"
 #include "spbd/runtime/playback.h"
 #include "spbd/storage/files.h"
 #include "spbd/syntax/diagnostic.h"
-#include "spbd/world/loader.h"
 #include "spbd/world/overhead_view.h"
 #include "spbd/world/simulator.h"
 
@@ -81,26 +79,18 @@ int render(const world::Simulator& sim, const std::string& path, std::vector<rob
 }
 
 int play(const RunOptions& o) {
-  perception::Options po;
-  po.model_files = o.models;
-  auto created = perception::Perception::create(po);
-  for (const perception::ModelError& e : created.errors) std::cerr << e.text() << "\n";
-  if (!created.perception) return kExitDiagnostics;
-  auto checked = read_program(o, *created.perception);
+  std::optional<perception::Perception> perception = load_perception(o.models);
+  if (!perception) return kExitDiagnostics;
+  auto checked = read_program(o, *perception);
   if (!checked) return kExitDiagnostics;
   const program::Task* task = o.task.empty() ? &checked->program.tasks.back() : checked->program.find(o.task);
   if (!task) return std::cerr << "spbd run: " << o.file << " has no task named '" << o.task << "'\n", kExitUsage;
   auto args = read_args(o, *task);
   if (!args) return kExitUsage;
 
-  world::WorldDiagnostics ds;
-  world::LoadOptions load;
-  if (o.start.size() == 3) load.start = robot::Pose2D{o.start[0], o.start[1], o.start[2] * std::numbers::pi / 180};
-  std::optional<world::World> w = world::load_world(o.world, load, ds);
-  std::cerr << ds.render();
-  if (!w) return kExitDiagnostics;
-  if (w->robots.empty()) return std::cerr << "spbd run: " << o.world << ": the world has no robot\n", kExitDiagnostics;
-  world::Simulator sim(std::move(*w), o.seed);
+  std::optional<Simulation> simulation = load_simulation("run", o.world, o.start, o.seed);
+  if (!simulation) return kExitDiagnostics;
+  world::Simulator& sim = *simulation->sim;
 
   std::ofstream file;
   if (!o.trace_file.empty() && !(file.open(o.trace_file), file))
@@ -109,13 +99,12 @@ int play(const RunOptions& o) {
 
   runtime::PlaybackOptions options;
   options.max_time = o.max_time;
-  world::OccupancyGrid map = world::map_of(sim.world());
-  options.map = &map;
-  options.objects = perception::objects_of(sim.world());
+  options.map = &simulation->map;
+  options.objects = simulation->objects;
   options.seed = o.seed;
   options.file_name = o.file;
   std::vector<robot::Point2D> trail;
-  runtime::Playback playback(checked->program, *created.perception, sim.robot(0), options);
+  runtime::Playback playback(checked->program, *perception, sim.robot(0), options);
   playback.on_event([&](const runtime::TraceEvent& e) {
     out << (o.trace == "jsonl" ? runtime::to_jsonl(e) : runtime::to_text(e)) << "\n";
   });
@@ -126,7 +115,7 @@ int play(const RunOptions& o) {
     trail.push_back({p.x, p.y});
     if (o.realtime) std::this_thread::sleep_until(started + std::chrono::duration<double>(sim.time()));
   }
-  for (const std::string& line : created.perception->take_printed()) std::cerr << line << "\n";
+  for (const std::string& line : perception->take_printed()) std::cerr << line << "\n";
   int status = exit_status(playback.outcome());
   if (!o.render.empty() && render(sim, o.render, std::move(trail)) != kExitOk && status == kExitOk) status = kExitUsage;
   return status;

@@ -1,0 +1,180 @@
+// spbd demo record | compile: record a demonstration on the simulated robot, and
+// compile a recording to a .task program with guessed guards.
+#include <filesystem>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "cli/simulation.h"
+#include "spbd/control/planner.h"
+#include "spbd/demo/compile.h"
+#include "spbd/demo/recorder.h"
+#include "spbd/storage/files.h"
+
+namespace spbd::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitTimedOut = 3;
+constexpr int kExitFailed = 4;
+constexpr size_t kMaxInputBytes = size_t{256} << 20;
+
+struct RecordOptions {
+  std::string world, waypoints, drive, velocity_log, out;
+  std::vector<std::string> models;
+  std::vector<double> start;
+  uint64_t seed = 1;
+  double max_time = 600;
+};
+
+struct CompileOptions {
+  std::string recording, name, out;
+  bool force = false, explain = false;
+};
+
+// The driver the options ask for, with its source read and checked; null (errors
+// printed) when the options or the file are wrong.
+std::unique_ptr<demo::Driver> make_driver(const RecordOptions& o, const Simulation& s) {
+  int given = !o.waypoints.empty() + !o.drive.empty() + !o.velocity_log.empty();
+  if (given != 1)
+    return std::cerr << "spbd demo record: give one of --waypoints, --drive or --velocity-log\n", nullptr;
+  std::vector<syntax::Diagnostic> ds;
+  if (!o.waypoints.empty()) {
+    auto points = demo::parse_waypoints(o.waypoints, ds);
+    std::cerr << syntax::render_all(ds, syntax::SourceText("--waypoints", o.waypoints));
+    if (!points) return nullptr;
+    const robot::RobotDescription& robot = s.sim->robot(0).description();
+    control::PlannerOptions po;
+    po.seed = static_cast<uint32_t>(o.seed);
+    return demo::drive_to_waypoints(*points, control::Planner(s.map, robot.radius, po), robot.limits);
+  }
+  const std::string& path = o.drive.empty() ? o.velocity_log : o.drive;
+  storage::ReadResult read = storage::read_file(path, kMaxInputBytes);
+  if (!read.text) return std::cerr << "spbd demo record: " << read.error << "\n", nullptr;
+  std::unique_ptr<demo::Driver> driver;
+  if (!o.drive.empty()) {
+    if (auto script = demo::parse_drive_script(*read.text, ds)) driver = demo::drive_by_script(std::move(*script));
+  } else if (auto log = demo::parse_velocity_log(*read.text, ds)) {
+    driver = demo::drive_by_log(std::move(*log));
+  }
+  std::cerr << syntax::render_all(ds, syntax::SourceText(path, *read.text));
+  return driver;
+}
+
+int exit_status(demo::Recorder::Ending ending) {
+  switch (ending) {
+    case demo::Recorder::Ending::TimedOut: return kExitTimedOut;
+    case demo::Recorder::Ending::Failed: return kExitFailed;
+    default: return kExitOk;
+  }
+}
+
+int record(const RecordOptions& o) {
+  std::optional<perception::Perception> perception = load_perception(o.models);
+  if (!perception) return kExitDiagnostics;
+  std::optional<Simulation> s = load_simulation("demo record", o.world, o.start, o.seed);
+  if (!s) return kExitDiagnostics;
+  std::unique_ptr<demo::Driver> driver = make_driver(o, *s);
+  if (!driver) return kExitUsage;
+  demo::RecordingWriter writer(o.out);
+  if (!writer.error().empty()) return std::cerr << "spbd demo record: " << writer.error() << "\n", kExitUsage;
+
+  robot::Robot& robot = s->sim->robot(0);
+  perception::Context context;
+  context.robot = &robot.description();
+  context.objects = s->objects;
+  context.map = &s->map;
+  demo::RecorderOptions options;
+  options.max_time = o.max_time;
+  demo::Recorder recorder(robot, *perception, std::move(context), options);
+  recorder.on_line([&](const std::string& line) { writer.add(line); });
+  demo::RecordingHeader header;
+  header.world = o.world;
+  header.seed = o.seed;
+  header.robot = robot.description().name;
+  const demo::Recording& r = recorder.record(*driver, header);
+
+  std::string error = writer.error().empty() ? writer.finish() : writer.error();
+  if (!error.empty()) return std::cerr << "spbd demo record: " << error << "\n", kExitUsage;
+  std::cout << "recorded " << r.transitions.size() << " transitions in " << r.end->time << " s (" << r.end->reason
+            << "): " << o.out << "\n";
+  return exit_status(recorder.ending());
+}
+
+// The recording as the task file names it: relative to the task file's folder, so the
+// two can move together.
+std::string recording_path_from(const std::string& recording, const std::string& out) {
+  std::error_code ec;
+  fs::path rec = fs::weakly_canonical(fs::absolute(recording, ec), ec);
+  fs::path folder = fs::weakly_canonical(fs::absolute(out, ec), ec).parent_path();
+  fs::path relative = rec.lexically_relative(folder);
+  return ec || relative.empty() ? recording : relative.generic_string();
+}
+
+int compile(const CompileOptions& o) {
+  storage::ReadResult read = storage::read_file(o.recording, kMaxInputBytes);
+  if (!read.text) return std::cerr << "spbd demo compile: " << read.error << "\n", kExitUsage;
+  demo::ReadRecording rr = demo::read_recording(*read.text);
+  std::cerr << syntax::render_all(rr.diagnostics, syntax::SourceText(o.recording, *read.text));
+  if (!rr.recording) return kExitDiagnostics;
+  std::string name = o.name.empty() ? demo::task_name_for(o.recording) : o.name;
+  if (auto bad = demo::bad_task_name(name)) return std::cerr << "spbd demo compile: " << *bad << "\n", kExitUsage;
+  if (o.explain)
+    for (size_t i = 0; i < rr.recording->transitions.size(); ++i) {
+      const demo::Transition& t = rr.recording->transitions[i];
+      demo::GuessedStep g = demo::guess_step(*rr.recording, i);
+      std::cout << "transition " << i << " (" << program::motor_state_name(t.from) << " -> "
+                << program::motor_state_name(t.to) << "): " << (g.kept ? "kept" : "left out") << ", " << g.why << "\n";
+    }
+  std::string from = o.out == "-" ? o.recording : recording_path_from(o.recording, o.out);
+  std::string text = demo::compile(*rr.recording, name, from);
+  if (o.out == "-") return std::cout << text, kExitOk;
+  if (!o.force && fs::exists(o.out))
+    return std::cerr << "spbd demo compile: '" << o.out << "' exists; give --force to overwrite it\n", kExitUsage;
+  std::string error = storage::save_atomically(o.out, text);
+  if (!error.empty()) return std::cerr << "spbd demo compile: " << error << "\n", kExitUsage;
+  return kExitOk;
+}
+
+void add_record(CLI::App& demo, std::shared_ptr<RecordOptions> o) {
+  auto* cmd = demo.add_subcommand("record", "Drive the simulated robot and record the demonstration.");
+  cmd->add_option("--world", o->world, "a Stage worldfile (.world) or a ROS map (.yaml)")->required();
+  cmd->add_option("--waypoints", o->waypoints, "\"x,y x,y ...\": drive to each place in turn (metres), through goto");
+  cmd->add_option("--drive", o->drive, "a drive script: lines 'STATE SECONDS', e.g. 'forward 2.5'");
+  cmd->add_option("--velocity-log", o->velocity_log, "a velocity log: lines 't linear angular' (s, m/s, rad/s)");
+  cmd->add_option("--start", o->start, "x,y,a: where the robot starts on a map (metres, degrees)")->delimiter(',')->expected(3);
+  cmd->add_option("--models", o->models, "a Lua file of predicate models; repeatable")
+      ->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--seed", o->seed, "the seed of all randomness (default 1)");
+  cmd->add_option("--max-time", o->max_time, "seconds of robot time before the recording ends (default 600)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("-o,--output", o->out, "the recording to write (JSON Lines; FILE.partial while it runs)")->required();
+  cmd->footer("Exit status: 0 recorded, 1 errors in the world or a model, 2 bad usage or unreadable files,\n"
+              "3 the time limit ended it, 4 a goto failed (the recording up to there is written).");
+}
+
+void add_compile(CLI::App& demo, std::shared_ptr<CompileOptions> o) {
+  auto* cmd = demo.add_subcommand("compile", "Compile a recording to a .task program, each guard a guess.");
+  cmd->add_option("recording", o->recording, "the recording (from spbd demo record)")->required();
+  cmd->add_option("--name", o->name, "the task's name (default: from the recording's file name)");
+  cmd->add_option("-o,--output", o->out, "the .task file to write, or - for standard output")->required();
+  cmd->add_flag("--force", o->force, "overwrite the .task file if it exists");
+  cmd->add_flag("--explain", o->explain, "say for each transition which rule guessed its step");
+  cmd->footer("Exit status: 0 written, 1 the recording is not readable, 2 bad usage or files.");
+}
+
+}  // namespace
+
+Run add_demo(CLI::App& app) {
+  auto* cmd = app.add_subcommand("demo", "Record a demonstration; compile a recording to a .task program.");
+  cmd->require_subcommand(1);
+  cmd->footer("Run 'spbd demo record --help' or 'spbd demo compile --help' for their options.\n"
+              "docs/demonstration.md says how a recording is made and how its guards are guessed.");
+  auto r = std::make_shared<RecordOptions>();
+  auto c = std::make_shared<CompileOptions>();
+  add_record(*cmd, r);
+  add_compile(*cmd, c);
+  return [cmd, r, c] { return cmd->got_subcommand("record") ? record(*r) : compile(*c); };
+}
+
+}  // namespace spbd::cli

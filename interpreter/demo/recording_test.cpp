@@ -1,0 +1,171 @@
+// The recording file: written and read back; foreign, newer, bad and cut-short files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "spbd/demo/recording.h"
+
+namespace spbd::demo {
+namespace {
+
+Recording sample() {
+  Recording r;
+  r.header.world = "examples/worlds/patrol.world";
+  r.header.seed = 7;
+  r.header.robot = "pioneer";
+  r.header.start = {0, 0, 1.570796};
+  r.header.waypoints = {{0, 1}, {-1, 1}};
+  Transition t;
+  t.time = 0.2;
+  t.pose = {0, 0.01, 1.570796};
+  t.from = MotorState::Neutral;
+  t.to = MotorState::Forward;
+  t.observed = {{{"at", {perception::Arg::of(0.0), perception::Arg::of(0.01)}}, "at(0, 0.01)"},
+                {{"near", {perception::Arg::of(std::string("robot")), perception::Arg::of(std::string("crate"))}},
+                 "near(robot, crate)"}};
+  r.transitions.push_back(t);
+  t.time = 3.5;
+  t.pose = {0, 1, 1.570796};
+  t.from = MotorState::Forward;
+  t.to = MotorState::Neutral;
+  t.waypoint = 0;
+  t.observed = {{{"clear", {perception::Arg::any()}}, "clear(_)"}};
+  r.transitions.push_back(t);
+  r.path = {{0, {0, 0, 1.570796}}, {0.5, {0, 0.1, 1.570796}}};
+  r.end = RecordingEnd{3.6, {0, 1, 1.570796}, "the last waypoint was reached"};
+  return r;
+}
+
+// The diagnostics of reading `text`, rendered as spbd prints them.
+std::string diagnostics_of(const std::string& text) {
+  ReadRecording rr = read_recording(text);
+  return syntax::render_all(rr.diagnostics, syntax::SourceText("rec.json", text));
+}
+
+TEST(Recording, TheFileIsOneJsonObjectALine) {
+  std::string text = recording_text(sample());
+  std::istringstream in(text);
+  std::string first, second;
+  std::getline(in, first);
+  std::getline(in, second);
+  EXPECT_EQ(first,
+            R"({"driven_by":"waypoints","format":"spbd-recording","robot":"pioneer","seed":7,"source":"",)"
+            R"("start":[0.0,0.0,1.570796],"tick":0.1,"version":1,"waypoints":[[0.0,1.0],[-1.0,1.0]],)"
+            R"("world":"examples/worlds/patrol.world"})");
+  EXPECT_EQ(second, R"({"pose":[0.0,0.0,1.570796],"t":0.0,"type":"path"})");
+  EXPECT_NE(text.find(R"x({"from":"neutral","index":0,"observed":[{"args":[0.0,0.01],"predicate":"at","text":"at(0, 0.01)"},)x"),
+            std::string::npos);
+}
+
+TEST(Recording, ReadsBackWhatWasWritten) {
+  Recording r = sample();
+  ReadRecording rr = read_recording(recording_text(r));
+  ASSERT_TRUE(rr.recording) << diagnostics_of(recording_text(r));
+  EXPECT_TRUE(rr.diagnostics.empty());
+  const Recording& back = *rr.recording;
+  EXPECT_EQ(back.header.world, r.header.world);
+  EXPECT_EQ(back.header.seed, 7u);
+  EXPECT_EQ(back.header.waypoints.size(), 2u);
+  ASSERT_EQ(back.transitions.size(), 2u);
+  EXPECT_EQ(back.transitions[0].observed[1].atom, r.transitions[0].observed[1].atom);
+  EXPECT_EQ(back.transitions[1].observed[0].atom.args[0].kind, perception::Arg::Kind::Any);
+  EXPECT_EQ(back.transitions[1].waypoint, std::optional<size_t>(0));
+  EXPECT_EQ(back.transitions[1].from, MotorState::Forward);
+  EXPECT_DOUBLE_EQ(back.transitions[1].time, 3.5);
+  EXPECT_EQ(back.path.size(), 2u);
+  ASSERT_TRUE(back.end);
+  EXPECT_EQ(back.end->reason, "the last waypoint was reached");
+  EXPECT_EQ(recording_text(back), recording_text(r));
+}
+
+TEST(Recording, AForeignFileIsNotARecording) {
+  EXPECT_EQ(diagnostics_of("task square {\n}\n"),
+            "rec.json:1:1: error: not an spbd recording (its first line is not {\"format\": \"spbd-recording\", ...})\n"
+            "  task square {\n"
+            "  ^\n");
+  EXPECT_EQ(diagnostics_of("{\"format\": \"geojson\"}\n"),
+            "rec.json:1:1: error: not an spbd recording (its first line is not {\"format\": \"spbd-recording\", ...})\n"
+            "  {\"format\": \"geojson\"}\n"
+            "  ^\n");
+  EXPECT_EQ(diagnostics_of(""), "rec.json:1:1: error: not an spbd recording (the file is empty)\n  \n  ^\n");
+}
+
+TEST(Recording, ANewerVersionSaysSo) {
+  EXPECT_EQ(diagnostics_of("{\"format\": \"spbd-recording\", \"version\": 2}\n"),
+            "rec.json:1:30: error: the recording has format version 2, newer than this spbd reads (1): use a newer spbd\n"
+            "  {\"format\": \"spbd-recording\", \"version\": 2}\n"
+            "                               ^\n");
+}
+
+TEST(Recording, ABadFieldIsNamedWhereItIs) {
+  std::string text = recording_text(sample());
+  size_t at = text.find("\"from\":\"neutral\"");
+  text.replace(at, 16, "\"from\":\"sideways\"");
+  ReadRecording rr = read_recording(text);
+  EXPECT_FALSE(rr.recording);
+  ASSERT_EQ(rr.diagnostics.size(), 1u);
+  syntax::SourceText source("rec.json", text);
+  syntax::LineCol lc = source.locate(rr.diagnostics[0].begin);
+  EXPECT_EQ(lc.line, 3u);
+  EXPECT_EQ(lc.column, 2u);
+  EXPECT_EQ(rr.diagnostics[0].message,
+            "'sideways' is not a motor state (neutral, forward, backward, turn_left, turn_right)");
+}
+
+TEST(Recording, ABrokenLineInTheMiddleIsAnError) {
+  std::string text = recording_text(sample());
+  text.insert(text.find('\n') + 1, "{\"type\": \"path\", \"t\": }\n");
+  ReadRecording rr = read_recording(text);
+  EXPECT_FALSE(rr.recording);
+  ASSERT_EQ(rr.diagnostics.size(), 1u);
+  EXPECT_EQ(syntax::SourceText("rec.json", text).locate(rr.diagnostics[0].begin).line, 2u);
+  EXPECT_EQ(rr.diagnostics[0].message.rfind("not a JSON record: ", 0), 0u) << rr.diagnostics[0].message;
+}
+
+TEST(Recording, ACutShortRecordingIsReadUpToItsLastWholeLine) {
+  std::string text = recording_text(sample());
+  std::string cut = text.substr(0, text.find("\"type\":\"end\"") - 20);  // mid-way through the end line
+  ReadRecording rr = read_recording(cut);
+  ASSERT_TRUE(rr.recording);
+  EXPECT_EQ(rr.recording->transitions.size(), 2u);
+  EXPECT_FALSE(rr.recording->end);
+  ASSERT_EQ(rr.diagnostics.size(), 1u);
+  EXPECT_EQ(rr.diagnostics[0].severity, syntax::Severity::Warning);
+  EXPECT_EQ(rr.diagnostics[0].message, "the recording was cut short: line 6 is incomplete; read up to line 5");
+
+  std::string no_end = text.substr(0, text.find("{\"pose\":[0.0,1.0,1.570796],\"reason\""));
+  rr = read_recording(no_end);
+  ASSERT_TRUE(rr.recording);
+  ASSERT_EQ(rr.diagnostics.size(), 1u);
+  EXPECT_EQ(rr.diagnostics[0].message, "the recording was cut short: it has no end record; read up to line 5");
+}
+
+TEST(Recording, TheWriterKeepsAPartialFileUntilItFinishes) {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / "spbd_recording_test";
+  std::filesystem::create_directories(dir);
+  std::string path = (dir / "rec.json").string();
+  std::filesystem::remove(path);
+  {
+    RecordingWriter w(path);
+    ASSERT_EQ(w.error(), "");
+    w.add(header_line(sample().header));
+    // While it runs, what was added is on disk already (a crash keeps it).
+    std::ifstream partial(w.partial_path());
+    std::string line;
+    std::getline(partial, line);
+    EXPECT_EQ(line, header_line(sample().header));
+    EXPECT_FALSE(std::filesystem::exists(path));
+    EXPECT_EQ(w.finish(), "");
+    EXPECT_FALSE(std::filesystem::exists(w.partial_path()));
+  }
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(), header_line(sample().header) + "\n");
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace spbd::demo

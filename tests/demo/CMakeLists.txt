@@ -1,0 +1,7 @@
+# Golden demonstrations: `spbd demo record` in the example hall, `spbd demo compile`,
+# then the compiled task checked, formatted and played back (tests/demo/*.args).
+add_executable(spbd_demo_golden_tests demo_golden_test.cpp)
+target_compile_definitions(spbd_demo_golden_tests PRIVATE SPBD_EXE="$<TARGET_FILE:spbd>" SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(spbd_demo_golden_tests PRIVATE spbd_warnings GTest::gtest_main)
+add_dependencies(spbd_demo_golden_tests spbd)
+gtest_discover_tests(spbd_demo_golden_tests TEST_PREFIX "demo." DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
