@@ -5,3 +5,10 @@ target_compile_definitions(spbd_demo_golden_tests PRIVATE SPBD_EXE="$<TARGET_FIL
 target_link_libraries(spbd_demo_golden_tests PRIVATE spbd_warnings GTest::gtest_main)
 add_dependencies(spbd_demo_golden_tests spbd)
 gtest_discover_tests(spbd_demo_golden_tests TEST_PREFIX "demo." DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+
+# The two commands as a user runs them: exit statuses, messages, files kept or refused.
+add_executable(spbd_demo_cli_tests demo_cli_test.cpp)
+target_compile_definitions(spbd_demo_cli_tests PRIVATE SPBD_EXE="$<TARGET_FILE:spbd>" SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(spbd_demo_cli_tests PRIVATE spbd_warnings GTest::gtest_main)
+add_dependencies(spbd_demo_cli_tests spbd)
+gtest_discover_tests(spbd_demo_cli_tests TEST_PREFIX "demo." DISCOVERY_TIMEOUT 60)
