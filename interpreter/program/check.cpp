@@ -204,7 +204,7 @@ class Checker {
       case NodeKind::Block: build_nested_block(BlockView(sv.node()), s); break;
       default: return std::nullopt;
     }
-    if (ProvenanceView pv = sv.provenance()) s.provenance = build_provenance(pv);
+    if (ProvenanceView pv = sv.provenance()) s.provenance = build_provenance(pv, sv);
     return s;
   }
 
@@ -340,8 +340,10 @@ class Checker {
     return false;
   }
 
-  Provenance build_provenance(ProvenanceView pv) {
+  Provenance build_provenance(ProvenanceView pv, StepView sv) {
     Provenance p;
+    p.guessed = pv.guessed();
+    if (p.guessed) check_guess_has_guard(pv, sv);
     std::vector<ValueView> pose = pv.pose();
     if (pv.has_pose()) {
       bool numbers = pose.size() == 3;
@@ -357,6 +359,17 @@ class Checker {
     for (AtomView a : pv.seen())
       if (auto g = build_atom(a)) p.seen.push_back(std::move(*g));
     return p;
+  }
+
+  // 'guessed' marks a guard (or an achieve's goal) as spbd's guess: without one it marks
+  // nothing, and the user would think a guess is waiting for their choice.
+  void check_guess_has_guard(ProvenanceView pv, StepView sv) {
+    if (sv.kind() == NodeKind::AchieveStep || (sv.kind() == NodeKind::MotorStep && sv.guard())) return;
+    std::string what = sv.kind() == NodeKind::MotorStep
+                           ? "this step has no guard: add one with 'until', as in: " + std::string(sv.word()) +
+                                 " until movedBy(1.0) guessed, or remove 'guessed'"
+                           : "a command has no guard to guess: remove 'guessed'";
+    error(range(pv.guessed_span()), "'guessed' marks a guessed guard, but " + what);
   }
 
   // ---- guards ----

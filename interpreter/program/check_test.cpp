@@ -115,6 +115,29 @@ TEST(Check, KeepsTheRecordingAndProvenance) {
   EXPECT_EQ(p.seen[0].predicate, "clear");
 }
 
+TEST(Check, KeepsTheGuessMarker) {
+  CheckResult r = checked("task d {\n  forward until movedBy(1) @(1, 0, 0) guessed seen { clear(front) }\n"
+                          "  achieve at(0, 0) guessed\n  forward until movedBy(1)\n}\n");
+  ASSERT_TRUE(r.ok()) << messages(r)[0];
+  const auto& steps = r.program.tasks[0].body.steps;
+  EXPECT_TRUE(steps[0].provenance->guessed);
+  EXPECT_TRUE(steps[0].provenance->has_pose);
+  EXPECT_TRUE(steps[1].provenance->guessed);
+  EXPECT_FALSE(steps[2].provenance.has_value());
+}
+
+TEST(Check, AGuessWithoutAGuardIsAnError) {
+  CheckResult motor = checked("task d {\n  forward @(1, 0, 0) guessed\n}\n");
+  ASSERT_EQ(motor.diagnostics.size(), 1u);
+  EXPECT_EQ(motor.diagnostics[0].message,
+            "'guessed' marks a guessed guard, but this step has no guard: add one with 'until', as in: "
+            "forward until movedBy(1.0) guessed, or remove 'guessed'");
+  EXPECT_EQ(motor.diagnostics[0].begin, 30u);  // at the word itself
+  CheckResult command = checked("task d {\n  goto(1, 0) guessed\n}\n");
+  ASSERT_EQ(command.diagnostics.size(), 1u);
+  EXPECT_EQ(command.diagnostics[0].message, "'guessed' marks a guessed guard, but a command has no guard to guess: remove 'guessed'");
+}
+
 TEST(Check, AFileWithoutTasksIsAnError) {
   EXPECT_EQ(messages(checked("")), std::vector<std::string>{"this file has no tasks; write one as: task NAME { ... }"});
   EXPECT_FALSE(checked("# only a comment\n").ok());

@@ -58,6 +58,7 @@ constexpr Keyword kKeywords[] = {
     {"achieve", TokenKind::KwAchieve}, {"and", TokenKind::KwAnd},     {"or", TokenKind::KwOr},
     {"not", TokenKind::KwNot},     {"loop", TokenKind::KwLoop},       {"break", TokenKind::KwBreak},
     {"when", TokenKind::KwWhen},   {"on", TokenKind::KwOn},           {"seen", TokenKind::KwSeen},
+    {"guessed", TokenKind::KwGuessed},
 };
 
 // Does w, of length N - 1, spell kw? A comparison of a constant length compiles to a few
@@ -85,7 +86,7 @@ TokenKind word_kind(std::string_view w) {
         default: return K::Ident;
       }
     case 5: return spells(w, "until") ? K::KwUntil : spells(w, "break") ? K::KwBreak : K::Ident;
-    case 7: return spells(w, "achieve") ? K::KwAchieve : K::Ident;
+    case 7: return spells(w, "achieve") ? K::KwAchieve : spells(w, "guessed") ? K::KwGuessed : K::Ident;
     default: return K::Ident;
   }
 }
@@ -314,6 +315,7 @@ std::string_view describe(TokenKind kind) {
     case TokenKind::KwWhen: return "'when'";
     case TokenKind::KwOn: return "'on'";
     case TokenKind::KwSeen: return "'seen'";
+    case TokenKind::KwGuessed: return "'guessed'";
     case TokenKind::Whitespace: return "a space";
     case TokenKind::Newline: return "the end of the line";
     case TokenKind::Comment: return "a comment";

@@ -89,12 +89,13 @@ TEST(Lexer, EmptyTextIsJustEof) {
 
 TEST(Lexer, EveryKeyword) {
   using K = TokenKind;
-  EXPECT_EQ(kinds("task from until achieve and or not loop break when on seen"),
+  EXPECT_EQ(kinds("task from until achieve and or not loop break when on seen guessed"),
             (std::vector<K>{K::KwTask, K::Whitespace, K::KwFrom, K::Whitespace, K::KwUntil,
                             K::Whitespace, K::KwAchieve, K::Whitespace, K::KwAnd, K::Whitespace,
                             K::KwOr, K::Whitespace, K::KwNot, K::Whitespace, K::KwLoop,
                             K::Whitespace, K::KwBreak, K::Whitespace, K::KwWhen, K::Whitespace,
-                            K::KwOn, K::Whitespace, K::KwSeen, K::Eof}));
+                            K::KwOn, K::Whitespace, K::KwSeen, K::Whitespace, K::KwGuessed,
+                            K::Eof}));
 }
 
 TEST(Lexer, KeywordsAreWholeWordsAndCaseMatters) {
@@ -222,6 +223,7 @@ TEST(Lexer, DescribeAndSpelling) {
   EXPECT_EQ(describe(TokenKind::Number), "a number");
   EXPECT_EQ(spelling(TokenKind::Arrow), "->");
   EXPECT_EQ(spelling(TokenKind::KwSeen), "seen");
+  EXPECT_EQ(spelling(TokenKind::KwGuessed), "guessed");
   EXPECT_EQ(spelling(TokenKind::Ident), "");
   EXPECT_TRUE(is_motor_state("turn_left"));
   EXPECT_FALSE(is_motor_state("goto"));

@@ -594,11 +594,12 @@ class Parser {
   }
 
   // ---- provenance ----
-  // provenance -> [ pose ] [ seen ]
+  // provenance -> pose [ "guessed" ] [ seen ] | "guessed" [ seen ] | seen
   void parse_provenance() {
-    if (!at(K::At) && !at(K::KwSeen)) return;
+    if (!at(K::At) && !at(K::KwGuessed) && !at(K::KwSeen)) return;
     start(NodeKind::Provenance);
     if (at(K::At)) parse_pose();
+    eat(K::KwGuessed);
     if (at(K::KwSeen)) parse_seen();
     finish();
   }

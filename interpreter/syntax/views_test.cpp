@@ -94,6 +94,21 @@ TEST(Views, MotorStepWordGuardAndProvenance) {
   EXPECT_EQ(seen[1].args()[0].text(), "front");
 }
 
+TEST(Views, GuessedProvenance) {
+  Parsed p("task t {\n  forward until movedBy(1.02) @(1.02, 0.00, 0) guessed seen { clear(front) }\n"
+           "  forward until movedBy(1) guessed\n  forward until movedBy(1) @(1, 0, 0)\n}");
+  ProvenanceView first = StepView(p.item(0)).provenance();
+  EXPECT_TRUE(first.guessed());
+  EXPECT_EQ(p.text(first.guessed_span()), "guessed");
+  EXPECT_EQ(first.seen().size(), 1u);
+  ProvenanceView alone = StepView(p.item(1)).provenance();
+  ASSERT_TRUE(alone);
+  EXPECT_TRUE(alone.guessed());
+  EXPECT_FALSE(alone.has_pose());
+  EXPECT_FALSE(StepView(p.item(2)).provenance().guessed());
+  EXPECT_FALSE(ProvenanceView().guessed());
+}
+
 TEST(Views, MotorStepWithoutGuardOrProvenance) {
   Parsed p("task t { turn_left }");
   StepView s(p.item(0));

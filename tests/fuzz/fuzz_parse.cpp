@@ -103,6 +103,8 @@ void touch_step(const SyntaxTree& t, StepView s) {
   (void)p.has_pose();
   touch_values(t, p.pose());
   check_span(t, p.pose_span());
+  (void)p.guessed();
+  check_span(t, p.guessed_span());
   for (AtomView a : p.seen()) touch_atom(t, a);
   for (ArgView a : CallView(s.node()).args()) {
     (void)a.name();

@@ -343,6 +343,8 @@ TEST(Grammar, ParserRejectsTextOutsideTheGrammar) {
       "forward until a b",   "forward seen { 1 }",   "loop 1 2 { }",        "and 3 { }",
       "break a",             "break when",           "on a",                "on a ->",
       "forward until a seen { b } @(1, 2, 3)",       "forward @(1, 2, 3) @(1, 2, 3)",
+      "forward until a guessed @(1, 2, 3)",          "forward until a seen { b } guessed",
+      "forward until a guessed guessed",             "patrol guessed",
       "until a",             "{ forward }",          "forward until (a",    "forward until a)",
       "loop _ { }",          "patrol(side = 1,)",    "goto(1,)",            "forward until at(0,)",
   };
@@ -370,6 +372,7 @@ TEST(Grammar, LayoutRules) {
       {"forward\nuntil clear(front)", true}, {"forward until a\n@(1, 2, 3)\nseen { b }", true},
       {"break\nwhen a", true}, {"on a\n->\nback_off", true}, {"loop\n3\n{ forward }", true},
       {"achieve\nat(0, 0)", true}, {"patrol @(1, 2, 3)", false},
+      {"forward until a @(1, 2, 3)\nguessed\nseen { b }", true}, {"forward until a\nguessed", true},
       // 2. A guard is on one line, but inside parentheses.
       {"forward until a and\nb", false}, {"forward until not\na", false},
       {"forward until (a\nor b)", true}, {"forward until (not\na and\nb)", true},

@@ -45,6 +45,7 @@ std::string_view motor_state_name(MotorState s);
 
 // Where and in what state a demonstration saw a transition (kept for the editor).
 struct Provenance {
+  bool guessed = false;          // the guard is spbd's guess ('guessed'), not the user's choice
   bool has_pose = false;
   double x = 0, y = 0, yaw = 0;  // metres, radians
   std::vector<Guard> seen;       // atoms observed but not chosen

@@ -37,6 +37,7 @@ enum class TokenKind : uint8_t {
   KwWhen,
   KwOn,
   KwSeen,
+  KwGuessed,  // provenance: the guard is spbd's guess, not (yet) the user's choice
   Error,  // bytes that form no token (stray characters, invalid UTF-8, unterminated strings)
   Eof,    // zero-length, always last
 };

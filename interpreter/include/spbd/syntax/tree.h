@@ -35,7 +35,7 @@ enum class NodeKind : uint8_t {
   NotGuard,     // not Guard
   ParenGuard,   // ( Guard )
   Atom,         // NAME [ValueList]
-  Provenance,   // [Pose] [Seen]
+  Provenance,   // [Pose] [guessed] [Seen]
   Pose,         // @ ( x , y , a )
   Seen,         // seen { atoms }
   Error,        // text the parser could not make sense of

@@ -65,6 +65,10 @@ class ProvenanceView : public View {
   bool has_pose() const { return static_cast<bool>(n_.child(NodeKind::Pose)); }
   std::vector<ValueView> pose() const;  // x, y, angle (as written)
   Span pose_span() const;
+  // 'guessed': the step's guard (or goal) is spbd's guess of the intention, not yet the
+  // user's choice.
+  bool guessed() const { return n_ && n_.child_token(TokenKind::KwGuessed) != UINT32_MAX; }
+  Span guessed_span() const { return token_span(TokenKind::KwGuessed); }
   std::vector<AtomView> seen() const;
 };
 
