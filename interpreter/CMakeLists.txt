@@ -48,6 +48,9 @@ foreach(part ${SPBD_PARTS})
   if(part_tests)
     add_executable(spbd_${part}_tests ${part_tests})
     target_include_directories(spbd_${part}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    if(part STREQUAL "syntax" OR part STREQUAL "program")
+      target_compile_definitions(spbd_${part}_tests PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # tests/edits
+    endif()
     target_include_directories(spbd_${part}_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     target_link_libraries(spbd_${part}_tests PRIVATE spbd_interpreter spbd_warnings GTest::gtest_main ${OpenCV_LIBS}
                                                      PkgConfig::Lua)
@@ -60,6 +63,7 @@ foreach(part ${SPBD_PARTS})
 endforeach()
 
 # The spbd executable: argument parsing and one file per subcommand, over the library.
-add_executable(spbd cli/main.cpp cli/check_command.cpp cli/fmt_command.cpp cli/sim_command.cpp cli/run_command.cpp)
+add_executable(spbd cli/main.cpp cli/check_command.cpp cli/fmt_command.cpp cli/sim_command.cpp cli/run_command.cpp
+                    cli/edit_command.cpp)
 target_include_directories(spbd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spbd PRIVATE spbd_interpreter spbd_warnings CLI11::CLI11)

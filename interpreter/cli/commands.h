@@ -17,5 +17,6 @@ Run add_check(CLI::App& app);
 Run add_fmt(CLI::App& app);
 Run add_sim(CLI::App& app);
 Run add_run(CLI::App& app);
+Run add_edit(CLI::App& app);
 
 }  // namespace spbd::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   add(spbd::cli::add_fmt);
   add(spbd::cli::add_sim);
   add(spbd::cli::add_run);
+  add(spbd::cli::add_edit);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
