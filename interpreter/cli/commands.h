@@ -18,5 +18,6 @@ Run add_fmt(CLI::App& app);
 Run add_sim(CLI::App& app);
 Run add_run(CLI::App& app);
 Run add_demo(CLI::App& app);
+Run add_edit(CLI::App& app);
 
 }  // namespace spbd::cli
