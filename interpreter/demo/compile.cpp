@@ -124,8 +124,9 @@ std::string seen_text(const Transition& t, const Guess& g) {
   return out.empty() ? "" : " seen {" + out + " }";
 }
 
-std::string step_text(const Transition& t, const std::string& head, const Guess& g) {
-  return head + " " + pose_text(t.pose) + " guessed" + seen_text(t, g);
+// A step without a guard has nothing guessed, and `guessed` would be an error there.
+std::string step_text(const Transition& t, const std::string& head, const Guess& g, bool guessed = true) {
+  return head + " " + pose_text(t.pose) + (guessed ? " guessed" : "") + seen_text(t, g);
 }
 
 }  // namespace
@@ -140,7 +141,7 @@ GuessedStep guess_step(const Recording& r, size_t index) {
             "the robot reached a waypoint the user pointed at: at() of that point, achieved by a planned goto"};
   }
   if (t.from == MotorState::Neutral)
-    return {step_text(t, "neutral", Guess{}), false,
+    return {step_text(t, "neutral", Guess{}, false), false,
             index == 0 ? "a start from rest waits for nothing (Section V)"
                        : "a pause: standing still, the robot waited for nothing its sensors show"};
   bool run = t.from == MotorState::Forward || t.from == MotorState::Backward;
@@ -199,6 +200,28 @@ std::vector<std::optional<size_t>> match_steps(const Recording& r, const std::ve
     out.push_back(found);
   }
   return out;
+}
+
+std::vector<std::optional<size_t>> match_task(const Recording& r, const program::Task& task) {
+  std::vector<StepPose> poses;
+  std::vector<size_t> which;
+  for (size_t i = 0; i < task.body.steps.size(); ++i) {
+    const std::optional<program::Provenance>& p = task.body.steps[i].provenance;
+    if (!p || !p->has_pose) continue;
+    poses.push_back({p->x, p->y, degrees(p->yaw)});
+    which.push_back(i);
+  }
+  std::vector<std::optional<size_t>> matched = match_steps(r, poses);
+  std::vector<std::optional<size_t>> out(task.body.steps.size());
+  for (size_t k = 0; k < which.size(); ++k) out[which[k]] = matched[k];
+  return out;
+}
+
+size_t restore_position(const std::vector<std::optional<size_t>>& matches, size_t index) {
+  size_t at = 0;
+  for (size_t i = 0; i < matches.size(); ++i)
+    if (matches[i] && *matches[i] < index) at = i + 1;
+  return at;
 }
 
 }  // namespace spbd::demo

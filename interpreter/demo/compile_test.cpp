@@ -73,7 +73,7 @@ TEST(Compile, TheTrackingStepIsGuessedAsThePaperChoseIt) {
 TEST(Compile, TheStartFromRestIsLeftOutButCanBeRestored) {
   GuessedStep first = guess_step(tracking_step(), 0);
   EXPECT_FALSE(first.kept);
-  EXPECT_EQ(first.text, "neutral @(0.00, 0.00, 90) guessed seen { at(0, 0) orientation(90) clear(front) }");
+  EXPECT_EQ(first.text, "neutral @(0.00, 0.00, 90) seen { at(0, 0) orientation(90) clear(front) }");
   EXPECT_EQ(first.why, "a start from rest waits for nothing (Section V)");
   EXPECT_TRUE(guess_step(tracking_step(), 2).kept);
 }
@@ -179,6 +179,19 @@ TEST(Compile, StepsAreMatchedToTheirTransitionsByPoseAndOrder) {
   EXPECT_EQ(moved[1], std::optional<size_t>(1));
 }
 
+TEST(Compile, ADiscardedTransitionIsRestoredBetweenItsNeighbours) {
+  Recording r = two_waypoints();
+  program::CheckResult checked = program::check_text(compile(r, "two", "w.json"));
+  ASSERT_TRUE(checked.ok());
+  auto matches = match_task(r, checked.program.tasks[0]);
+  ASSERT_EQ(matches.size(), 2u);
+  EXPECT_EQ(matches[0], std::optional<size_t>(1));
+  EXPECT_EQ(matches[1], std::optional<size_t>(4));
+  EXPECT_EQ(restore_position(matches, 0), 0u);  // the start from rest goes first
+  EXPECT_EQ(restore_position(matches, 3), 1u);  // the turn on the way to the second waypoint
+  EXPECT_EQ(restore_position(matches, 9), 2u);
+}
+
 // The compiled text parses, checks and is already in the canonical layout.
 TEST(Compile, TheTextParsesChecksAndIsCanonical) {
   for (const Recording& r : {tracking_step(), two_waypoints()}) {
@@ -191,6 +204,20 @@ TEST(Compile, TheTextParsesChecksAndIsCanonical) {
     std::optional<std::string> formatted = syntax::format(*parsed.tree);
     ASSERT_TRUE(formatted) << text;
     EXPECT_EQ(*formatted, text);
+  }
+}
+
+// Every transition's step, kept or not, is a step the checker accepts: restoring any of
+// them gives a valid task.
+TEST(Compile, EveryStepARestoreWouldInsertChecks) {
+  for (const Recording& r : {tracking_step(), two_waypoints()}) {
+    std::string text = "task all {\n";
+    for (size_t i = 0; i < r.transitions.size(); ++i) text += "  " + guess_step(r, i).text + "\n";
+    text += "}\n";
+    program::CheckResult checked = program::check_text(text);
+    std::string messages;
+    for (const syntax::Diagnostic& d : checked.diagnostics) messages += d.message + "\n";
+    EXPECT_TRUE(checked.ok()) << text << messages;
   }
 }
 

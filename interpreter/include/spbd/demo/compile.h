@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "spbd/demo/recording.h"
+#include "spbd/program/program.h"
 
 namespace spbd::demo {
 
@@ -41,5 +42,13 @@ struct StepPose {
 // them) in order: each step takes the first transition after the previous step's whose
 // pose rounds to it; a step that matches none is nullopt.
 std::vector<std::optional<size_t>> match_steps(const Recording& recording, const std::vector<StepPose>& steps);
+
+// The transition each step of `task`'s body came from (nullopt for a step without a pose,
+// or one that matches none), by match_steps on the poses the text gives.
+std::vector<std::optional<size_t>> match_task(const Recording& recording, const program::Task& task);
+
+// Where restoring transition `index` puts its step among steps whose transitions are
+// `matches`: after the last step that came from an earlier transition (0: first).
+size_t restore_position(const std::vector<std::optional<size_t>>& matches, size_t index);
 
 }  // namespace spbd::demo
