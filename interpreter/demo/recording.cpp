@@ -219,7 +219,8 @@ bool Reader::read_header(const Line& line, Recording& r) {
   auto start = pose(line, j, "start");
   if (!world || !robot || !source || !driven || !seed || !tick || !start) return false;
   h.world = *world, h.robot = *robot, h.source = *source, h.start = *start, h.tick = *tick;
-  h.seed = static_cast<uint64_t>(*seed);
+  if (!j["seed"].is_number_unsigned()) return error_at_field(line, "seed", "'seed' must be a whole number, 0 or more"), false;
+  h.seed = j["seed"].get<uint64_t>();
   bool known = false;
   for (DrivenBy d : kDrivers)
     if (driven_by_name(d) == *driven) h.driven_by = d, known = true;

@@ -114,6 +114,55 @@ TEST(Recording, ABadFieldIsNamedWhereItIs) {
             "'sideways' is not a motor state (neutral, forward, backward, turn_left, turn_right)");
 }
 
+// Whatever is wrong with a line, the reader says where and returns no recording.
+TEST(Recording, EveryKindOfBadFieldIsAnErrorNotACrash) {
+  const std::string header =
+      R"({"driven_by":"waypoints","format":"spbd-recording","robot":"pioneer","seed":7,"source":"",)"
+      R"("start":[0.0,0.0,1.5],"tick":0.1,"version":1,"waypoints":[[0.0,1.0]],"world":"w"})";
+  ASSERT_TRUE(read_recording(header + "\n").recording);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {R"("seed":7)", R"("seed":-5)"},
+      {R"("seed":7)", R"("seed":1.5)"},
+      {R"("tick":0.1)", R"("tick":"fast")"},
+      {R"("start":[0.0,0.0,1.5])", R"("start":[1,2])"},
+      {R"("start":[0.0,0.0,1.5])", R"("start":null)"},
+      {R"("driven_by":"waypoints")", R"("driven_by":"joystick")"},
+      {R"("waypoints":[[0.0,1.0]])", R"("waypoints":[[1]])"},
+      {R"("version":1)", R"("version":"1")"},
+      {R"("world":"w")", R"("world":7)"},
+      {R"("robot":"pioneer",)", ""},
+  };
+  for (const auto& [from, to] : bad) {
+    std::string h = header;
+    ASSERT_NE(h.find(from), std::string::npos) << from;
+    h.replace(h.find(from), from.size(), to);
+    ReadRecording rr = read_recording(h + "\n");
+    EXPECT_FALSE(rr.recording) << h;
+    ASSERT_EQ(rr.diagnostics.size(), 1u) << h;
+    EXPECT_EQ(rr.diagnostics[0].severity, syntax::Severity::Error);
+  }
+  const std::vector<std::string> bad_records = {
+      R"({"type":"path"})", R"({"type":"path","t":1,"pose":"here"})", R"({"type":7})", R"([1,2,3])",
+      R"({"type":"transition","index":0,"t":0,"pose":[0,0,0],"from":"neutral","to":"forward","observed":[{"predicate":"at"}]})",
+      R"({"type":"transition","index":0,"t":0,"pose":[0,0,0],"from":"neutral","to":"forward","observed":[{"predicate":"at","args":[[1]],"text":"at"}]})",
+      R"({"type":"transition","index":3,"t":0,"pose":[0,0,0],"from":"neutral","to":"forward","observed":[]})",
+      R"({"type":"transition","index":0,"t":0,"pose":[0,0,0],"from":"neutral","to":"forward","waypoint":9,"observed":[]})",
+      R"({"type":"transition","index":0,"t":0,"pose":[0,0,0],"from":"neutral","to":"forward"})",
+      R"({"type":"teleport","t":0})", R"({"type":"end","t":0,"pose":[0,0,0]})",
+  };
+  for (const std::string& record : bad_records) {
+    ReadRecording rr = read_recording(header + "\n" + record + "\n" + path_line({}) + "\n");
+    EXPECT_FALSE(rr.recording) << record;
+    EXPECT_GE(rr.diagnostics.size(), 1u) << record;  // each field missing is named
+  }
+  // After the end record, nothing.
+  std::string ended = recording_text(sample()) + path_line({}) + "\n";
+  ReadRecording after = read_recording(ended);
+  EXPECT_FALSE(after.recording);
+  ASSERT_EQ(after.diagnostics.size(), 1u);
+  EXPECT_EQ(after.diagnostics[0].message, "there is more after the recording's end record");
+}
+
 TEST(Recording, ABrokenLineInTheMiddleIsAnError) {
   std::string text = recording_text(sample());
   text.insert(text.find('\n') + 1, "{\"type\": \"path\", \"t\": }\n");
