@@ -2,7 +2,12 @@
 // x = 3, a target with fiducial 3 at (2, 2)): drive scripts, velocity logs, waypoints.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 
 #include "runtime/fake_robot.h"
@@ -113,6 +118,29 @@ TEST(Recorder, FinishingEarlyStopsTheRobotAndEndsTheState) {
   EXPECT_EQ(states(r), "neutral->forward forward->neutral ");
   EXPECT_EQ(r.end->reason, "stopped by the user");
   EXPECT_EQ(robot.velocity().linear, 0);
+}
+
+// The crash case: mid-way, the partial file already holds what happened up to the
+// last half second, and reads as a recording cut short.
+TEST(Recorder, MidWayThePartialFileHoldsTheRecordingSoFar) {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("spbd_recorder_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  FakeRobot robot;
+  RecordingWriter writer((dir / "rec.json").string());
+  Recorder recorder(robot, models(), context_for(robot));
+  recorder.on_line([&](const std::string& line) { writer.add(line); });
+  auto driver = drive_by_script(script("forward 1\nturn_left 5\n"));
+  recorder.begin(*driver, {});
+  for (int i = 0; i < 20; ++i) recorder.tick();  // 2 s: forward, then turning
+  std::ifstream in(writer.partial_path(), std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ReadRecording rr = read_recording(text);
+  ASSERT_TRUE(rr.recording);
+  EXPECT_EQ(states(*rr.recording), "neutral->forward forward->turn_left ");
+  EXPECT_EQ(rr.recording->path.size(), 4u);  // 0, 0.5, 1.0, 1.5
+  ASSERT_EQ(rr.diagnostics.size(), 1u);
+  EXPECT_EQ(rr.diagnostics[0].message, "the recording was cut short: it has no end record; read up to line 7");
+  std::filesystem::remove_all(dir);
 }
 
 // The paper's tracking step shown on the fake robot, compiled: the guesses are the
