@@ -8,6 +8,7 @@
 #include "spbd/control/planner.h"
 #include "spbd/demo/compile.h"
 #include "spbd/demo/recorder.h"
+#include "spbd/program/program.h"
 #include "spbd/storage/files.h"
 
 namespace spbd::cli {
@@ -30,6 +31,11 @@ struct RecordOptions {
 struct CompileOptions {
   std::string recording, name, out;
   bool force = false, explain = false;
+};
+
+struct StepOptions {
+  std::string recording, task_file, task;
+  size_t transition = 0;
 };
 
 // The driver the options ask for, with its source read and checked; null (errors
@@ -111,6 +117,15 @@ std::string recording_path_from(const std::string& recording, const std::string&
   return ec || relative.empty() ? recording : relative.generic_string();
 }
 
+// The recording of `path`, its diagnostics printed; nullopt when it cannot be read.
+std::optional<demo::Recording> load_recording(const std::string& command, const std::string& path) {
+  storage::ReadResult read = storage::read_file(path, kMaxInputBytes);
+  if (!read.text) return std::cerr << "spbd demo " << command << ": " << read.error << "\n", std::nullopt;
+  demo::ReadRecording rr = demo::read_recording(*read.text);
+  std::cerr << syntax::render_all(rr.diagnostics, syntax::SourceText(path, *read.text));
+  return std::move(rr.recording);
+}
+
 int compile(const CompileOptions& o) {
   storage::ReadResult read = storage::read_file(o.recording, kMaxInputBytes);
   if (!read.text) return std::cerr << "spbd demo compile: " << read.error << "\n", kExitUsage;
@@ -134,6 +149,39 @@ int compile(const CompileOptions& o) {
   std::string error = storage::save_atomically(o.out, text);
   if (!error.empty()) return std::cerr << "spbd demo compile: " << error << "\n", kExitUsage;
   return kExitOk;
+}
+
+// The step of one transition, to restore it with `spbd edit FILE insert TASK N TEXT`:
+// with --in and --task, N (where it goes among the task's steps) comes first.
+int step(const StepOptions& o) {
+  std::optional<demo::Recording> r = load_recording("step", o.recording);
+  if (!r) return kExitDiagnostics;
+  if (o.transition >= r->transitions.size())
+    return std::cerr << "spbd demo step: the recording has " << r->transitions.size() << " transitions (0 to "
+                     << r->transitions.size() - 1 << "), not " << o.transition << "\n", kExitUsage;
+  std::string text = demo::guess_step(*r, o.transition).text;
+  if (o.task_file.empty()) return std::cout << text << "\n", kExitOk;
+  storage::ReadResult read = storage::read_file(o.task_file, kMaxInputBytes);
+  if (!read.text) return std::cerr << "spbd demo step: " << read.error << "\n", kExitUsage;
+  program::CheckResult checked = program::check_text(*read.text);
+  std::cerr << syntax::render_all(checked.diagnostics, syntax::SourceText(o.task_file, *read.text));
+  if (!checked.ok()) return kExitDiagnostics;
+  const program::Task* task = checked.program.find(o.task);
+  if (!task) return std::cerr << "spbd demo step: " << o.task_file << " has no task named '" << o.task << "'\n", kExitUsage;
+  std::cout << demo::restore_position(demo::match_task(*r, *task), o.transition) + 1 << "\t" << text << "\n";
+  return kExitOk;
+}
+
+void add_step(CLI::App& demo, std::shared_ptr<StepOptions> o) {
+  auto* cmd = demo.add_subcommand("step", "Print the step of one transition of a recording (to restore it).");
+  cmd->add_option("recording", o->recording, "the recording")->required();
+  cmd->add_option("transition", o->transition, "the transition's index (0 is the first)")->required();
+  auto* in = cmd->add_option("--in", o->task_file, "a .task file compiled from the recording: print first where the step goes");
+  cmd->add_option("--task", o->task, "the task of --in the step belongs to")->needs(in);
+  in->needs(cmd->get_option("--task"));
+  cmd->footer("Prints the step's text; with --in and --task, its place among the task's steps (1 is the\n"
+              "first), a tab, then the text: what 'spbd edit FILE insert TASK PLACE TEXT' takes.\n"
+              "Exit status: 0, 1 the recording or the task file is not readable, 2 bad usage.");
 }
 
 void add_record(CLI::App& demo, std::shared_ptr<RecordOptions> o) {
@@ -168,13 +216,18 @@ void add_compile(CLI::App& demo, std::shared_ptr<CompileOptions> o) {
 Run add_demo(CLI::App& app) {
   auto* cmd = app.add_subcommand("demo", "Record a demonstration; compile a recording to a .task program.");
   cmd->require_subcommand(1);
-  cmd->footer("Run 'spbd demo record --help' or 'spbd demo compile --help' for their options.\n"
+  cmd->footer("Run 'spbd demo record --help' (or compile, step) for a command's options.\n"
               "docs/demonstration.md says how a recording is made and how its guards are guessed.");
   auto r = std::make_shared<RecordOptions>();
   auto c = std::make_shared<CompileOptions>();
+  auto st = std::make_shared<StepOptions>();
   add_record(*cmd, r);
   add_compile(*cmd, c);
-  return [cmd, r, c] { return cmd->got_subcommand("record") ? record(*r) : compile(*c); };
+  add_step(*cmd, st);
+  return [cmd, r, c, st] {
+    if (cmd->got_subcommand("record")) return record(*r);
+    return cmd->got_subcommand("step") ? step(*st) : compile(*c);
+  };
 }
 
 }  // namespace spbd::cli

@@ -114,6 +114,30 @@ TEST_F(DemoCli, ForeignAndCutShortRecordings) {
   EXPECT_NE(slurp(dir_ / "cut.task").find("forward until movedBy(0.55)"), std::string::npos);
 }
 
+// Restoring a transition compile left out: its step, and where it goes, for spbd edit.
+TEST_F(DemoCli, AStepLeftOutIsRestoredWhereItBelongs) {
+  ASSERT_EQ(record("--waypoints '0,1 -1,1'").status, 0);
+  ASSERT_EQ(spbd("demo compile rec.json -o t.task").status, 0);
+  Outcome plain = spbd("demo step rec.json 3");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.out.rfind("turn_left until turnedBy(", 0), 0u) << plain.out;
+  Outcome placed = spbd("demo step rec.json 3 --in t.task --task rec");
+  ASSERT_EQ(placed.status, 0) << placed.err;
+  EXPECT_EQ(placed.out, "2\t" + plain.out);
+  std::string text = plain.out.substr(0, plain.out.size() - 1);
+  Outcome inserted = spbd("edit t.task insert rec 2 '" + text + "'");
+  ASSERT_EQ(inserted.status, 0) << inserted.err;
+  EXPECT_EQ(spbd("check t.task").status, 0);
+  EXPECT_EQ(spbd("fmt --check t.task").status, 0);
+  std::string task = slurp(dir_ / "t.task");
+  size_t turn = task.find("  turn_left until"), second = task.find("  achieve at(-1.00, 1.00)");
+  EXPECT_LT(task.find("  achieve at(0.00, 1.00)"), turn);
+  EXPECT_LT(turn, second);
+  Outcome missing = spbd("demo step rec.json 99");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(missing.err.rfind("spbd demo step: the recording has ", 0), 0u) << missing.err;
+}
+
 TEST_F(DemoCli, ABadNameIsRefused) {
   spit(dir_ / "d.txt", "forward 1\n");
   ASSERT_EQ(record("--drive d.txt").status, 0);

@@ -48,7 +48,8 @@ std::vector<std::optional<size_t>> match_steps(const Recording& recording, const
 std::vector<std::optional<size_t>> match_task(const Recording& recording, const program::Task& task);
 
 // Where restoring transition `index` puts its step among steps whose transitions are
-// `matches`: after the last step that came from an earlier transition (0: first).
+// `matches`: after the last step that came from an earlier transition (0: first; the
+// edit "insert" counts steps from 1, so it takes this plus one).
 size_t restore_position(const std::vector<std::optional<size_t>>& matches, size_t index);
 
 }  // namespace spbd::demo
