@@ -1,5 +1,5 @@
 # Language tests (golden), grammar agreement, fuzz corpus and bad-input tests.
-foreach(dir golden grammar cli fuzz runs)
+foreach(dir golden grammar cli fuzz runs edits)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

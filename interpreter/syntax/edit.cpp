@@ -63,6 +63,12 @@ std::string spaceless(std::string_view s) {
   return out;
 }
 
+// A step's text for a one-line summary.
+std::string shortened(std::string_view s) {
+  std::string t = squeezed(s);
+  return t.size() <= 60 ? t : t.substr(0, 57) + "...";
+}
+
 // ---- Fragments a person gives: an atom, a guard, a step ----
 
 // The fragment inside a small task, parsed; nullptr if it is not clean.
@@ -563,7 +569,7 @@ class Editor {
   void discard(const Edit& e) {
     StepView s = find_step(e);
     remove_item(s.span());
-    summary = where_step(e) + ": discarded " + squeezed(s.node().text()).substr(0, 60);
+    summary = where_step(e) + ": discarded " + shortened(s.node().text());
   }
 
   void insert(const Edit& e) {
@@ -592,7 +598,7 @@ class Editor {
     } else {
       append_item(body, text);
     }
-    summary = "step " + e.step + " of '" + e.task + "': inserted " + squeezed(text).substr(0, 60);
+    summary = "step " + e.step + " of '" + e.task + "': inserted " + shortened(text);
   }
 
   static std::vector<Node> watches(BodyView body, NodeKind kind) {

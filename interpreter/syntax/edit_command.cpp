@@ -1,6 +1,7 @@
 // The command form of the edits, shared by `spbd edit` and the REPL: a list of words.
 #include <algorithm>
 #include <charconv>
+#include <vector>
 
 #include "spbd/syntax/edit.h"
 
@@ -191,41 +192,56 @@ size_t after_line(std::string_view s, size_t off) {
 }
 bool whole_lines(std::string_view s) { return s.empty() || s.back() == '\n'; }
 
-// Each line of `s` with `mark` before it, without its line ending.
-void mark_lines(std::string_view s, char mark, std::string& out, size_t& count) {
+// The lines of `s`, without their line endings.
+std::vector<std::string_view> split_lines(std::string_view s) {
+  std::vector<std::string_view> out;
   while (!s.empty()) {
     size_t nl = s.find('\n');
     std::string_view line = s.substr(0, nl);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    out += mark;
-    out += line;
-    out += '\n';
-    ++count;
+    out.push_back(line);
     s = nl == std::string_view::npos ? std::string_view() : s.substr(nl + 1);
   }
+  return out;
 }
 
 }  // namespace
 
 std::string change_hunk(std::string_view before, const TextChange& c, std::string_view name) {
+  // The whole lines the change touches, before and after it.
   size_t begin = line_begin(before, c.offset), end = c.offset + c.removed.size();
-  std::string old_lines, new_lines;
   bool lines_only = begin == c.offset && whole_lines(c.removed) && whole_lines(c.inserted);
-  if (lines_only) {
-    old_lines = c.removed, new_lines = c.inserted;
-  } else {
-    size_t stop = after_line(before, end);
-    old_lines = std::string(before.substr(begin, stop - begin));
-    new_lines = std::string(before.substr(begin, c.offset - begin)) + c.inserted +
-                std::string(before.substr(end, stop - end));
-  }
+  size_t stop = lines_only ? end : after_line(before, end);
+  std::string old_text(before.substr(begin, stop - begin));
+  std::string new_text = std::string(before.substr(begin, c.offset - begin)) + c.inserted +
+                         std::string(before.substr(end, stop - end));
+  std::vector<std::string_view> olds = split_lines(old_text), news = split_lines(new_text);
+  // Lines the same at the top and the bottom are not part of the change (an inserted line
+  // that begins like the line after it makes the byte-level change start mid-line).
   size_t line = 1 + static_cast<size_t>(std::count(before.begin(), before.begin() + static_cast<long>(begin), '\n'));
+  size_t top = 0, bottom = 0;
+  while (top < olds.size() && top < news.size() && olds[top] == news[top]) ++top;
+  while (bottom < olds.size() - top && bottom < news.size() - top &&
+         olds[olds.size() - 1 - bottom] == news[news.size() - 1 - bottom])
+    ++bottom;
+  olds = {olds.begin() + static_cast<long>(top), olds.end() - static_cast<long>(bottom)};
+  news = {news.begin() + static_cast<long>(top), news.end() - static_cast<long>(bottom)};
+  line += top;
   std::string body;
-  size_t removed = 0, added = 0;
-  mark_lines(old_lines, '-', body, removed);
-  mark_lines(new_lines, '+', body, added);
+  for (size_t i = 0; i < olds.size() || i < news.size(); ++i) {
+    bool paired = olds.size() == news.size();  // line for line: unchanged lines are context
+    if (paired && olds[i] == news[i]) {
+      body += " " + std::string(olds[i]) + "\n";
+    } else if (paired) {
+      body += "-" + std::string(olds[i]) + "\n+" + std::string(news[i]) + "\n";
+    }
+  }
+  if (olds.size() != news.size()) {
+    for (auto l : olds) body += "-" + std::string(l) + "\n";
+    for (auto l : news) body += "+" + std::string(l) + "\n";
+  }
   return "--- " + std::string(name) + "\n+++ " + std::string(name) + "\n@@ -" + std::to_string(line) + "," +
-         std::to_string(removed) + " +" + std::to_string(line) + "," + std::to_string(added) + " @@\n" + body;
+         std::to_string(olds.size()) + " +" + std::to_string(line) + "," + std::to_string(news.size()) + " @@\n" + body;
 }
 
 std::string edit_command_help() {

@@ -1,0 +1,1 @@
+commented.task add demo_1 3 "clear(front)"

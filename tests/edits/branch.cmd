@@ -1,0 +1,2 @@
+commented.task branch patrol "adjacent(front)" patrol_step
+commented.task unbranch patrol "adjacent( front )"

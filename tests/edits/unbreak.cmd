@@ -1,0 +1,2 @@
+commented.task unbreak patrol
+commented.task unbreak patrol

@@ -1,0 +1,1 @@
+commented.task unchoose demo_1 1 movedBy
