@@ -1,5 +1,6 @@
 // libFuzzer target for the syntax module: any bytes must parse losslessly, render their
-// diagnostics, survive every typed view, and (when clean) format idempotently.
+// diagnostics, survive every typed view, (when clean) format idempotently, and survive
+// edits whose undo restores the bytes.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "spbd/syntax/diagnostic.h"
+#include "spbd/syntax/edit.h"
 #include "spbd/syntax/format.h"
 #include "spbd/syntax/parser.h"
 #include "spbd/syntax/tree.h"
@@ -196,6 +198,77 @@ void check_format(const ParseResult& r) {
         "formatting keeps the significant tokens");
 }
 
+// An edit either is refused with a message, or gives text that parses clean, that its
+// change turns the old text into, and that its undo turns back, byte for byte. On text
+// with syntax errors, every edit is refused.
+void check_edit(const ParseResult& r, std::string_view text, const Edit& e) {
+  EditOutcome o = apply_edit(text, e);
+  if (!r.ok()) check(!o.ok(), "an edit of text with syntax errors is refused");
+  if (!o.ok()) return check(!o.error.message.empty(), "a refused edit says why");
+  const EditResult& res = *o.result;
+  check(parse(res.text).ok(), "an edit's result parses clean");
+  std::string redone = std::string(text.substr(0, res.change.offset)) + res.change.inserted +
+                       std::string(text.substr(res.change.offset + res.change.removed.size()));
+  check(redone == res.text, "the change is what the edit did");
+  EditOutcome undone = apply_change(res.text, res.undo);
+  check(undone.ok() && undone.result->text == text, "undo restores the bytes");
+}
+
+Edit fuzz_edit(EditOp op, std::string task, std::string step) {
+  Edit e;
+  e.op = op;
+  e.task = std::move(task);
+  e.step = std::move(step);
+  return e;
+}
+
+// A few edits of every kind at the first tasks and steps (a bounded number per input).
+void check_edits(const ParseResult& r, std::string_view text) {
+  std::vector<TaskView> tasks = FileView(*r.tree).tasks();
+  if (!r.ok()) return check_edit(r, text, fuzz_edit(EditOp::Discard, tasks.empty() ? "t" : std::string(tasks[0].name()), "1"));
+  for (size_t ti = 0; ti < tasks.size() && ti < 3; ++ti) {
+    std::string name(tasks[ti].name());
+    std::vector<std::string> paths;
+    size_t n = 0;
+    for (Node item : tasks[ti].body().items()) {
+      if (!is_step_kind(item.kind()) || ++n > 6) continue;
+      paths.push_back(std::to_string(n));
+      if (item.kind() == NodeKind::Block && !BlockView(item).body().items().empty()) paths.push_back(std::to_string(n) + ".1");
+    }
+    for (const std::string& path : paths) {
+      for (EditOp op : {EditOp::Discard, EditOp::Accept}) check_edit(r, text, fuzz_edit(op, name, path));
+      Edit insert = fuzz_edit(EditOp::Insert, name, path);
+      insert.text = "neutral until clear(front)";
+      check_edit(r, text, insert);
+      Edit atom = fuzz_edit(EditOp::Unchoose, name, path);
+      atom.atom = "clear";
+      check_edit(r, text, atom);
+      atom.op = EditOp::Choose;
+      check_edit(r, text, atom);
+      atom.op = EditOp::Add;
+      atom.atom = "adjacent(front)";
+      check_edit(r, text, atom);
+      Edit param = fuzz_edit(EditOp::Parameterize, name, path);
+      param.atom = "movedBy", param.name = "fuzz_d";
+      check_edit(r, text, param);
+    }
+    Edit brk = fuzz_edit(EditOp::SetBreak, name, "");
+    brk.guard = "adjacent(front) or clear(back)";
+    brk.negate = ti % 2 == 1;
+    check_edit(r, text, brk);
+    check_edit(r, text, fuzz_edit(EditOp::RemoveBreak, name, ""));
+    Edit branch = fuzz_edit(EditOp::AddBranch, name, "");
+    branch.guard = "adjacent(front)", branch.handler = "neutral";
+    check_edit(r, text, branch);
+    Edit rename = fuzz_edit(EditOp::Rename, name, "");
+    rename.name = "fuzz_renamed";
+    check_edit(r, text, rename);
+    Edit combine = fuzz_edit(EditOp::Combine, "", "");
+    combine.how = "loop", combine.name = "fuzz_loop", combine.tasks = {name};
+    check_edit(r, text, combine);
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -206,5 +279,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   check_diagnostics(r, text);
   touch_views(*r.tree);
   check_format(r);
+  check_edits(r, text);
   return 0;
 }
