@@ -574,7 +574,8 @@ class Editor {
 
   void insert(const Edit& e) {
     std::string text = step_text(e.text);
-    std::vector<int> path = step_path(e.step.empty() ? "1" : e.step);
+    if (e.step.empty()) refuse("say where the new step goes: the number it will have (3, or 3.2 inside a block)");
+    std::vector<int> path = step_path(e.step);
     int last = path.back();
     BodyView body = find_task(e.task).body();
     if (path.size() > 1) {
