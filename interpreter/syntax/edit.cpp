@@ -72,6 +72,12 @@ std::string shortened(std::string_view s) {
 // ---- Fragments a person gives: an atom, a guard, a step ----
 
 // The fragment inside a small task, parsed; nullptr if it is not clean.
+// Does the span of the fragment's tree hold the whole fragment (nothing after it, such
+// as a pose or a comment)?
+bool covers(const SyntaxTree& tree, Span span, std::string_view fragment) {
+  return tree.text().substr(span.begin, span.end - span.begin) == fragment;
+}
+
 std::shared_ptr<const SyntaxTree> parse_in_task(const std::string& before, std::string_view fragment,
                                                 const std::string& after) {
   ParseResult r = parse(before + std::string(fragment) + after);
@@ -103,7 +109,7 @@ AtomPattern atom_pattern(std::string_view given) {
   auto tree = parse_in_task("task t { forward until ", text, " }");
   Node item = only_item(tree);
   GuardView g = item ? StepView(item).guard() : GuardView();
-  if (text.empty() || !g || g.kind() != GuardView::Kind::Atom)
+  if (text.empty() || !g || g.kind() != GuardView::Kind::Atom || !covers(*tree, g.span(), text))
     refuse("'" + text + "' is not a predicate; write one as in: at(1.02, 0.00) or clear(front)");
   AtomPattern p{std::string(g.atom().name()), g.atom().has_parens(), {}, text};
   for (ValueView v : g.atom().args())
@@ -129,8 +135,7 @@ std::string guard_text(std::string_view given) {
   std::string text = trimmed(given);
   auto tree = parse_in_task("task t {\n  break when ", text, "\n}\n");
   Node item = only_item(tree);
-  if (text.empty() || !item || item.kind() != NodeKind::Break ||
-      trimmed(BreakView(item).guard().node().text()) != text)
+  if (text.empty() || !item || item.kind() != NodeKind::Break || !covers(*tree, BreakView(item).guard().span(), text))
     refuse("'" + text + "' is not a condition; write one as in: adjacent(front) or (clear(front) and near(robot, _))");
   return text;
 }
@@ -140,7 +145,7 @@ std::string step_text(std::string_view given) {
   std::string text = trimmed(given);
   auto tree = parse_in_task("task t {\n", text, "\n}\n");
   Node item = only_item(tree);
-  if (text.empty() || !item || !is_step_kind(item.kind()))
+  if (text.empty() || !item || !is_step_kind(item.kind()) || !covers(*tree, View(item).span(), text))
     refuse("'" + text + "' is not one step; write one as in: forward until movedBy(1.0)");
   return text;
 }

@@ -92,6 +92,9 @@ std::string refusal(const std::string& text, const Edit& e) {
   return o.error.message;
 }
 
+Edit insertion(std::string task, std::string step, std::string text);
+Edit guard_edit(EditOp op, std::string task, std::string step, std::string guard);
+
 const std::string kFirst =
     "  forward until movedBy(1.02) @(1.02, 0.00, 0) guessed seen { at(1.02, 0.00) orientation(0) clear(front) }"
     "   # guess: distance";
@@ -119,6 +122,31 @@ TEST(Edit, ChooseIntoAnOrGuardKeepsItsMeaning) {
   std::string text = fixture() + "\ntask t {\n  forward until a or b seen { clear(front) }\n}\n";
   EXPECT_EQ(diff_of(with_atom(EditOp::Choose, "t", "1", "clear(front)"), text),
             (LineDiff{{"  forward until a or b seen { clear(front) }"}, {"  forward until (a or b) and clear(front)"}}));
+}
+
+TEST(Edit, GuessedNextToTheGuardAndSeen) {
+  std::string text = "task t {\n  forward until a guessed seen { b }\n  forward until a guessed\n}\n";
+  EXPECT_EQ(applied(text, with_atom(EditOp::Choose, "t", "1", "b")),
+            "task t {\n  forward until a and b\n  forward until a guessed\n}\n");
+  EXPECT_EQ(applied(text, with_atom(EditOp::Unchoose, "t", "1", "a")),
+            "task t {\n  forward seen { b a }\n  forward until a guessed\n}\n");
+  EXPECT_EQ(applied(text, with_atom(EditOp::Unchoose, "t", "2", "a")),
+            "task t {\n  forward until a guessed seen { b }\n  forward seen { a }\n}\n");
+}
+
+TEST(Edit, FragmentsMustBeWhole) {
+  std::string text = fixture();
+  EXPECT_EQ(refusal(text, with_atom(EditOp::Add, "demo_1", "3", "clear(front) @(1, 2, 3)")),
+            "'clear(front) @(1, 2, 3)' is not a predicate; write one as in: at(1.02, 0.00) or clear(front)");
+  EXPECT_EQ(refusal(text, with_atom(EditOp::Add, "demo_1", "3", "clear(front) # why")),
+            "'clear(front) # why' is not a predicate; write one as in: at(1.02, 0.00) or clear(front)");
+  EXPECT_EQ(refusal(text, insertion("demo_1", "3", "neutral # wait")),
+            "'neutral # wait' is not one step; write one as in: forward until movedBy(1.0)");
+  EXPECT_EQ(refusal(text, insertion("demo_1", "3", "neutral }")),
+            "'neutral }' is not one step; write one as in: forward until movedBy(1.0)");
+  EXPECT_EQ(refusal(text, guard_edit(EditOp::SetBreak, "demo_1", "", "a }  task x { b")),
+            "'a }  task x { b' is not a condition; write one as in: adjacent(front) or (clear(front) and near(robot, _))");
+  EXPECT_NE(refusal(text, insertion("demo_1", "", "neutral")).find("say where the new step goes"), std::string::npos);
 }
 
 TEST(Edit, UnchooseMovesTheGuardIntoSeen) {
