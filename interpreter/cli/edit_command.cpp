@@ -44,16 +44,21 @@ int refuse(const syntax::EditOutcome& out, const std::string& path, const std::s
 int run_edit(const EditOptions& o) {
   std::optional<syntax::Edit> edit = read_edit(o);
   if (!edit) return kExitUsage;
+  if (o.file == "-" && !o.dry_run) {
+    std::cerr << "spbd edit: standard input cannot be written back; use '-' with --dry-run, or name a file\n";
+    return kExitUsage;
+  }
+  std::string name = o.file == "-" ? "<stdin>" : o.file;
   storage::ReadResult in = storage::read_file(o.file, syntax::kMaxTextBytes);
   if (!in.text) {
     std::cerr << "spbd edit: " << in.error << "\n";
     return kExitUsage;
   }
   syntax::EditOutcome out = syntax::apply_edit(*in.text, *edit);
-  if (!out.ok()) return refuse(out, o.file, *in.text);
+  if (!out.ok()) return refuse(out, name, *in.text);
   const syntax::EditResult& r = *out.result;
-  std::cout << o.file << ": " << r.summary << (o.dry_run ? " (not written: --dry-run)" : "") << "\n"
-            << syntax::change_hunk(*in.text, r.change, o.file);
+  std::cout << name << ": " << r.summary << (o.dry_run ? " (not written: --dry-run)" : "") << "\n"
+            << syntax::change_hunk(*in.text, r.change, name);
   if (o.dry_run) return kExitOk;
   if (std::string error = storage::save_atomically(o.file, r.text); !error.empty()) {
     std::cerr << "spbd edit: " << error << "\n";
@@ -73,7 +78,7 @@ int run_edit(const EditOptions& o) {
 Run add_edit(CLI::App& app) {
   auto* cmd = app.add_subcommand("edit", "Apply one intention-capture edit to a .task file.");
   auto o = std::make_shared<EditOptions>();
-  cmd->add_option("file", o->file, "the .task file to edit")->required();
+  cmd->add_option("file", o->file, "the .task file to edit ('-' reads standard input, with --dry-run)")->required();
   cmd->add_option("edit", o->words, "the edit: an operation and its arguments (below)");
   cmd->add_option("--json", o->json, "the edit as a JSON object, as the touch editor sends it");
   cmd->add_flag("-n,--dry-run", o->dry_run, "print what would change; write nothing");

@@ -8,3 +8,5 @@ commented.task --json '{"op": "chose", "task": "demo_1"}'
 commented.task chose demo_1 1
 commented.task choose demo_1
 missing.task accept demo_1 1
+- accept demo_1 2 < commented.task
+- accept demo_1 2 --dry-run < commented.task
