@@ -801,6 +801,7 @@ EditOutcome finish(std::string_view text, std::vector<Replacement> reps, std::st
     return a.begin != b.begin ? a.begin < b.begin : a.end < b.end;
   });
   std::string out;
+  out.reserve(text.size() + 256);  // one allocation for a text of any size
   uint32_t at = 0;
   for (const Replacement& r : reps) {
     if (r.begin < at) return refused({Severity::Error, r.begin, r.begin, "this edit would change one place twice (a bug in spbd: please report it)", {}}, true);
