@@ -37,6 +37,8 @@ class Formatter {
 
   void walk(Node n) {
     if (n.kind() == NodeKind::Error) ok_ = false;
+    // An unclosed seen takes no Error node, but its layout is no fixed point: refused.
+    if (n.kind() == NodeKind::Seen && n.child_token(K::RBrace) == UINT32_MAX) ok_ = false;
     bool item_level = n.kind() == NodeKind::Body || n.kind() == NodeKind::File;
     for (Element e : n.children()) {
       if (e.is_node()) {

@@ -165,6 +165,14 @@ TEST(Format, RefusesTextWithAnUnclosedString) {
   EXPECT_EQ(format(*parse("task t from \"a\\\\\" {}").tree), "task t from \"a\\\\\" {}\n");
 }
 
+// Found by the fuzz target: the '}' of "seen { a ; b" is missing, and the text formatted
+// to something that formatted again to something else.
+TEST(Format, RefusesAnUnclosedSeen) {
+  EXPECT_EQ(format(*parse("task t {\n  neutral seen { a ; b\n}\n").tree), std::nullopt);
+  EXPECT_EQ(format(*parse("task t {\n  neutral seen { a\n}\n").tree), std::nullopt);
+  EXPECT_TRUE(format(*parse("task t {\n  neutral seen { a }\n}\n").tree));
+}
+
 TEST(Format, IdempotentOnThePapersTasks) {
   std::string text = formatted(R"(# Trajectory following.
 task four_then_home {
