@@ -37,8 +37,9 @@ class Formatter {
 
   void walk(Node n) {
     if (n.kind() == NodeKind::Error) ok_ = false;
-    // An unclosed seen takes no Error node, but its layout is no fixed point: refused.
-    if (n.kind() == NodeKind::Seen && n.child_token(K::RBrace) == UINT32_MAX) ok_ = false;
+    // An unclosed list or seen takes no Error node, but its layout is no fixed point
+    // ("goto(10, ; goto(5, 5)"): refused.
+    if (unclosed(n)) ok_ = false;
     bool item_level = n.kind() == NodeKind::Body || n.kind() == NodeKind::File;
     for (Element e : n.children()) {
       if (e.is_node()) {
@@ -49,6 +50,15 @@ class Formatter {
       } else {
         on_token(n, e.index());
       }
+    }
+  }
+
+  static bool unclosed(Node n) {
+    switch (n.kind()) {
+      case NodeKind::Seen: return n.child_token(K::RBrace) == UINT32_MAX;
+      case NodeKind::ValueList: case NodeKind::ArgList: case NodeKind::ParamList: case NodeKind::ParenGuard:
+        return n.child_token(K::RParen) == UINT32_MAX;
+      default: return false;
     }
   }
 

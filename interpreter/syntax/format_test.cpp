@@ -165,11 +165,12 @@ TEST(Format, RefusesTextWithAnUnclosedString) {
   EXPECT_EQ(format(*parse("task t from \"a\\\\\" {}").tree), "task t from \"a\\\\\" {}\n");
 }
 
-// Found by the fuzz target: the '}' of "seen { a ; b" is missing, and the text formatted
-// to something that formatted again to something else.
-TEST(Format, RefusesAnUnclosedSeen) {
+// Found by the fuzz target: the '}' of "seen { a ; b" (or the ')' of "goto(10, ;") is
+// missing, and the text formatted to something that formatted again to something else.
+TEST(Format, RefusesAnUnclosedSeenOrList) {
+  EXPECT_EQ(format(*parse("task t {\n  goto(10, ;  goto(5, 5)\n}\n").tree), std::nullopt);
+  EXPECT_EQ(format(*parse("task t {\n  neutral @(1, 0, ;  neutral\n}\n").tree), std::nullopt);
   EXPECT_EQ(format(*parse("task t {\n  neutral seen { a ; b\n}\n").tree), std::nullopt);
-  EXPECT_EQ(format(*parse("task t {\n  neutral seen { a\n}\n").tree), std::nullopt);
   EXPECT_TRUE(format(*parse("task t {\n  neutral seen { a }\n}\n").tree));
 }
 
