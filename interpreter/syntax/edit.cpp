@@ -63,9 +63,21 @@ std::string spaceless(std::string_view s) {
   return out;
 }
 
+// A step's text for a one-line summary.
+std::string shortened(std::string_view s) {
+  std::string t = squeezed(s);
+  return t.size() <= 60 ? t : t.substr(0, 57) + "...";
+}
+
 // ---- Fragments a person gives: an atom, a guard, a step ----
 
 // The fragment inside a small task, parsed; nullptr if it is not clean.
+// Does the span of the fragment's tree hold the whole fragment (nothing after it, such
+// as a pose or a comment)?
+bool covers(const SyntaxTree& tree, Span span, std::string_view fragment) {
+  return tree.text().substr(span.begin, span.end - span.begin) == fragment;
+}
+
 std::shared_ptr<const SyntaxTree> parse_in_task(const std::string& before, std::string_view fragment,
                                                 const std::string& after) {
   ParseResult r = parse(before + std::string(fragment) + after);
@@ -97,7 +109,7 @@ AtomPattern atom_pattern(std::string_view given) {
   auto tree = parse_in_task("task t { forward until ", text, " }");
   Node item = only_item(tree);
   GuardView g = item ? StepView(item).guard() : GuardView();
-  if (text.empty() || !g || g.kind() != GuardView::Kind::Atom)
+  if (text.empty() || !g || g.kind() != GuardView::Kind::Atom || !covers(*tree, g.span(), text))
     refuse("'" + text + "' is not a predicate; write one as in: at(1.02, 0.00) or clear(front)");
   AtomPattern p{std::string(g.atom().name()), g.atom().has_parens(), {}, text};
   for (ValueView v : g.atom().args())
@@ -123,8 +135,7 @@ std::string guard_text(std::string_view given) {
   std::string text = trimmed(given);
   auto tree = parse_in_task("task t {\n  break when ", text, "\n}\n");
   Node item = only_item(tree);
-  if (text.empty() || !item || item.kind() != NodeKind::Break ||
-      trimmed(BreakView(item).guard().node().text()) != text)
+  if (text.empty() || !item || item.kind() != NodeKind::Break || !covers(*tree, BreakView(item).guard().span(), text))
     refuse("'" + text + "' is not a condition; write one as in: adjacent(front) or (clear(front) and near(robot, _))");
   return text;
 }
@@ -134,7 +145,7 @@ std::string step_text(std::string_view given) {
   std::string text = trimmed(given);
   auto tree = parse_in_task("task t {\n", text, "\n}\n");
   Node item = only_item(tree);
-  if (text.empty() || !item || !is_step_kind(item.kind()))
+  if (text.empty() || !item || !is_step_kind(item.kind()) || !covers(*tree, View(item).span(), text))
     refuse("'" + text + "' is not one step; write one as in: forward until movedBy(1.0)");
   return text;
 }
@@ -563,12 +574,13 @@ class Editor {
   void discard(const Edit& e) {
     StepView s = find_step(e);
     remove_item(s.span());
-    summary = where_step(e) + ": discarded " + squeezed(s.node().text()).substr(0, 60);
+    summary = where_step(e) + ": discarded " + shortened(s.node().text());
   }
 
   void insert(const Edit& e) {
     std::string text = step_text(e.text);
-    std::vector<int> path = step_path(e.step.empty() ? "1" : e.step);
+    if (e.step.empty()) refuse("say where the new step goes: the number it will have (3, or 3.2 inside a block)");
+    std::vector<int> path = step_path(e.step);
     int last = path.back();
     BodyView body = find_task(e.task).body();
     if (path.size() > 1) {
@@ -592,7 +604,7 @@ class Editor {
     } else {
       append_item(body, text);
     }
-    summary = "step " + e.step + " of '" + e.task + "': inserted " + squeezed(text).substr(0, 60);
+    summary = "step " + e.step + " of '" + e.task + "': inserted " + shortened(text);
   }
 
   static std::vector<Node> watches(BodyView body, NodeKind kind) {
@@ -789,6 +801,7 @@ EditOutcome finish(std::string_view text, std::vector<Replacement> reps, std::st
     return a.begin != b.begin ? a.begin < b.begin : a.end < b.end;
   });
   std::string out;
+  out.reserve(text.size() + 256);  // one allocation for a text of any size
   uint32_t at = 0;
   for (const Replacement& r : reps) {
     if (r.begin < at) return refused({Severity::Error, r.begin, r.begin, "this edit would change one place twice (a bug in spbd: please report it)", {}}, true);
