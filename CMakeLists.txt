@@ -33,7 +33,10 @@ enable_testing()
 find_package(GTest REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs aruco)
+# No imgcodecs: its ~140 shared libraries would be most of a simulation's memory; images
+# are PNM (read by spbd) and PNG (libpng).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc aruco)
+find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Lua REQUIRED IMPORTED_TARGET lua5.4)
 # Debian's libompl-dev ships /usr/share/ompl/cmake/omplConfig.cmake (variables, no targets).

@@ -18,7 +18,8 @@ PACKAGES=(
   libbenchmark-dev                   # bench/
   libcli11-dev                       # the spbd command line
   nlohmann-json3-dev                 # recordings, edits as JSON, JSON traces read back
-  libopencv-dev libopencv-contrib-dev  # world bitmaps, the overhead view, ArUco markers
+  libopencv-dev libopencv-contrib-dev  # the overhead view, ArUco markers, distance fields
+  libpng-dev                         # PNG floorplans and maps read, overhead views written
   libeigen3-dev                      # geometry
   liblua5.4-dev                      # predicate models (stdlib/models/*.lua), embedded
   libompl-dev                        # goto's path planning (OMPL 1.5; brings Boost and Eigen)

@@ -37,7 +37,8 @@ target_link_libraries(spbd_ompl INTERFACE ${OMPL_LIBRARIES})
 target_include_directories(spbd_interpreter
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(spbd_interpreter PRIVATE spbd_warnings ${OpenCV_LIBS} PkgConfig::Lua spbd_ompl nlohmann_json::nlohmann_json)
+target_link_libraries(spbd_interpreter PRIVATE spbd_warnings ${OpenCV_LIBS} PNG::PNG PkgConfig::Lua spbd_ompl
+                                               nlohmann_json::nlohmann_json)
 target_include_directories(spbd_interpreter SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # Unit tests sit beside the code they test: every *_test.cpp of a part builds into that

@@ -1,4 +1,4 @@
-// Map images read (PNM here, the rest through OpenCV) and rasterised the way Stage places them.
+// Map images read (PNM here, PNG with libpng) and rasterised the way Stage places them.
 #include "spbd/world/bitmap.h"
 
 #include <algorithm>
@@ -11,8 +11,9 @@
 #include <limits>
 #include <memory>
 #include <numbers>
-#include <opencv2/imgcodecs.hpp>
 #include <string_view>
+
+#include "world/png.h"
 
 namespace spbd::world {
 namespace {
@@ -214,57 +215,6 @@ std::optional<MapImage> PnmReader::raster(std::string& why) {
     s = static_cast<uint8_t>(v);
   }
   return image;
-}
-
-// OpenCV's BGR(A) order into MapImage's RGB(A); grey with alpha widened to RGBA.
-void append_pixel(MapImage& image, const uint32_t* s, int channels) {
-  auto put = [&](uint32_t v) { image.samples.push_back(static_cast<uint8_t>(v)); };
-  switch (channels) {
-    case 1:
-      put(s[0]);
-      break;
-    case 2:
-      put(s[0]), put(s[0]), put(s[0]), put(s[1]);
-      break;
-    case 3:
-      put(s[2]), put(s[1]), put(s[0]);
-      break;
-    default:
-      put(s[2]), put(s[1]), put(s[0]), put(s[3]);
-      break;
-  }
-}
-
-std::optional<MapImage> from_mat(const cv::Mat& m, std::string& why) {
-  int depth = m.depth(), channels = m.channels();
-  if ((depth != CV_8U && depth != CV_16U) || channels < 1 || channels > 4)
-    return nothing(why, "it has samples spbd cannot read (8 or 16-bit grey, grey and alpha, RGB or RGBA)");
-  MapImage image{m.cols, m.rows, channels == 1 ? 1 : channels == 3 ? 3 : 4, {}};
-  image.samples.reserve(m.total() * static_cast<size_t>(image.channels));
-  uint32_t s[4];
-  for (int y = 0; y < m.rows; ++y) {
-    for (int x = 0; x < m.cols; ++x) {
-      for (int k = 0; k < channels; ++k)
-        s[k] = depth == CV_8U ? m.ptr<uint8_t>(y)[x * channels + k] : m.ptr<uint16_t>(y)[x * channels + k] >> 8;
-      append_pixel(image, s, channels);
-    }
-  }
-  return image;
-}
-
-std::optional<MapImage> decode_with_opencv(std::string_view bytes, std::string& why) {
-  cv::Mat decoded;
-  try {
-    cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
-    decoded = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
-  } catch (...) {  // cv::Exception from a decoder's checks
-    decoded.release();
-  }
-  if (decoded.empty())
-    return nothing(why, "it could not be decoded (not an image, cut short, or a format OpenCV does not read)");
-  Extent e{static_cast<uint64_t>(decoded.cols), static_cast<uint64_t>(decoded.rows)};
-  if (too_large(e)) return nothing(why, "it is " + extent_text(e) + " pixels, more than spbd loads");
-  return from_mat(decoded, why);
 }
 
 std::optional<MapImage> decode(std::string_view bytes, std::string& why) {

@@ -11,6 +11,8 @@
 #include <numbers>
 #include <random>
 
+#include "world/png.h"
+
 namespace spbd::world {
 namespace {
 
@@ -300,8 +302,7 @@ TEST(BitmapStage, AFolderOrAnUndecodableFileIsAnErrorNamingIt) {
   EXPECT_FALSE(load_stage_bitmap(dir.path(""), 1, 1, 0, 0, 0.1, d));
   ASSERT_EQ(d.all().size(), 2u);
   EXPECT_EQ(d.all()[0].message, "cannot load the image '" + junk +
-                                    "': it could not be decoded (not an image, cut short, or a format OpenCV does not "
-                                    "read)");
+                                    "': it is not an image spbd reads (PNG, or PNM: PGM, PPM, PBM)");
   EXPECT_EQ(d.all()[1].message, "cannot read the image '" + dir.path("") + "': it is not a regular file");
 }
 
@@ -372,6 +373,50 @@ TEST(BitmapImage, PngChannelsAreSeenAsMapServerSeesThem) {
   EXPECT_EQ(rgb->samples, (std::vector<uint8_t>{255, 255, 0, 255, 255, 200}));  // red first
 }
 
+TEST(BitmapImage, PngsWrittenForTheOverheadViewReadBackPixelForPixel) {
+  // 3 x 2 BGR pixels, rows from the top; read back as RGB.
+  std::vector<uint8_t> bgr = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18};
+  std::string why;
+  auto png = detail::encode_png_bgr(bgr.data(), 3, 2, why);
+  ASSERT_TRUE(png) << why;
+  TempDir dir;
+  WorldDiagnostics d;
+  auto image = read_map_image(dir.write("view.png", *png), "x", 0, d);
+  ASSERT_TRUE(image) << d.render();
+  EXPECT_EQ(image->width, 3);
+  EXPECT_EQ(image->height, 2);
+  EXPECT_EQ(image->channels, 3);
+  EXPECT_EQ(image->samples, (std::vector<uint8_t>{3, 2, 1, 6, 5, 4, 9, 8, 7, 12, 11, 10, 15, 14, 13, 18, 17, 16}));
+}
+
+TEST(BitmapImage, ACutShortOrCorruptPngIsAnErrorSayingSo) {
+  std::vector<uint8_t> bgr(16 * 16 * 3, 200);
+  std::string why;
+  auto png = detail::encode_png_bgr(bgr.data(), 16, 16, why);
+  ASSERT_TRUE(png) << why;
+  TempDir dir;
+  std::string corrupt = *png;
+  corrupt[45] = static_cast<char>(corrupt[45] ^ 0x55);  // inside the image data: its CRC fails
+  for (const std::string& bytes : {png->substr(0, png->size() / 2), corrupt}) {
+    WorldDiagnostics d;
+    std::string path = dir.write("cut.png", bytes);
+    EXPECT_FALSE(read_map_image(path, "map.yaml", 3, d));
+    ASSERT_EQ(d.all().size(), 1u);
+    EXPECT_EQ(d.all()[0].message.rfind("cannot load the image '" + path + "': it is not a PNG spbd can read: ", 0), 0u)
+        << d.all()[0].message;
+  }
+}
+
+TEST(BitmapImage, OtherFormatsAreRefusedNamingTheOnesSpbdReads) {
+  TempDir dir;
+  WorldDiagnostics d;
+  std::string path = dir.write("map.bmp", "BM" + std::string(12, '\0') + std::string("\x28\0\0\0\x02\0\0\0\x02\0\0\0", 12) +
+                                              std::string(40, '\0'));
+  EXPECT_FALSE(read_map_image(path, "x", 0, d));
+  ASSERT_EQ(d.all().size(), 1u);
+  EXPECT_EQ(d.all()[0].message, "cannot load the image '" + path + "': it is not an image spbd reads (PNG, or PNM: PGM, PPM, PBM)");
+}
+
 TEST(BitmapImage, BrokenPnmFilesSayWhatIsWrong) {
   TempDir dir;
   struct Case {
@@ -419,8 +464,8 @@ TEST(BitmapImage, HeadersDeclaringAbsurdSizesAreRefusedBeforeDecoding) {
 }
 
 TEST(BitmapImage, AnyBytesGiveAnImageOrAnErrorNeverACrash) {
-  // Mostly PNM, which spbd decodes; a few for OpenCV's decoders (libpng prints its own
-  // complaints about those on stderr).
+  // Mostly PNM; a few PNG for libpng (whose complaints spbd keeps off stderr), and the
+  // starts of BMP and JPEG, which spbd refuses.
   TempDir dir;
   std::mt19937 random(7);
   const std::vector<std::string> pnm = {"", "P5 ", "P2\n", "P6 4 4 255\n", "P1 ", "P4 9 9\n", "P3 2 2 9 "};

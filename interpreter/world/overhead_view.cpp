@@ -1,11 +1,15 @@
 // Rendering the overhead view with OpenCV.
 #include "spbd/world/overhead_view.h"
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <map>
 #include <opencv2/aruco.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "spbd/storage/files.h"
+#include "world/png.h"
 
 namespace spbd::world {
 namespace {
@@ -161,15 +165,23 @@ class Painter {
 
 OverheadView render_overhead(const Simulator& sim, const ViewOptions& options) { return Painter(sim, options).paint(); }
 
+// Encoded with libpng and written atomically: a render never leaves half a picture.
 std::string save_png(const CameraImage& image, const std::string& path) {
   if (image.width <= 0 || image.height <= 0) return "cannot save '" + path + "': the image is empty";
-  cv::Mat m(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.bgr.data()));
-  try {
-    if (!cv::imwrite(path, m)) return "cannot save '" + path + "': OpenCV could not write it (is the folder there?)";
-  } catch (const cv::Exception& e) {
-    return "cannot save '" + path + "': " + e.what();
+  std::string why;
+  auto bytes = detail::encode_png_bgr(image.bgr.data(), image.width, image.height, why);
+  if (!bytes) return "cannot save '" + path + "': " + why;
+  struct stat before {};
+  bool is_new = ::stat(path.c_str(), &before) != 0;
+  std::string error = storage::save_atomically(path, *bytes);
+  if (error.empty() && is_new) {
+    // The temporary file was private (mkstemp); a new picture gets the usual mode, as
+    // any program's new file: 0666 less the umask.
+    mode_t mask = ::umask(0);
+    ::umask(mask);
+    ::chmod(path.c_str(), 0666 & ~mask);
   }
-  return "";
+  return error;
 }
 
 }  // namespace spbd::world

@@ -43,9 +43,11 @@ namespace detail {
 std::optional<std::string> read_file(const std::string& path, size_t limit, std::string& why);
 }  // namespace detail
 
-// Reads PNM (P1-P6, decoded here, with map_server's scaling of maxval to 255) or anything
-// OpenCV decodes (PNG, JPEG, BMP, TIFF, ...). Problems are reported at (where_file,
-// where_offset) and name `path`; nullopt then.
+// Reads PNM (P1-P6, with map_server's scaling of maxval to 255) or PNG (with libpng, its
+// channels as OpenCV's IMREAD_UNCHANGED gave them). Other formats (JPEG, BMP, ...) are
+// refused: their decoders (OpenCV's imgcodecs) would cost spbd more memory than the whole
+// simulation. Problems are reported at (where_file, where_offset) and name `path`;
+// nullopt then.
 std::optional<MapImage> read_map_image(const std::string& path, const std::string& where_file, uint32_t where_offset,
                                        WorldDiagnostics& diagnostics);
 
@@ -76,6 +78,14 @@ std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, double s
                                                double center_y, double resolution, WorldDiagnostics& diagnostics);
 
 using Polygon = std::vector<std::pair<double, double>>;
+
+// A bitmap model's body rather than a floorplan (a moving thing, a robot, a fiducial
+// carrier): its dark pixels as rectangles in the model's body frame (runs of a row, each
+// merged with the same run in the rows below it, as Stage's rotrects are), the dark
+// pixels' box scaled to size_x by size_y and centred on (0, 0). Errors as
+// load_stage_bitmap's; an image without dark pixels gives no rectangles and a warning.
+std::optional<std::vector<Polygon>> load_stage_bitmap_blocks(const std::string& path, double size_x, double size_y,
+                                                             WorldDiagnostics& diagnostics);
 
 // Stage's BlockGroup::CalcSize for one model's `block`s: the points (model frame, any
 // units) scaled so that the bounding box of all the blocks is size_x by size_y and centred
