@@ -224,7 +224,8 @@ std::optional<MapImage> decode(std::string_view bytes, std::string& why) {
     auto declared = declared_extent(bytes);
     if (declared && too_large(*declared))
       return nothing(why, "it is " + extent_text(*declared) + " pixels, more than spbd loads");
-    return decode_with_opencv(bytes, why);
+    if (bytes.size() >= 8 && bytes.substr(0, 8) == "\x89PNG\r\n\x1a\n") return detail::decode_png(bytes, why);
+    return nothing(why, "it is not an image spbd reads (PNG, or PNM: PGM, PPM, PBM)");
   }
   PnmReader pnm_reader(bytes);
   if (!pnm_reader.header(why)) return nothing(why, "it is not a valid PNM image: " + why);
@@ -427,6 +428,46 @@ std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, double s
 std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, double size_x, double size_y, double center_x,
                                                double center_y, double resolution, WorldDiagnostics& diagnostics) {
   return load_stage_bitmap(path, size_x, size_y, center_x, center_y, resolution, false, diagnostics);
+}
+
+std::optional<std::vector<Polygon>> load_stage_bitmap_blocks(const std::string& path, double size_x, double size_y,
+                                                             WorldDiagnostics& diagnostics) {
+  if (!check_placement(path, {size_x, size_y, 0, 0, 0}, 1, diagnostics)) return std::nullopt;
+  auto image = read_map_image(path, path, WorldDiagnostic::kWholeFile, diagnostics);
+  if (!image) return std::nullopt;
+  PixelBox box = dark_box(*image);
+  std::vector<Polygon> blocks;
+  if (box.empty()) {
+    diagnostics.warning(path, WorldDiagnostic::kWholeFile,
+                        "the image has no dark pixels (value 127 or less), so the model has no body");
+    return blocks;
+  }
+  double kx = size_x / (box.x1 - box.x0 + 1), ky = size_y / (box.y1 - box.y0 + 1);
+  auto dark = [&](int x, int y) { return stage_dark(image->pixel(x, y)); };
+  // A run [x0, x1] of row y, if it is one: dark, bounded by light pixels or the box.
+  auto is_run = [&](int y, int x0, int x1) {
+    if ((x0 > box.x0 && dark(x0 - 1, y)) || (x1 < box.x1 && dark(x1 + 1, y))) return false;
+    for (int x = x0; x <= x1; ++x)
+      if (!dark(x, y)) return false;
+    return true;
+  };
+  std::vector<std::vector<bool>> taken(static_cast<size_t>(box.y1 - box.y0 + 1));
+  for (auto& row : taken) row.assign(static_cast<size_t>(box.x1 - box.x0 + 1), false);
+  for (int y = box.y0; y <= box.y1; ++y)
+    for (int x = box.x0; x <= box.x1; ++x) {
+      if (!dark(x, y) || taken[static_cast<size_t>(y - box.y0)][static_cast<size_t>(x - box.x0)]) continue;
+      int x0 = x;
+      while (x + 1 <= box.x1 && dark(x + 1, y)) ++x;
+      int y1 = y;
+      while (y1 + 1 <= box.y1 && is_run(y1 + 1, x0, x)) ++y1;
+      for (int yy = y; yy <= y1; ++yy)
+        for (int xx = x0; xx <= x; ++xx) taken[static_cast<size_t>(yy - box.y0)][static_cast<size_t>(xx - box.x0)] = true;
+      // Image rows go down, the body's y up; counter-clockwise.
+      double left = (x0 - box.x0) * kx - size_x / 2, right = (x + 1 - box.x0) * kx - size_x / 2;
+      double top = size_y / 2 - (y - box.y0) * ky, bottom = size_y / 2 - (y1 + 1 - box.y0) * ky;
+      blocks.push_back({{left, bottom}, {right, bottom}, {right, top}, {left, top}});
+    }
+  return blocks;
 }
 
 std::vector<Polygon> place_stage_blocks(const std::vector<Polygon>& blocks, double size_x, double size_y, double x,

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <numbers>
@@ -182,9 +183,20 @@ class Builder {
 
   // ---- shapes ----
   // Stage fits a model's blocks, all together, into a box of its size centred on its
-  // origin; a model without blocks is that box.
+  // origin; a model without blocks is that box. A bitmap model's blocks are its dark
+  // pixels'. The origin (Stage's body offset, [x y z a]) moves and turns them in the
+  // model's frame, as Stage draws a model at its pose and then its origin.
   std::vector<std::vector<Point2D>> shapes_of(const WfEntity& e, Point2D size) {
-    Pose2D origin = pose_of(e, "origin");
+    if (const WfProperty* b = e.find("bitmap")) {
+      used_.insert(b);
+      auto blocks = load_stage_bitmap_blocks(bitmap_path(*b), size.x, size.y, ds_);
+      std::vector<std::vector<Point2D>> shapes;
+      for (const Polygon& block : blocks.value_or(std::vector<Polygon>{})) {
+        auto& shape = shapes.emplace_back();
+        for (auto [x, y] : block) shape.push_back({x, y});
+      }
+      return on_origin(e, std::move(shapes));
+    }
     std::vector<std::vector<Point2D>> blocks;
     for (const WfEntity& c : e.children)
       if (c.type == "block") blocks.push_back(block_points(c));
@@ -195,8 +207,22 @@ class Builder {
       for (Point2D p : b) min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x), min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
     double sx = max_x > min_x ? size.x / (max_x - min_x) : 1, sy = max_y > min_y ? size.y / (max_y - min_y) : 1;
     for (auto& b : blocks)
-      for (Point2D& p : b) p = {(p.x - min_x) * sx - size.x / 2 + origin.x, (p.y - min_y) * sy - size.y / 2 + origin.y};
-    return blocks;
+      for (Point2D& p : b) p = {(p.x - min_x) * sx - size.x / 2, (p.y - min_y) * sy - size.y / 2};
+    return on_origin(e, std::move(blocks));
+  }
+
+  // Shapes centred on the body's own (0, 0) moved onto the model's origin.
+  std::vector<std::vector<Point2D>> on_origin(const WfEntity& e, std::vector<std::vector<Point2D>> shapes) {
+    Pose2D origin = pose_of(e, "origin");
+    for (auto& shape : shapes)
+      for (Point2D& p : shape) p = to_world(origin, p);
+    return shapes;
+  }
+
+  // A bitmap's file, as Stage finds it: relative to the file that names it.
+  static std::string bitmap_path(const WfProperty& b) {
+    std::string name = b.values.empty() ? "" : b.values[0].text;
+    return (std::filesystem::path(b.file).parent_path() / name).string();
   }
 
   std::vector<Point2D> block_points(const WfEntity& block) {
@@ -217,25 +243,58 @@ class Builder {
   // ---- models ----
   void add_top_level(const WfEntity& e) {
     if (is_section(e.base())) return;
-    if (e.find("bitmap")) return add_floorplan(e);
     if (e.is_a("position")) return add_robot(e);
+    if (e.find("bitmap") && is_floorplan(e)) return add_floorplan(e);
     if (e.base() == "model") return add_object(e);
     unsupported_model(e);
   }
 
+  // A bitmap model is part of the static grid, the map, unless something about it needs
+  // it to stay a thing of its own: it moves (waypoints; position models are robots) or
+  // carries a fiducial. map.inc's `floorplan` (Stage 4) and `map` (older) always are.
+  static bool is_floorplan(const WfEntity& e) {
+    if (e.is_a("floorplan") || e.is_a("map")) return true;
+    const WfProperty* f = e.find("fiducial_return");
+    bool fiducial = f && !f->values.empty() && f->values[0].kind == WfValue::Kind::Number && f->values[0].number != 0;
+    return !e.find("waypoints") && !fiducial;
+  }
+
+  // A floorplan's body is drawn at its pose and then its origin, as any model's. A Stage
+  // image is scaled to the model's size there; a ROS map (.yaml) keeps its own scale and
+  // placement (its resolution and origin) within the model's frame, so that the model's
+  // pose and origin move and turn the whole map, and a `size` is ignored (a warning if it
+  // disagrees with the map's own).
   void add_floorplan(const WfEntity& e) {
     const WfProperty* b = e.find("bitmap");
-    std::string path = (std::filesystem::path(b->file).parent_path() / b->values.at(0).text).string();
-    Point2D size = size_of(e, {0, 0});
-    Pose2D at = pose_of(e);
-    std::optional<OccupancyGrid> g;
+    used_.insert(b);
+    std::string path = bitmap_path(*b);
+    Pose2D pose = pose_of(e), origin = pose_of(e, "origin");
+    Point2D centre = to_world(pose, {origin.x, origin.y});
+    Pose2D body{centre.x, centre.y, pose.yaw + origin.yaw};
     if (path.size() > 5 && path.substr(path.size() - 5) == ".yaml") {
-      if (auto m = load_ros_map(path, ds_)) g = std::move(m->grid);
+      if (auto m = load_ros_map(path, ds_)) {
+        warn_if_size_ignored(e, m->grid);
+        floorplans_.push_back({std::move(m->grid), body});
+      }
     } else {
-      BitmapPlacement placed{size.x, size.y, at.x, at.y, at.yaw};
-      g = load_stage_bitmap(path, placed, resolution_, number(e, "boundary", 0) != 0, ds_);
+      Point2D size = size_of(e, {0, 0});
+      BitmapPlacement placed{size.x, size.y, body.x, body.y, body.yaw};
+      auto g = load_stage_bitmap(path, placed, resolution_, number(e, "boundary", 0) != 0, ds_);
+      if (g) floorplans_.push_back({std::move(*g), Pose2D{0, 0, 0}});
     }
-    if (g) floorplans_.push_back(std::move(*g));
+    report_leftovers(e);
+  }
+
+  void warn_if_size_ignored(const WfEntity& e, const OccupancyGrid& map) {
+    const WfProperty* p = e.find("size");
+    if (!p) return;
+    Point2D size = size_of(e, {0, 0});
+    double w = map.width() * map.resolution(), h = map.height() * map.resolution();
+    if (std::abs(size.x - w) <= map.resolution() && std::abs(size.y - h) <= map.resolution()) return;
+    char extent[64];
+    std::snprintf(extent, sizeof extent, "%g x %g m", w, h);
+    ds_.warning(p->file, p->offset,
+                "a ROS map keeps its own resolution and origin (this one is " + std::string(extent) + "); 'size' is ignored");
   }
 
   void add_object(const WfEntity& e) {
@@ -252,7 +311,8 @@ class Builder {
     report_leftovers(e);
   }
 
-  // spbd's extension: waypoints [x0 y0 x1 y1 ...], speed (lengths a second), repeat 1|0.
+  // spbd's extension: waypoints [x0 y0 x1 y1 ...], speed (lengths a second), repeat 1|0,
+  // start_after (seconds of simulated time it waits where it stands before it walks).
   std::optional<Motion> motion_of(const WfEntity& e) {
     auto w = lengths(e, "waypoints");
     if (w.empty()) return std::nullopt;
@@ -261,6 +321,33 @@ class Builder {
     for (size_t i = 0; i + 1 < w.size(); i += 2) m.waypoints.push_back({w[i], w[i + 1]});
     m.speed = length(e, "speed", 0.3);
     m.repeat = number(e, "repeat", 1) != 0;
+    m.start_after = number(e, "start_after", 0);
+    if (const WfProperty* p = e.find("start_after"); p && !(m.start_after >= 0 && std::isfinite(m.start_after))) {
+      ds_.error(p->file, p->offset, "'start_after' is the seconds an object waits before it moves: 0 or more");
+      m.start_after = 0;
+    }
+    return m;
+  }
+
+  // spbd's extension: motor_speeds [forward backward turn] (lengths and an angle a
+  // second), the speeds of a demonstration's motor states; warned if beyond the limits.
+  std::optional<robot::MotorSpeeds> motor_speeds_of(const WfEntity& e, const robot::MotionLimits& lim) {
+    const WfProperty* p = e.find("motor_speeds");
+    if (!p) return std::nullopt;
+    auto v = tuple(e, "motor_speeds", "lla");
+    if (v.size() != 3 || !(v[0] > 0 && v[1] > 0 && v[2] > 0) || !std::isfinite(v[0] + v[1] + v[2])) {
+      if (v.size() == p->values.size())  // not already an error about a value that is no number
+        ds_.error(p->file, p->offset, "'motor_speeds' takes [forward backward turn], each above 0");
+      return std::nullopt;
+    }
+    robot::MotorSpeeds m{v[0], v[1], v[2]};
+    if (m.forward > lim.max_linear || m.backward > lim.max_linear || m.turn > lim.max_angular) {
+      char bounds[96];
+      std::snprintf(bounds, sizeof bounds, "%g m/s and %g degrees/s", lim.max_linear, lim.max_angular / kDeg);
+      ds_.warning(p->file, p->offset,
+                  "'motor_speeds' exceeds the robot's velocity bounds (" + std::string(bounds) +
+                      "); the robot will drive no faster than those");
+    }
     return m;
   }
 
@@ -273,6 +360,7 @@ class Builder {
     d.footprint = hull_box(shapes);
     for (Point2D p : d.footprint) d.radius = std::max(d.radius, std::hypot(p.x, p.y));
     read_limits(e, d.limits);
+    d.motor_speeds = motor_speeds_of(e, d.limits);
     std::string drive = text(e, "drive", "diff");
     if (drive != "diff") ds_.warning(e.find("drive")->file, e.find("drive")->offset, "spbd drives '" + drive + "' robots as differential drive");
     r.ground_truth = text(e, "localization", "gps") == "gps";
@@ -341,7 +429,8 @@ class Builder {
   }
 
   void report_leftovers(const WfEntity& e) {
-    static const std::set<std::string> used_by_name = {"range_max_id", "waypoints", "speed", "repeat", "boundary", "drive", "localization",
+    static const std::set<std::string> used_by_name = {"range_max_id", "waypoints", "speed", "repeat", "start_after",
+                                                       "boundary", "drive", "localization", "motor_speeds",
                                                        "localization_origin", "odom_error", "velocity_bounds",
                                                        "acceleration_bounds", "fiducial_return", "obstacle_return",
                                                        "ranger_return", "laser_return"};
@@ -357,8 +446,13 @@ class Builder {
     auto cover = [&](double x0, double y0, double x1, double y1) {
       min_x = std::min(min_x, x0), min_y = std::min(min_y, y0), max_x = std::max(max_x, x1), max_y = std::max(max_y, y1);
     };
-    for (const auto& g : floorplans_)
-      cover(g.origin_x(), g.origin_y(), g.origin_x() + g.width() * g.resolution(), g.origin_y() + g.height() * g.resolution());
+    for (const auto& [g, at] : floorplans_) {
+      double x0 = g.origin_x(), y0 = g.origin_y(), x1 = x0 + g.width() * g.resolution(), y1 = y0 + g.height() * g.resolution();
+      for (Point2D corner : {Point2D{x0, y0}, Point2D{x1, y0}, Point2D{x1, y1}, Point2D{x0, y1}}) {
+        Point2D p = to_world(at, corner);
+        cover(p.x, p.y, p.x, p.y);
+      }
+    }
     if (floorplans_.empty()) {
       constexpr double kMargin = 1.0;
       for (const auto& o : world_.objects)
@@ -372,12 +466,40 @@ class Builder {
     }
     int w = static_cast<int>(std::ceil((max_x - min_x) / resolution_)), h = static_cast<int>(std::ceil((max_y - min_y) / resolution_));
     world_.grid = OccupancyGrid(w, h, resolution_, min_x, min_y);
-    for (const auto& g : floorplans_)
-      for (int y = 0; y < g.height(); ++y)
-        for (int x = 0; x < g.width(); ++x)
-          if (g.occupied(x, y))
-            world_.grid.set_occupied(world_.grid.cell_x(g.origin_x() + (x + 0.5) * g.resolution()),
-                                     world_.grid.cell_y(g.origin_y() + (y + 0.5) * g.resolution()), true);
+    for (const auto& [g, at] : floorplans_) {
+      bool placed = at.x == 0 && at.y == 0 && at.yaw == 0 && g.resolution() == resolution_;
+      if (placed) copy_cells(g);
+      else draw_cells(g, at);
+    }
+  }
+
+  // A grid already on the world's lattice: cell by cell.
+  void copy_cells(const OccupancyGrid& g) {
+    for (int y = 0; y < g.height(); ++y)
+      for (int x = 0; x < g.width(); ++x)
+        if (g.occupied(x, y))
+          world_.grid.set_occupied(world_.grid.cell_x(g.origin_x() + (x + 0.5) * g.resolution()),
+                                   world_.grid.cell_y(g.origin_y() + (y + 0.5) * g.resolution()), true);
+  }
+
+  // A grid of another resolution, or moved and turned: each run of occupied cells in a
+  // row is a rectangle, and every world cell it overlaps is occupied.
+  void draw_cells(const OccupancyGrid& g, const Pose2D& at) {
+    double r = g.resolution();
+    for (int y = 0; y < g.height(); ++y)
+      for (int x = 0; x < g.width(); ++x) {
+        if (!g.occupied(x, y)) continue;
+        int start = x;
+        while (x + 1 < g.width() && g.occupied(x + 1, y)) ++x;
+        double x0 = g.origin_x() + start * r, x1 = g.origin_x() + (x + 1) * r;
+        double y0 = g.origin_y() + y * r, y1 = y0 + r;
+        Polygon run;
+        for (Point2D corner : {Point2D{x0, y0}, Point2D{x1, y0}, Point2D{x1, y1}, Point2D{x0, y1}}) {
+          Point2D p = to_world(at, corner);
+          run.emplace_back(p.x, p.y);
+        }
+        rasterise_polygon(world_.grid, run);
+      }
   }
 
   const Worldfile& file_;
@@ -385,7 +507,13 @@ class Builder {
   World world_;
   Units units_;
   double resolution_ = 0.02;  // Stage's default
-  std::vector<OccupancyGrid> floorplans_;
+  // Each floorplan's grid and where its frame lies in the world (Stage images are placed
+  // already; a ROS map lies in its model's frame).
+  struct Floorplan {
+    OccupancyGrid grid;
+    Pose2D at;
+  };
+  std::vector<Floorplan> floorplans_;
   std::set<const WfProperty*> used_;
   std::set<std::pair<std::string, uint32_t>> reported_;
 };

@@ -390,3 +390,211 @@ TEST(MapOf, HoldsTheStaticObjectsButNotTheMovingOnes) {
 
 }  // namespace
 }  // namespace spbd::world
+
+namespace spbd::world {
+namespace {
+
+// A world of one bitmap model in a folder of its own, loaded.
+std::optional<World> bitmap_world(const Folder& folder, const std::vector<std::string>& rows, const std::string& model,
+                                  WorldDiagnostics& ds) {
+  folder.write("shape.pgm", picture(rows));
+  return load_world(folder.write("bitmap.world", "resolution 0.5\n" + model + "\n"), {}, ds);
+}
+
+TEST(LoaderBitmap, AFloorplansOriginMovesItsBodyInTheModelsFrame) {
+  // A 1 x 1 m dark square; origin [1 0]: its centre 1 m ahead of the pose, turned with it.
+  Folder folder;
+  WorldDiagnostics ds;
+  auto ahead = bitmap_world(folder, {"#"}, "model ( bitmap \"shape.pgm\" size [1 1 1] pose [2 0 0 0] origin [1 0 0 0] )", ds);
+  auto turned = bitmap_world(folder, {"#"}, "model ( bitmap \"shape.pgm\" size [1 1 1] pose [2 0 0 90] origin [1 0 0 0] )", ds);
+  ASSERT_TRUE(ahead && turned) << ds.render();
+  EXPECT_TRUE(ahead->grid.occupied_at(3.2, 0.2));
+  EXPECT_FALSE(ahead->grid.occupied_at(2.2, 0.2));
+  EXPECT_TRUE(turned->grid.occupied_at(2.2, 1.2));
+  EXPECT_FALSE(turned->grid.occupied_at(3.2, 0.2));
+}
+
+TEST(LoaderBitmap, TheOriginsAngleTurnsTheBodyAboutTheOrigin) {
+  // A bar 2 m along x; origin [0 0 0 90] stands it along y.
+  Folder folder;
+  WorldDiagnostics ds;
+  auto w = bitmap_world(folder, {"##"}, "model ( bitmap \"shape.pgm\" size [2 0.5 1] origin [0 0 0 90] )", ds);
+  ASSERT_TRUE(w) << ds.render();
+  EXPECT_TRUE(w->grid.occupied_at(0.1, 0.8));
+  EXPECT_FALSE(w->grid.occupied_at(0.8, 0.1));
+  // And so are the blocks of a model that is not a bitmap.
+  World box = built("model ( size [2 0.5 1] origin [0 0 0 90] )\n", ds);
+  ASSERT_EQ(box.objects.size(), 1u);
+  for (Point2D p : box.objects[0].shapes[0]) EXPECT_NEAR(std::abs(p.x), 0.25, 1e-9);
+}
+
+TEST(LoaderBitmap, AMovingBitmapModelIsAnObjectOfItsDarkPixelsNotPartOfTheGrid) {
+  // An L of three dark pixels in a 2 x 2 image, 2 x 2 m, walking east.
+  Folder folder;
+  WorldDiagnostics ds;
+  auto w = bitmap_world(folder, {"#.", "##"},
+                        "model ( name \"walker\" bitmap \"shape.pgm\" size [2 2 1] pose [0 0 0 0] fiducial_return 3 "
+                        "waypoints [0 0 4 0] )\nmodel ( bitmap \"shape.pgm\" size [2 2 1] pose [10 10 0 0] )",
+                        ds);
+  ASSERT_TRUE(w) << ds.render();
+  EXPECT_FALSE(ds.has_errors()) << ds.render();
+  ASSERT_EQ(w->objects.size(), 1u);  // the static one is the floorplan
+  const WorldObject& walker = w->objects[0];
+  EXPECT_EQ(walker.name, "walker");
+  EXPECT_EQ(walker.fiducial_return, 3);
+  ASSERT_TRUE(walker.motion.has_value());
+  // The left column (both rows) merged into one rectangle, and the bottom right pixel.
+  // The top row's pixel (its run is not the bottom row's, so not merged), then the bottom row.
+  ASSERT_EQ(walker.shapes.size(), 2u);
+  expect_near(walker.shapes[0], {{-1, 0}, {0, 0}, {0, 1}, {-1, 1}}, "top left");
+  expect_near(walker.shapes[1], {{-1, -1}, {1, -1}, {1, 0}, {-1, 0}}, "bottom row");
+  EXPECT_FALSE(w->grid.occupied_at(-0.5, 0.5));  // not baked into the grid
+  EXPECT_TRUE(w->grid.occupied_at(9.5, 10.5));   // the static one is
+  EXPECT_FALSE(w->grid.occupied_at(10.5, 10.5));
+  // It moves.
+  Simulator sim(std::move(*w), 1);
+  for (int i = 0; i < 10; ++i) sim.step();
+  EXPECT_NEAR(sim.object_pose(0).x, 0.3, 1e-9);
+}
+
+TEST(LoaderBitmap, ABitmapPositionModelIsARobotAndABitmapWithAFiducialAnObject) {
+  // everything.world's invader and ghost: position models with bitmaps.
+  WorldDiagnostics ds;
+  auto w = load_world((shared_worlds() / "everything.world").string(), {}, ds);
+  ASSERT_TRUE(w) << ds.render();
+  bool invader = false;
+  for (const RobotSpec& r : w->robots)
+    if (r.description.name == "invader") {
+      invader = true;
+      EXPECT_EQ(r.fiducial_return, 22);
+      EXPECT_NEAR(r.description.footprint[1].y - r.description.footprint[0].y, 1.0, 1e-9);  // its size
+    }
+  EXPECT_TRUE(invader);
+  EXPECT_EQ(ds.render().find("'bitmap'"), std::string::npos) << ds.render();
+  // A static bitmap model that carries a fiducial stays an object, for finders to see.
+  Folder folder;
+  auto f = bitmap_world(folder, {"#"}, "model ( name \"marker\" bitmap \"shape.pgm\" size [1 1 1] fiducial_return 5 )", ds);
+  ASSERT_TRUE(f) << ds.render();
+  ASSERT_EQ(f->objects.size(), 1u);
+  EXPECT_EQ(f->objects[0].fiducial_return, 5);
+  EXPECT_EQ(f->grid.occupied_count(), 0u);
+}
+
+TEST(LoaderBitmap, FloorplanPropertiesSpbdDoesNotSimulateAreWarnedOnceWithTheirLine) {
+  Folder folder;
+  WorldDiagnostics ds;
+  auto w = bitmap_world(folder, {"#"},
+                        "define floorplan model ( gripper_return 0 )\n"
+                        "floorplan ( bitmap \"shape.pgm\" size [1 1 1] map_resolution 0.02 )\n"
+                        "floorplan ( bitmap \"shape.pgm\" size [1 1 1] pose [5 5 0 0] )",
+                        ds);
+  ASSERT_TRUE(w) << ds.render();
+  std::string r = ds.render();
+  EXPECT_NE(r.find("bitmap.world:2:26: warning: spbd does not simulate 'gripper_return'"), std::string::npos) << r;
+  EXPECT_NE(r.find("bitmap.world:3:45: warning: spbd does not simulate 'map_resolution'"), std::string::npos) << r;
+  std::string warned = "simulate 'gripper_return'";
+  EXPECT_EQ(r.find(warned, r.find(warned) + 1), std::string::npos) << r;  // once for both floorplans
+  EXPECT_EQ(r.find("'bitmap'"), std::string::npos) << r;
+  EXPECT_EQ(r.find("'boundary'"), std::string::npos) << r;
+}
+
+// A 4 x 2 ROS map of 0.5 m cells, its lower-left corner at (1, 1): one occupied cell at
+// the top left, one at the bottom right.
+void write_ros_map(const Folder& folder) {
+  std::string pixels = {'\0', '\xff', '\xff', '\xff', '\xff', '\xff', '\xff', '\0'};
+  folder.write("m.pgm", "P5\n4 2\n255\n" + pixels);
+  folder.write("m.yaml", "image: m.pgm\nresolution: 0.5\norigin: [1, 1, 0]\nnegate: 0\n"
+                         "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+}
+
+TEST(LoaderRosFloorplan, AMapKeepsItsOwnScaleAndOriginWithinTheModelsFrame) {
+  Folder folder;
+  write_ros_map(folder);
+  WorldDiagnostics ds;
+  auto at_rest = load_world(folder.write("a.world", "resolution 0.25\nmodel ( bitmap \"m.yaml\" )\n"), {}, ds);
+  auto moved = load_world(folder.write("b.world", "resolution 0.25\nmodel ( bitmap \"m.yaml\" pose [2 0 0 90] )\n"), {}, ds);
+  ASSERT_TRUE(at_rest && moved) << ds.render();
+  EXPECT_FALSE(ds.has_errors()) << ds.render();
+  // Where map_server puts it, each 0.5 m cell as 2 x 2 cells of the world's 0.25 m.
+  EXPECT_DOUBLE_EQ(at_rest->grid.origin_x(), 1);
+  EXPECT_EQ(at_rest->grid.width(), 8);
+  EXPECT_EQ(at_rest->grid.occupied_count(), 8u);
+  for (auto [x, y] : {std::pair{1.1, 1.9}, {1.4, 1.6}, {2.9, 1.1}, {2.6, 1.4}}) EXPECT_TRUE(at_rest->grid.occupied_at(x, y));
+  EXPECT_FALSE(at_rest->grid.occupied_at(1.6, 1.9));
+  // Turned a quarter about the model's pose (2, 0) and moved there: map (x, y) -> (2 - y, x).
+  EXPECT_EQ(moved->grid.occupied_count(), 8u);
+  EXPECT_TRUE(moved->grid.occupied_at(2 - 1.9, 1.1));   // the top-left cell
+  EXPECT_TRUE(moved->grid.occupied_at(2 - 1.1, 2.9));   // the bottom-right cell
+  EXPECT_FALSE(moved->grid.occupied_at(2 - 1.1, 1.1));
+}
+
+TEST(LoaderRosFloorplan, ASizeOtherThanTheMapsIsIgnoredWithAWarning) {
+  Folder folder;
+  write_ros_map(folder);
+  WorldDiagnostics ds;
+  auto same = load_world(folder.write("a.world", "model ( bitmap \"m.yaml\" size [2 1 0.5] )\n"), {}, ds);
+  ASSERT_TRUE(same) << ds.render();
+  EXPECT_TRUE(ds.all().empty()) << ds.render();
+  auto other = load_world(folder.write("b.world", "model ( bitmap \"m.yaml\" size [20 10 0.5] )\n"), {}, ds);
+  ASSERT_TRUE(other) << ds.render();
+  EXPECT_NE(ds.render().find("b.world:1:25: warning: a ROS map keeps its own resolution and origin (this one is 2 x 1 m); "
+                             "'size' is ignored"),
+            std::string::npos)
+      << ds.render();
+  EXPECT_EQ(other->grid.width(), same->grid.width());
+}
+
+TEST(LoaderMotion, StartAfterIsReadInSecondsAndMustNotBeNegative) {
+  WorldDiagnostics ds;
+  World w = built("model ( name \"intruder\" waypoints [0 0 1 0] start_after 12.5 )\n", ds);
+  ASSERT_FALSE(ds.has_errors()) << ds.render();
+  ASSERT_TRUE(w.objects.at(0).motion.has_value());
+  EXPECT_DOUBLE_EQ(w.objects[0].motion->start_after, 12.5);
+  EXPECT_TRUE(ds.all().empty()) << ds.render();  // no warning either
+  WorldDiagnostics bad;
+  built("model ( waypoints [0 0 1 0] start_after -1 )\n", bad);
+  EXPECT_EQ(bad.render(), "test.world:1:29: error: 'start_after' is the seconds an object waits before it moves: 0 or more\n"
+                          "  model ( waypoints [0 0 1 0] start_after -1 )\n"
+                          "                              ^\n");
+}
+
+TEST(LoaderMotorSpeeds, AreReadInTheWorldsUnitsAndAbsentByDefault) {
+  WorldDiagnostics ds;
+  World w = built("position ( name \"a\" motor_speeds [0.4 0.25 45] )\nposition ( name \"b\" )\n", ds);
+  ASSERT_TRUE(ds.all().empty()) << ds.render();
+  ASSERT_EQ(w.robots.size(), 2u);
+  ASSERT_TRUE(w.robots[0].description.motor_speeds.has_value());
+  EXPECT_DOUBLE_EQ(w.robots[0].description.motor_speeds->forward, 0.4);
+  EXPECT_DOUBLE_EQ(w.robots[0].description.motor_speeds->backward, 0.25);
+  EXPECT_NEAR(w.robots[0].description.motor_speeds->turn, 45 * kDeg, 1e-15);
+  EXPECT_FALSE(w.robots[1].description.motor_speeds.has_value());
+  robot::MotorSpeeds defaults;  // those playback used before robots had their own
+  EXPECT_EQ(defaults.forward, 0.3);
+  EXPECT_EQ(defaults.backward, 0.2);
+  EXPECT_EQ(defaults.turn, 0.5);
+  // Centimetres and radians, as Stage's unit_length and unit_angle say.
+  World cm = built("unit_length \"cm\"\nunit_angle \"radians\"\nposition ( motor_speeds [40 25 0.5] )\n", ds);
+  EXPECT_DOUBLE_EQ(cm.robots.at(0).description.motor_speeds->forward, 0.4);
+  EXPECT_DOUBLE_EQ(cm.robots.at(0).description.motor_speeds->turn, 0.5);
+}
+
+TEST(LoaderMotorSpeeds, BeyondTheVelocityBoundsIsAWarningAndNonsenseAnError) {
+  WorldDiagnostics ds;
+  World w = built("position ( velocity_bounds [-0.5 0.5 0 0 0 0 -90 90] motor_speeds [0.6 0.2 30] )\n", ds);
+  EXPECT_FALSE(ds.has_errors()) << ds.render();
+  EXPECT_NE(ds.render().find("test.world:1:54: warning: 'motor_speeds' exceeds the robot's velocity bounds (0.5 m/s and "
+                             "90 degrees/s)"),
+            std::string::npos)
+      << ds.render();
+  EXPECT_TRUE(w.robots.at(0).description.motor_speeds.has_value());  // kept: the limits hold the robot anyway
+  for (const char* bad : {"[0.3 0.2]", "[0.3 0 30]", "[0.3 -0.2 30]"}) {
+    WorldDiagnostics d;
+    World b = built(std::string("position ( motor_speeds ") + bad + " )\n", d);
+    EXPECT_EQ(d.render().find("test.world:1:12: error: 'motor_speeds' takes [forward backward turn], each above 0"), 0u)
+        << d.render();
+    EXPECT_FALSE(b.robots.at(0).description.motor_speeds.has_value());
+  }
+}
+
+}  // namespace
+}  // namespace spbd::world

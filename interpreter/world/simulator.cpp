@@ -207,6 +207,12 @@ void Simulator::move_object(size_t i) {
   Pose2D& p = object_poses_[i];
   size_t& next = object_next_waypoint_[i];
   double left = m.speed * world_.step;
+  if (m.start_after > 0) {
+    // It waits where it stands until start_after, and walks the rest of that step.
+    double begin = time(), end = begin + world_.step;
+    if (end <= m.start_after) return;
+    if (begin < m.start_after) left = m.speed * (end - m.start_after);
+  }
   while (left > 0 && next < m.waypoints.size()) {
     Point2D goal = m.waypoints[next];
     double dx = goal.x - p.x, dy = goal.y - p.y, d = std::hypot(dx, dy);

@@ -177,6 +177,29 @@ TEST(Simulator, ObjectsMoveAlongTheirWaypoints) {
   EXPECT_NEAR(sim.object_pose(0).y, 1.0, 1e-9);
 }
 
+TEST(Simulator, AnObjectWithStartAfterWaitsWhereItStandsThenWalks) {
+  World w = room();
+  WorldObject o;
+  o.name = "intruder";
+  o.pose = {0, 0, 0};
+  o.shapes = {{{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}}};
+  o.motion = Motion{{{0, 0}, {4, 0}}, 0.5, false, 1.05};
+  w.objects.push_back(o);
+  w.robots.push_back(pioneer_at({-5, -5, 0}));
+  Simulator sim(w, 1);
+  sim.robot(0).wait(1.0);
+  EXPECT_EQ(sim.object_pose(0).x, 0);  // still waiting
+  sim.step();                          // walks the last 0.05 s of the step
+  EXPECT_NEAR(sim.object_pose(0).x, 0.025, 1e-12);
+  sim.robot(0).wait(2.0);
+  EXPECT_NEAR(sim.object_pose(0).x, 1.025, 1e-9);
+  // Without a delay it walks from the start, as before.
+  w.objects[0].motion->start_after = 0;
+  Simulator now(w, 1);
+  now.step();
+  EXPECT_NEAR(now.object_pose(0).x, 0.05, 1e-12);
+}
+
 TEST(Simulator, OdometryDriftsByTheDrawnErrorButTheTruePoseDoesNot) {
   World w = room();
   w.robots.push_back(instant(pioneer_at({0, 0, 0}, false)));  // odom_error 3 % in x

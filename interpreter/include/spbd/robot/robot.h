@@ -85,11 +85,22 @@ struct SensorDescription {
   } noise = {};
 };
 
+// The speeds a demonstration's motor states drive at (forward, backward, and turning
+// either way), when a robot has its own.
+struct MotorSpeeds {
+  double forward = 0.3;   // m/s
+  double backward = 0.2;  // m/s, going back
+  double turn = 0.5;      // rad/s, either way
+};
+
 struct RobotDescription {
   std::string name;
   std::vector<Point2D> footprint;  // polygon in the robot frame, counter-clockwise
   double radius = 0;               // of the smallest circle about the origin holding the footprint
   MotionLimits limits;
+  // The robot's own motor-state speeds (a worldfile's `motor_speeds`); none: the
+  // defaults of whoever plays a task back.
+  std::optional<MotorSpeeds> motor_speeds;
   std::vector<SensorDescription> sensors;
 };
 

@@ -19,6 +19,7 @@ struct Motion {
   std::vector<Point2D> waypoints;  // world coordinates
   double speed = 0.3;              // m/s
   bool repeat = true;              // loop, or stop at the last waypoint
+  double start_after = 0;          // seconds of simulated time it stands still first
 };
 
 // A model that is not a robot: a box, a table, a target, an intruder.
