@@ -1,11 +1,13 @@
 // Benchmarks of the simulator: one Pioneer (simple.world's own: a 180-beam SICK laser
 // and 16 sonars) wandering in Stage's cave, and 100 of them, at 100 ms steps: times
 // faster than real time. `--memory=N` instead runs N robots for a simulated minute and
-// prints the process's peak memory (max RSS).
+// prints the process's peak memory (max RSS); `--digest=N STEPS` prints a digest of every
+// frame of N robots wandering for STEPS steps (to compare versions bit for bit).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -133,10 +135,37 @@ int report_peak_memory(int robots) {
   return 0;
 }
 
+// A digest of every frame (each range's float bits, poses, bumpers) of `robots` robots
+// wandering for `steps` steps: to check that a faster simulator senses exactly the same.
+int report_digest(int robots, int steps) {
+  world::Simulator sim(cave(robots), 1);
+  uint64_t h = 1469598103934665603u;  // FNV-1a over 64-bit words
+  auto mix = [&h](uint64_t v) { h = (h ^ v) * 1099511628211u; };
+  auto mix_double = [&](double v) { mix(std::bit_cast<uint64_t>(v)); };
+  for (int step = 0; step < steps; ++step)
+    for (size_t i = 0; i < sim.robot_count(); ++i) {
+      robot::Robot& r = sim.robot(i);
+      robot::SensorFrame f = r.sense();
+      for (const auto& scan : f.scans)
+        for (float range : scan.ranges) mix(std::bit_cast<uint32_t>(range));
+      mix_double(f.odometry.x), mix_double(f.odometry.y), mix_double(f.odometry.yaw);
+      mix(f.bumpers.front | f.bumpers.back << 1 | f.bumpers.left << 2 | f.bumpers.right << 3 | f.stalled << 4);
+      r.act(wander(f));
+      if (i + 1 == sim.robot_count()) sim.step();
+    }
+  for (size_t i = 0; i < sim.robot_count(); ++i)
+    mix_double(sim.true_pose(i).x), mix_double(sim.true_pose(i).y), mix_double(sim.true_pose(i).yaw);
+  std::printf("cave, %d robot(s), %d steps: digest %016llx, %zu collisions\n", robots, steps,
+              static_cast<unsigned long long>(h), sim.collisions().size());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc == 2 && std::strncmp(argv[1], "--memory=", 9) == 0) return report_peak_memory(std::atoi(argv[1] + 9));
+  if (argc == 3 && std::strncmp(argv[1], "--digest=", 9) == 0)
+    return report_digest(std::atoi(argv[1] + 9), std::atoi(argv[2]));
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

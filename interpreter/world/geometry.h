@@ -63,12 +63,20 @@ inline bool polygons_overlap(const std::vector<Point2D>& p, const std::vector<Po
 }
 
 // Distance along the ray from `o` in direction (dx, dy) (a unit vector) to segment ab.
+// Segments the ray surely misses are told by the signs and sizes of the numerators,
+// before dividing; the quotients are as they always were for the rest, so that a hit
+// is the same to the last bit.
 inline std::optional<double> ray_hits_segment(Point2D o, double dx, double dy, Point2D a, Point2D b) {
   double ex = b.x - a.x, ey = b.y - a.y;
   double den = dx * ey - dy * ex;
   if (std::abs(den) < 1e-15) return std::nullopt;
-  double t = ((a.x - o.x) * ey - (a.y - o.y) * ex) / den;  // along the ray
-  double u = ((a.x - o.x) * dy - (a.y - o.y) * dx) / den;  // along the segment
+  double t_num = (a.x - o.x) * ey - (a.y - o.y) * ex, u_num = (a.x - o.x) * dy - (a.y - o.y) * dx;
+  // Surely negative (far from underflowing to -0), or surely above 1 once divided.
+  auto below_0 = [den](double num) { return (num < 0) != (den < 0) && std::abs(num) > 1e-280; };
+  if (below_0(t_num) || below_0(u_num) || ((u_num < 0) == (den < 0) && std::abs(u_num) > std::abs(den) * (1 + 1e-12)))
+    return std::nullopt;
+  double t = t_num / den;  // along the ray
+  double u = u_num / den;  // along the segment
   if (t < 0 || u < 0 || u > 1) return std::nullopt;
   return t;
 }

@@ -145,6 +145,9 @@ bool RayCaster::advance(Walk& w) const {
     w.t = kInfinity;
     return false;
   }
+  // The next move of this walk comes after a move of every other lane: its cell is in
+  // cache by then, instead of the walk waiting on it.
+  __builtin_prefetch(&field_[static_cast<size_t>(w.cy) * static_cast<size_t>(width_) + static_cast<size_t>(w.cx)]);
   return true;
 }
 

@@ -16,15 +16,22 @@ struct RayCasterHolder {
 
 // A robot's ranger beams (all its lasers' and sonars', in the order of its sensors) and
 // their ranges to the walls alone, which only change when the robot moves.
+// A robot on the move has its walls cast only as far as the robots nearest to it let
+// each beam see (`near` of them, their hits in `near_hits`): the walls are then kept for
+// the next scan only if no beam was cut short.
 struct Simulator::RangerBeams {
   size_t robot = 0;
   double reach = 0;              // the farthest any of its rangers sees from its origin
   bool cast = false, jittered = false;  // jittered: bearing noise, so cast afresh each time
+  bool cut_short = false;        // some walls were cast only up to a near robot
   Pose2D pose;                   // where the robot was when they were cast
   std::vector<Pose2D> sensor_at; // each ranger's pose in the world
   std::vector<size_t> first;     // each ranger's first beam
   std::vector<RayQuery> rays;    // in the world
-  std::vector<double> walls;     // range to the walls along each
+  std::vector<double> walls;     // range to the walls along each (cut short: at least the near hit)
+  size_t near = 0;               // the first `near` of the nearby robots are in near_hits
+  std::vector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max)
+  std::vector<RayQuery> cut;     // the rays as cast, cut short
 };
 
 // Another robot within reach of the one sensing, and its distance from that robot.
@@ -295,31 +302,80 @@ double Simulator::cast(size_t self, Point2D o, double dx, double dy, double max_
 }
 
 // Robot i's ranger beams with their ranges to the walls: cast again only if it has
-// moved since they were last cast (or its bearings are noisy).
+// moved since they were last cast (or its bearings are noisy, or they were cut short).
+// find_nearby(i) has been called.
 const Simulator::RangerBeams& Simulator::ranger_beams(size_t i) const {
   RangerBeams& b = ranger_beams_[i];
   const Pose2D& pose = bodies_[i].pose;
-  if (b.cast && !b.jittered && pose.x == b.pose.x && pose.y == b.pose.y && pose.yaw == b.pose.yaw) return b;
-  b.rays.clear(), b.first.clear(), b.sensor_at.clear();
+  bool still = b.cast && pose.x == b.pose.x && pose.y == b.pose.y && pose.yaw == b.pose.yaw;
+  if (still && !b.jittered && !b.cut_short) {
+    b.near = 0;  // the near robots may have moved: every robot is tried at the scan
+    return b;
+  }
+  // A ranger whose heading has not changed (the robot went straight) keeps its beams'
+  // directions: the same angles, so the same cosines and sines.
+  bool had_beams = b.cast;
+  std::vector<Pose2D> was_at = std::move(b.sensor_at);
+  b.first.clear(), b.sensor_at.clear();
   b.jittered = false;
+  size_t beam = 0;
   for (const auto& s : world_.robots[i].description.sensors) {
     if (!is_ranger(s)) continue;
     Pose2D at = compose(pose, s.mount);
     int n = std::max(1, s.samples);
     double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
     double spacing = s.fov / std::max(n - 1, 1);  // Stage's, for bearing noise
-    b.first.push_back(b.rays.size()), b.sensor_at.push_back(at);
-    for (int k = 0; k < n; ++k) {
+    size_t ranger = b.first.size();
+    bool same_heading = had_beams && s.noise.angular == 0 && was_at[ranger].yaw == at.yaw;
+    b.first.push_back(beam), b.sensor_at.push_back(at);
+    if (b.rays.size() < beam + static_cast<size_t>(n)) b.rays.resize(beam + static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k, ++beam) {
+      RayQuery& ray = b.rays[beam];
+      ray.x = at.x, ray.y = at.y, ray.max_range = s.range_max;
+      if (same_heading) continue;
       double a = at.yaw + angle_min + k * increment;
-      if (s.noise.angular != 0) a += spacing * s.noise.angular * (2 * noise_uniform(i, b.rays.size(), 0) - 1) * 0.5;
-      b.rays.push_back({at.x, at.y, std::cos(a), std::sin(a), s.range_max});
+      if (s.noise.angular != 0) a += spacing * s.noise.angular * (2 * noise_uniform(i, beam, 0) - 1) * 0.5;
+      ray.dx = std::cos(a), ray.dy = std::sin(a);
     }
     b.jittered = b.jittered || s.noise.angular != 0;
   }
   b.walls.resize(b.rays.size());
-  rays_->caster.cast(b.rays, b.walls);
+  // Standing still, the walls are cast in full once and kept; on the move, only as far as
+  // the nearest robots let each beam see.
+  b.near = 0, b.cut_short = false;
+  if (!still || b.jittered) cut_at_near_robots(b);
+  rays_->caster.cast(b.cut_short ? b.cut : b.rays, b.walls);
   b.pose = pose, b.cast = true;
   return b;
+}
+
+// The nearest hits of the robots near robot b.robot (those within kNear of it) along each
+// of its beams, and the rays cut short there. A wall beyond such a hit is never seen, so
+// its range need not be found: the scan is min(walls, hits) whether the walk stops at the
+// hit or goes on to the wall, as long as the walk stops a margin past the hit (the margin
+// keeps a wall just before the hit from being taken for the hit by rounding).
+void Simulator::cut_at_near_robots(RangerBeams& b) const {
+  constexpr double kNear = 2.5;  // metres from the robot's origin to another's
+  while (b.near < nearby_robots_.size() && nearby_robots_[b.near].distance <= kNear) ++b.near;
+  if (b.near == 0) return;
+  b.near_hits.resize(b.rays.size());
+  for (size_t k = 0; k < b.rays.size(); ++k) b.near_hits[k] = b.rays[k].max_range;
+  size_t ranger = 0;
+  for (const auto& s : world_.robots[b.robot].description.sensors) {
+    if (!is_ranger(s)) continue;
+    int n = std::max(1, s.samples);
+    double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
+    size_t first = b.first[ranger];
+    add_robots(b, b.sensor_at[ranger], angle_min, increment, &b.near_hits[first], static_cast<size_t>(n), first, 0, b.near);
+    ++ranger;
+  }
+  b.cut = b.rays;
+  for (size_t k = 0; k < b.rays.size(); ++k) {
+    double hit = b.near_hits[k];
+    if (hit >= b.rays[k].max_range) continue;
+    b.cut[k].max_range = std::min(b.rays[k].max_range, hit + 1e-6 + hit * 1e-9);
+    b.cut_short = true;
+  }
 }
 
 // The other robots and the objects that robot i's rangers may see: those within reach,
@@ -394,7 +450,7 @@ namespace {
 // stays one while robots in front of the walls shorten the ranges.
 constexpr size_t kBeamBlock = 8;
 
-void block_maxima(const std::vector<double>& ranges, size_t n, std::vector<double>& maxima) {
+void block_maxima(const double* ranges, size_t n, std::vector<double>& maxima) {
   maxima.assign((n + kBeamBlock - 1) / kBeamBlock, 0.0);
   for (size_t b = 0; b < n; ++b) maxima[b / kBeamBlock] = std::max(maxima[b / kBeamBlock], ranges[b]);
 }
@@ -407,16 +463,20 @@ double longest(const std::vector<double>& maxima, size_t first, size_t last) {
 
 }  // namespace
 
-// Other robots in front of the walls and objects along the scan's beams: for each robot
-// near, nearest first, only the beams that its bounding circle covers, seen from the
-// sensor, and none once robots are farther than any of those beams reaches.
-void Simulator::add_robots(const RangerBeams& beams, Pose2D at, const robot::RangeScan& scan, size_t first, size_t n) const {
+// Other robots in front of the walls and objects along a scan's n beams (the rays from
+// `first` of beams.rays, their ranges so far in `ranges`): for each of the nearby robots
+// [begin, end), nearest first, only the beams that its bounding circle covers, seen from
+// the sensor, and none once robots are farther than any of those beams reaches.
+void Simulator::add_robots(const RangerBeams& beams, Pose2D at, double angle_min, double increment, double* ranges,
+                           size_t n, size_t first, size_t begin, size_t end) const {
   constexpr double kMargin = 1e-3;  // radians, against the approximate bearings
-  block_maxima(ranges_, n, range_maxima_);
+  block_maxima(ranges, n, range_maxima_);
   // From the robot's origin to the sensor, and on to anything its beams reach.
-  double offset = std::hypot(at.x - bodies_[beams.robot].pose.x, at.y - bodies_[beams.robot].pose.y);
+  double ox = at.x - bodies_[beams.robot].pose.x, oy = at.y - bodies_[beams.robot].pose.y;
+  double offset = std::sqrt(ox * ox + oy * oy) + 1e-9;  // a bound is all it needs to be
   double reach = longest(range_maxima_, 0, n - 1) + offset + largest_robot_radius_;
-  for (const Nearby& near : nearby_robots_) {
+  for (size_t k = begin; k < end; ++k) {
+    const Nearby& near = nearby_robots_[k];
     if (near.distance > reach) break;
     size_t j = near.index;
     double r = robot_radius_[j];
@@ -424,17 +484,17 @@ void Simulator::add_robots(const RangerBeams& beams, Pose2D at, const robot::Ran
     double vx = c.x - at.x, vy = c.y - at.y, d2 = vx * vx + vy * vy;
     size_t runs[3][2] = {{0, n - 1}};
     int count = 1;
-    if (scan.angle_increment > 0 && d2 > r * r) {
+    if (increment > 0 && d2 > r * r) {
       double centre = approximate_atan2(vy, vx) - at.yaw;
       double half = approximate_atan2(r, std::sqrt(d2 - r * r)) + kMargin;
-      count = beams_within(centre, half, scan.angle_min, scan.angle_increment, n, runs);
+      count = beams_within(centre, half, angle_min, increment, n, runs);
     }
     double nearest = std::sqrt(d2) - r;  // of the robot's circle from the sensor
     for (int run = 0; run < count; ++run) {
       if (nearest > longest(range_maxima_, runs[run][0], runs[run][1])) continue;
       for (size_t b = runs[run][0]; b <= runs[run][1]; ++b) {
         const RayQuery& ray = beams.rays[first + b];
-        double& best = ranges_[b];
+        double& best = ranges[b];
         if (nearest > best + 1e-9 || !ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, r)) continue;
         if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, robot_shapes_[j]); t && *t < best) best = *t;
       }
@@ -488,8 +548,11 @@ robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s, si
   const RangerBeams& beams = ranger_beams_[i];
   size_t first = beams.first[ranger], count = static_cast<size_t>(n);
   ranges_.assign(beams.walls.begin() + static_cast<ptrdiff_t>(first), beams.walls.begin() + static_cast<ptrdiff_t>(first + count));
+  if (beams.near > 0)
+    for (size_t b = 0; b < count; ++b) ranges_[b] = std::min(ranges_[b], beams.near_hits[first + b]);
   add_objects(beams, first, count);
-  add_robots(beams, beams.sensor_at[ranger], out, first, count);
+  add_robots(beams, beams.sensor_at[ranger], out.angle_min, out.angle_increment, ranges_.data(), count, first, beams.near,
+             nearby_robots_.size());
   add_noise(i, s, first, count);
   out.ranges.resize(count);
   for (size_t b = 0; b < count; ++b) out.ranges[b] = static_cast<float>(std::max(ranges_[b], s.range_min));
@@ -533,7 +596,7 @@ robot::SensorFrame Simulator::sense(size_t i) const {
   const auto& sensors = world_.robots[i].description.sensors;
   size_t rangers = 0;
   for (const auto& s : sensors) rangers += is_ranger(s);
-  if (rangers > 0) ranger_beams(i), find_nearby(i);
+  if (rangers > 0) find_nearby(i), ranger_beams(i);
   f.scans.reserve(rangers);
   size_t ranger = 0;
   for (const auto& s : sensors) {

@@ -258,6 +258,25 @@ TEST(Simulator, ARobotStandingStillStillSeesTheOnesThatMove) {
   EXPECT_NEAR(seen[90], (2 - 0.1905) / std::cos(0.5 * 180.0 / 179 * kDeg), 1e-5);  // robot 1's side, ahead
 }
 
+// A robot on the move casts its walls only up to the robots near it; once it stands
+// still its walls are kept, and they must be the whole walls, not those cut short.
+TEST(Simulator, WallsCutShortByANearRobotAreNotKeptOnceThatRobotHasGone) {
+  World w = room();
+  w.robots.push_back(instant(pioneer_at({0, 0, 0})));
+  w.robots.push_back(instant(pioneer_at({1.5, 0, 90 * kDeg})));
+  Simulator sim(w, 1);
+  sim.robot(0).act({0.2, 0});
+  sim.step();  // robot 0 moves: its walls are cast up to robot 1
+  float ahead = sim.robot(0).sense().scans.at(0).ranges.at(90);
+  EXPECT_LT(ahead, 1.5f);
+  sim.robot(0).act({0, 0});
+  sim.step();
+  EXPECT_EQ(sim.robot(0).sense().scans.at(0).ranges.at(90), ahead);  // standing still
+  sim.robot(1).act({0.5, 0});
+  for (int i = 0; i < 40; ++i) sim.step();  // robot 1 leaves the beam northwards
+  EXPECT_EQ(sim.robot(0).sense().scans.at(0).ranges.at(90), 8.0f);  // the far wall is 9.98 m off
+}
+
 TEST(Simulator, ALaserAllAroundSeesARobotBehindAtBothEndsOfItsScan) {
   World w = room();
   w.robots.push_back(pioneer_at({0, 0, 0}));

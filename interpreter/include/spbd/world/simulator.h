@@ -60,8 +60,9 @@ class Simulator {
   void find_nearby(size_t robot_index) const;
   robot::RangeScan scan(size_t robot_index, const robot::SensorDescription& sensor, size_t ranger) const;
   void add_objects(const RangerBeams& beams, size_t first_beam, size_t count) const;
-  void add_robots(const RangerBeams& beams, Pose2D sensor_at, const robot::RangeScan& scan, size_t first_beam,
-                  size_t count) const;
+  void cut_at_near_robots(RangerBeams& beams) const;
+  void add_robots(const RangerBeams& beams, Pose2D sensor_at, double angle_min, double increment, double* ranges,
+                  size_t count, size_t first_beam, size_t begin, size_t end) const;
   void add_noise(size_t robot_index, const robot::SensorDescription& sensor, size_t first_beam, size_t count) const;
   std::vector<robot::FiducialDetection> fiducials(size_t robot_index, const robot::SensorDescription& s) const;
   // The nearest hit along a ray: walls, objects (but `skip_object`) and other robots.
