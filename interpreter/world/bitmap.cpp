@@ -460,6 +460,15 @@ std::optional<std::vector<Polygon>> load_stage_bitmap_blocks(const std::string& 
       while (x + 1 <= box.x1 && dark(x + 1, y)) ++x;
       int y1 = y;
       while (y1 + 1 <= box.y1 && is_run(y1 + 1, x0, x)) ++y1;
+      if (blocks.size() == kMaxBodyBlocks) {
+        // Every beam tries every rectangle of a body: a picture of noise would stall the
+        // simulation (and fill the memory) rather than fail.
+        diagnostics.error(path, WorldDiagnostic::kWholeFile,
+                          "the image has more than " + std::to_string(kMaxBodyBlocks) +
+                              " separate dark rectangles, more than spbd takes for a model's body "
+                              "(a floorplan may have any number)");
+        return std::nullopt;
+      }
       for (int yy = y; yy <= y1; ++yy)
         for (int xx = x0; xx <= x; ++xx) taken[static_cast<size_t>(yy - box.y0)][static_cast<size_t>(xx - box.x0)] = true;
       // Image rows go down, the body's y up; counter-clockwise.

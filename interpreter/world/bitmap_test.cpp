@@ -537,3 +537,41 @@ TEST(BitmapBlocks, StageScalesAModelsBlocksToItsSizeThenPlacesThem) {
 
 }  // namespace
 }  // namespace spbd::world
+
+namespace spbd::world {
+namespace {
+
+TEST(BitmapBody, DarkRunsBecomeRectanglesCentredOnTheBodyAndMergedDownwards) {
+  // A 4 x 3 image, 4 x 3 m: a bar over the full top row, a 2-pixel block below at the
+  // left (two rows of the same run, merged), and a lone pixel at the bottom right.
+  TempDir dir;
+  std::string path = dir.write("body.pgm", std::string("P5 4 3 255\n") + std::string(4, '\0') +
+                                               std::string("\0\0\xff\xff", 4) + std::string("\0\0\xff\0", 4));
+  WorldDiagnostics d;
+  auto blocks = load_stage_bitmap_blocks(path, 4, 3, d);
+  ASSERT_TRUE(blocks) << d.render();
+  using P = std::pair<double, double>;
+  ASSERT_EQ(blocks->size(), 3u);
+  EXPECT_EQ((*blocks)[0], (Polygon{P{-2, 0.5}, P{2, 0.5}, P{2, 1.5}, P{-2, 1.5}}));
+  EXPECT_EQ((*blocks)[1], (Polygon{P{-2, -1.5}, P{0, -1.5}, P{0, 0.5}, P{-2, 0.5}}));
+  EXPECT_EQ((*blocks)[2], (Polygon{P{1, -1.5}, P{2, -1.5}, P{2, -0.5}, P{1, -0.5}}));
+}
+
+TEST(BitmapBody, APictureOfNoiseIsRefusedRatherThanStallingTheSimulation) {
+  // A checkerboard of 300 x 300 pixels: 45,000 separate dark pixels.
+  std::string pixels;
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 300; ++x) pixels += static_cast<char>((x + y) % 2 ? 255 : 0);
+  TempDir dir;
+  std::string path = dir.write("noise.pgm", "P5 300 300 255\n" + pixels);
+  WorldDiagnostics d;
+  EXPECT_FALSE(load_stage_bitmap_blocks(path, 1, 1, d));
+  ASSERT_EQ(d.all().size(), 1u);
+  EXPECT_EQ(d.all()[0].message,
+            "the image has more than 10000 separate dark rectangles, more than spbd takes for a model's body (a "
+            "floorplan may have any number)");
+  EXPECT_TRUE(load_stage_bitmap(path, 1, 1, 0, 0, 0.01, d));  // as a floorplan it is fine
+}
+
+}  // namespace
+}  // namespace spbd::world

@@ -83,7 +83,9 @@ using Polygon = std::vector<std::pair<double, double>>;
 // carrier): its dark pixels as rectangles in the model's body frame (runs of a row, each
 // merged with the same run in the rows below it, as Stage's rotrects are), the dark
 // pixels' box scaled to size_x by size_y and centred on (0, 0). Errors as
-// load_stage_bitmap's; an image without dark pixels gives no rectangles and a warning.
+// load_stage_bitmap's, and more than kMaxBodyBlocks rectangles is one; an image without
+// dark pixels gives no rectangles and a warning.
+inline constexpr size_t kMaxBodyBlocks = 10'000;  // rectangles of a bitmap model's body, at most
 std::optional<std::vector<Polygon>> load_stage_bitmap_blocks(const std::string& path, double size_x, double size_y,
                                                              WorldDiagnostics& diagnostics);
 
