@@ -1,4 +1,4 @@
-// Map images read (PNM here, the rest through OpenCV) and rasterised the way Stage places them.
+// Map images read (PNM here, PNG with libpng) and rasterised the way Stage places them.
 #include "spbd/world/bitmap.h"
 
 #include <algorithm>
@@ -11,8 +11,9 @@
 #include <limits>
 #include <memory>
 #include <numbers>
-#include <opencv2/imgcodecs.hpp>
 #include <string_view>
+
+#include "world/png.h"
 
 namespace spbd::world {
 namespace {
@@ -216,57 +217,6 @@ std::optional<MapImage> PnmReader::raster(std::string& why) {
   return image;
 }
 
-// OpenCV's BGR(A) order into MapImage's RGB(A); grey with alpha widened to RGBA.
-void append_pixel(MapImage& image, const uint32_t* s, int channels) {
-  auto put = [&](uint32_t v) { image.samples.push_back(static_cast<uint8_t>(v)); };
-  switch (channels) {
-    case 1:
-      put(s[0]);
-      break;
-    case 2:
-      put(s[0]), put(s[0]), put(s[0]), put(s[1]);
-      break;
-    case 3:
-      put(s[2]), put(s[1]), put(s[0]);
-      break;
-    default:
-      put(s[2]), put(s[1]), put(s[0]), put(s[3]);
-      break;
-  }
-}
-
-std::optional<MapImage> from_mat(const cv::Mat& m, std::string& why) {
-  int depth = m.depth(), channels = m.channels();
-  if ((depth != CV_8U && depth != CV_16U) || channels < 1 || channels > 4)
-    return nothing(why, "it has samples spbd cannot read (8 or 16-bit grey, grey and alpha, RGB or RGBA)");
-  MapImage image{m.cols, m.rows, channels == 1 ? 1 : channels == 3 ? 3 : 4, {}};
-  image.samples.reserve(m.total() * static_cast<size_t>(image.channels));
-  uint32_t s[4];
-  for (int y = 0; y < m.rows; ++y) {
-    for (int x = 0; x < m.cols; ++x) {
-      for (int k = 0; k < channels; ++k)
-        s[k] = depth == CV_8U ? m.ptr<uint8_t>(y)[x * channels + k] : m.ptr<uint16_t>(y)[x * channels + k] >> 8;
-      append_pixel(image, s, channels);
-    }
-  }
-  return image;
-}
-
-std::optional<MapImage> decode_with_opencv(std::string_view bytes, std::string& why) {
-  cv::Mat decoded;
-  try {
-    cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
-    decoded = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
-  } catch (...) {  // cv::Exception from a decoder's checks
-    decoded.release();
-  }
-  if (decoded.empty())
-    return nothing(why, "it could not be decoded (not an image, cut short, or a format OpenCV does not read)");
-  Extent e{static_cast<uint64_t>(decoded.cols), static_cast<uint64_t>(decoded.rows)};
-  if (too_large(e)) return nothing(why, "it is " + extent_text(e) + " pixels, more than spbd loads");
-  return from_mat(decoded, why);
-}
-
 std::optional<MapImage> decode(std::string_view bytes, std::string& why) {
   if (bytes.empty()) return nothing(why, "it is empty");
   bool pnm = bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6';
@@ -274,7 +224,8 @@ std::optional<MapImage> decode(std::string_view bytes, std::string& why) {
     auto declared = declared_extent(bytes);
     if (declared && too_large(*declared))
       return nothing(why, "it is " + extent_text(*declared) + " pixels, more than spbd loads");
-    return decode_with_opencv(bytes, why);
+    if (bytes.size() >= 8 && bytes.substr(0, 8) == "\x89PNG\r\n\x1a\n") return detail::decode_png(bytes, why);
+    return nothing(why, "it is not an image spbd reads (PNG, or PNM: PGM, PPM, PBM)");
   }
   PnmReader pnm_reader(bytes);
   if (!pnm_reader.header(why)) return nothing(why, "it is not a valid PNM image: " + why);
@@ -477,6 +428,55 @@ std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, double s
 std::optional<OccupancyGrid> load_stage_bitmap(const std::string& path, double size_x, double size_y, double center_x,
                                                double center_y, double resolution, WorldDiagnostics& diagnostics) {
   return load_stage_bitmap(path, size_x, size_y, center_x, center_y, resolution, false, diagnostics);
+}
+
+std::optional<std::vector<Polygon>> load_stage_bitmap_blocks(const std::string& path, double size_x, double size_y,
+                                                             WorldDiagnostics& diagnostics) {
+  if (!check_placement(path, {size_x, size_y, 0, 0, 0}, 1, diagnostics)) return std::nullopt;
+  auto image = read_map_image(path, path, WorldDiagnostic::kWholeFile, diagnostics);
+  if (!image) return std::nullopt;
+  PixelBox box = dark_box(*image);
+  std::vector<Polygon> blocks;
+  if (box.empty()) {
+    diagnostics.warning(path, WorldDiagnostic::kWholeFile,
+                        "the image has no dark pixels (value 127 or less), so the model has no body");
+    return blocks;
+  }
+  double kx = size_x / (box.x1 - box.x0 + 1), ky = size_y / (box.y1 - box.y0 + 1);
+  auto dark = [&](int x, int y) { return stage_dark(image->pixel(x, y)); };
+  // A run [x0, x1] of row y, if it is one: dark, bounded by light pixels or the box.
+  auto is_run = [&](int y, int x0, int x1) {
+    if ((x0 > box.x0 && dark(x0 - 1, y)) || (x1 < box.x1 && dark(x1 + 1, y))) return false;
+    for (int x = x0; x <= x1; ++x)
+      if (!dark(x, y)) return false;
+    return true;
+  };
+  std::vector<std::vector<bool>> taken(static_cast<size_t>(box.y1 - box.y0 + 1));
+  for (auto& row : taken) row.assign(static_cast<size_t>(box.x1 - box.x0 + 1), false);
+  for (int y = box.y0; y <= box.y1; ++y)
+    for (int x = box.x0; x <= box.x1; ++x) {
+      if (!dark(x, y) || taken[static_cast<size_t>(y - box.y0)][static_cast<size_t>(x - box.x0)]) continue;
+      int x0 = x;
+      while (x + 1 <= box.x1 && dark(x + 1, y)) ++x;
+      int y1 = y;
+      while (y1 + 1 <= box.y1 && is_run(y1 + 1, x0, x)) ++y1;
+      if (blocks.size() == kMaxBodyBlocks) {
+        // Every beam tries every rectangle of a body: a picture of noise would stall the
+        // simulation (and fill the memory) rather than fail.
+        diagnostics.error(path, WorldDiagnostic::kWholeFile,
+                          "the image has more than " + std::to_string(kMaxBodyBlocks) +
+                              " separate dark rectangles, more than spbd takes for a model's body "
+                              "(a floorplan may have any number)");
+        return std::nullopt;
+      }
+      for (int yy = y; yy <= y1; ++yy)
+        for (int xx = x0; xx <= x; ++xx) taken[static_cast<size_t>(yy - box.y0)][static_cast<size_t>(xx - box.x0)] = true;
+      // Image rows go down, the body's y up; counter-clockwise.
+      double left = (x0 - box.x0) * kx - size_x / 2, right = (x + 1 - box.x0) * kx - size_x / 2;
+      double top = size_y / 2 - (y - box.y0) * ky, bottom = size_y / 2 - (y1 + 1 - box.y0) * ky;
+      blocks.push_back({{left, bottom}, {right, bottom}, {right, top}, {left, top}});
+    }
+  return blocks;
 }
 
 std::vector<Polygon> place_stage_blocks(const std::vector<Polygon>& blocks, double size_x, double size_y, double x,

@@ -177,6 +177,29 @@ TEST(Simulator, ObjectsMoveAlongTheirWaypoints) {
   EXPECT_NEAR(sim.object_pose(0).y, 1.0, 1e-9);
 }
 
+TEST(Simulator, AnObjectWithStartAfterWaitsWhereItStandsThenWalks) {
+  World w = room();
+  WorldObject o;
+  o.name = "intruder";
+  o.pose = {0, 0, 0};
+  o.shapes = {{{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}}};
+  o.motion = Motion{{{0, 0}, {4, 0}}, 0.5, false, 1.05};
+  w.objects.push_back(o);
+  w.robots.push_back(pioneer_at({-5, -5, 0}));
+  Simulator sim(w, 1);
+  sim.robot(0).wait(1.0);
+  EXPECT_EQ(sim.object_pose(0).x, 0);  // still waiting
+  sim.step();                          // walks the last 0.05 s of the step
+  EXPECT_NEAR(sim.object_pose(0).x, 0.025, 1e-12);
+  sim.robot(0).wait(2.0);
+  EXPECT_NEAR(sim.object_pose(0).x, 1.025, 1e-9);
+  // Without a delay it walks from the start, as before.
+  w.objects[0].motion->start_after = 0;
+  Simulator now(w, 1);
+  now.step();
+  EXPECT_NEAR(now.object_pose(0).x, 0.05, 1e-12);
+}
+
 TEST(Simulator, OdometryDriftsByTheDrawnErrorButTheTruePoseDoesNot) {
   World w = room();
   w.robots.push_back(instant(pioneer_at({0, 0, 0}, false)));  // odom_error 3 % in x
@@ -233,6 +256,25 @@ TEST(Simulator, ARobotStandingStillStillSeesTheOnesThatMove) {
   std::vector<float> seen = laser_after_one_drove_by(true);
   EXPECT_EQ(seen, laser_after_one_drove_by(false));
   EXPECT_NEAR(seen[90], (2 - 0.1905) / std::cos(0.5 * 180.0 / 179 * kDeg), 1e-5);  // robot 1's side, ahead
+}
+
+// A robot on the move casts its walls only up to the robots near it; once it stands
+// still its walls are kept, and they must be the whole walls, not those cut short.
+TEST(Simulator, WallsCutShortByANearRobotAreNotKeptOnceThatRobotHasGone) {
+  World w = room();
+  w.robots.push_back(instant(pioneer_at({0, 0, 0})));
+  w.robots.push_back(instant(pioneer_at({1.5, 0, 90 * kDeg})));
+  Simulator sim(w, 1);
+  sim.robot(0).act({0.2, 0});
+  sim.step();  // robot 0 moves: its walls are cast up to robot 1
+  float ahead = sim.robot(0).sense().scans.at(0).ranges.at(90);
+  EXPECT_LT(ahead, 1.5f);
+  sim.robot(0).act({0, 0});
+  sim.step();
+  EXPECT_EQ(sim.robot(0).sense().scans.at(0).ranges.at(90), ahead);  // standing still
+  sim.robot(1).act({0.5, 0});
+  for (int i = 0; i < 40; ++i) sim.step();  // robot 1 leaves the beam northwards
+  EXPECT_EQ(sim.robot(0).sense().scans.at(0).ranges.at(90), 8.0f);  // the far wall is 9.98 m off
 }
 
 TEST(Simulator, ALaserAllAroundSeesARobotBehindAtBothEndsOfItsScan) {
