@@ -59,7 +59,8 @@ std::unique_ptr<demo::Driver> make_driver(const RecordOptions& o, const Simulati
   if (!read.text) return std::cerr << "spbd demo record: " << read.error << "\n", nullptr;
   std::unique_ptr<demo::Driver> driver;
   if (!o.drive.empty()) {
-    if (auto script = demo::parse_drive_script(*read.text, ds)) driver = demo::drive_by_script(std::move(*script));
+    auto speeds = s.sim->robot(0).description().motor_speeds.value_or(robot::MotorSpeeds{});
+    if (auto script = demo::parse_drive_script(*read.text, ds)) driver = demo::drive_by_script(std::move(*script), speeds);
   } else if (auto log = demo::parse_velocity_log(*read.text, ds)) {
     driver = demo::drive_by_log(std::move(*log));
   }

@@ -23,7 +23,7 @@ constexpr size_t kMaxTaskFileBytes = size_t{64} << 20;
 struct RunOptions {
   std::string file, task, world, trace = "text", trace_file, render;
   std::vector<std::string> args, models;
-  std::vector<double> start;
+  std::vector<double> start, motors;
   uint64_t seed = 1;
   double max_time = 600;
   bool realtime = false;
@@ -94,6 +94,7 @@ int play(const RunOptions& o) {
 
   runtime::PlaybackOptions options;
   options.max_time = o.max_time;
+  if (o.motors.size() == 3) options.motors = robot::MotorSpeeds{o.motors[0], o.motors[1], o.motors[2] * std::numbers::pi / 180};
   options.map = &simulation->map;
   options.objects = simulation->objects;
   options.seed = o.seed;
@@ -136,6 +137,10 @@ Run add_run(CLI::App& app) {
   cmd->add_option("--trace", o->trace, "text (default) or jsonl")->check(CLI::IsMember({"text", "jsonl"}));
   cmd->add_option("--trace-file", o->trace_file, "write the trace to this file instead of standard output");
   cmd->add_option("--render", o->render, "write the overhead view at the end, with the path, to this PNG file");
+  cmd->add_option("--motors", o->motors,
+                  "forward,backward,turn: the motor states' speeds (m/s, m/s, degrees/s; default the robot's "
+                  "motor_speeds, else 0.3,0.2,28.6)")
+      ->delimiter(',')->expected(3)->check(CLI::NonNegativeNumber);
   cmd->add_flag("--realtime", o->realtime, "pace playback to the wall clock");
   cmd->footer("Exit status: 0 completed (or ended by a break at the top), 1 errors in the program, the\n"
               "world or a model, 2 bad usage, 3 timed out, 4 failed (an unreachable goal, a collision).");

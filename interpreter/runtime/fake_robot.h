@@ -56,6 +56,7 @@ class FakeRobot : public robot::Robot {
     time_ += seconds;
   }
 
+  void set_motor_speeds(robot::MotorSpeeds speeds) { description_.motor_speeds = speeds; }
   robot::Pose2D pose() const { return pose_; }
   robot::Velocity velocity() const { return velocity_; }
   int stops() const { return stops_; }

@@ -24,6 +24,7 @@ Playback::Impl::Impl(const program::Program& program, perception::Perception& pe
       perception_(perception),
       robot_(robot),
       options_(std::move(options)),
+      motors_(options_.motors.value_or(robot.description().motor_speeds.value_or(robot::MotorSpeeds{}))),
       source_(options_.file_name, program.tree ? program.tree->text() : std::string_view{}) {
   context_.robot = &robot_.description();
   context_.objects = options_.objects;

@@ -89,6 +89,7 @@ class Playback::Impl {
   perception::Perception& perception_;
   robot::Robot& robot_;
   PlaybackOptions options_;
+  robot::MotorSpeeds motors_;  // options_.motors, else the robot's own, else the defaults
   syntax::SourceText source_;
   perception::Context context_;
   std::function<void(const TraceEvent&)> sink_;

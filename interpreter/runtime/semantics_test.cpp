@@ -100,6 +100,29 @@ TEST(Semantics, EveryExampleGivesTheSameTraceThroughTheLuaModels) {
   EXPECT_EQ(run(back_to_back, false), run(back_to_back, true));
 }
 
+// Motor states drive at the robot's own speeds (a worldfile's motor_speeds), unless the
+// playback is given others; else at the defaults.
+TEST(Semantics, MotorStatesDriveAtTheRobotsOwnSpeedsUnlessGivenOthers) {
+  program::CheckResult checked = program::check_text("task a { forward until movedBy(50) }\ntask b { turn_right until turnedBy(500) }");
+  ASSERT_TRUE(checked.ok());
+  auto created = perception::Perception::create();
+  auto first_velocity = [&](testing::FakeRobot& robot, PlaybackOptions options, const char* task) {
+    Playback playback(checked.program, *created.perception, robot, options);
+    playback.begin(task);
+    playback.tick();
+    return robot.velocity();
+  };
+  testing::FakeRobot plain;
+  EXPECT_EQ(first_velocity(plain, {}, "a").linear, 0.3);
+  testing::FakeRobot own;
+  own.set_motor_speeds({0.45, 0.1, 0.8});
+  EXPECT_EQ(first_velocity(own, {}, "a").linear, 0.45);
+  EXPECT_EQ(first_velocity(own, {}, "b").angular, -0.8);
+  PlaybackOptions given;
+  given.motors = robot::MotorSpeeds{0.2, 0.1, 0.25};
+  EXPECT_EQ(first_velocity(own, given, "a").linear, 0.2);
+}
+
 TEST(Semantics, TheRobotIsStoppedHoweverPlaybackEnds) {
   for (const char* text : {"task a { forward until movedBy(0.5) }", "task a { forward until movedBy(50) }",
                            "task a { forward until movedBy(1)\n break when movedBy(0.5) }"}) {

@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kStallTimeout = 1.0;  // seconds stalled in a motor state before playback fails
 
-robot::Velocity velocity_of(program::MotorState state, const MotorVelocities& m) {
+robot::Velocity velocity_of(program::MotorState state, const robot::MotorSpeeds& m) {
   switch (state) {
     case program::MotorState::Neutral: return {0, 0};
     case program::MotorState::Forward: return {m.forward, 0};
@@ -194,7 +194,7 @@ bool Playback::Impl::hold(const Step& step) {
       return false;
     }
     if (outcome_ != Outcome::Running) return false;
-    velocity_ = velocity_of(step.motor, options_.motors);
+    velocity_ = velocity_of(step.motor, motors_);
     if (!frame_.stalled) return stalled_since_.reset(), true;
     if (!stalled_since_) stalled_since_ = now_;
     if (now_ - *stalled_since_ >= kStallTimeout)

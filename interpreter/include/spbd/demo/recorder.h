@@ -82,13 +82,9 @@ class Driver {
   virtual void describe(RecordingHeader& header) const = 0;
 };
 
-// The velocities of the drive script's motor states; the same as playback's defaults
-// (runtime::MotorVelocities), so that a drive script moves as its program will.
-struct MotorSpeeds {
-  double forward = 0.3;   // m/s
-  double backward = 0.2;  // m/s
-  double turn = 0.5;      // rad/s
-};
+// The velocities of the drive script's motor states: playback's (robot::MotorSpeeds,
+// the robot's own when its description has them), so that a script moves as its program will.
+using robot::MotorSpeeds;
 
 // A drive script: one motor state held for some seconds a line.
 struct DriveLine {

@@ -85,8 +85,8 @@ struct SensorDescription {
   } noise = {};
 };
 
-// The speeds a demonstration's motor states drive at (forward, backward, and turning
-// either way), when a robot has its own.
+// The velocities of the paper's motor states (forward, backward, turning either way;
+// neutral is still): what playback commands and what a drive script drives at.
 struct MotorSpeeds {
   double forward = 0.3;   // m/s
   double backward = 0.2;  // m/s, going back

@@ -19,18 +19,14 @@
 
 namespace spbd::runtime {
 
-// The velocity of each motor state (neutral is still).
-struct MotorVelocities {
-  double forward = 0.3;    // m/s
-  double backward = 0.2;   // m/s, going back
-  double turn = 0.5;       // rad/s, either way
-};
 
 struct PlaybackOptions {
   double tick = 0.1;             // seconds of robot time per control tick
   double max_time = 0;           // seconds of robot time before it times out; 0: never
   double sensor_timeout = 1.0;   // seconds without a new sensor frame before it stops
-  MotorVelocities motors;
+  // The motor states' velocities; none: the robot's own (its description's
+  // motor_speeds, a worldfile's `motor_speeds`), else robot::MotorSpeeds' defaults.
+  std::optional<robot::MotorSpeeds> motors;
   const world::OccupancyGrid* map = nullptr;   // what goto plans on; none: straight lines only
   std::vector<perception::WorldObject> objects; // what predicates may name
   uint64_t seed = 1;                             // for the planner
