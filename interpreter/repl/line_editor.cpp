@@ -40,25 +40,31 @@ LineEditor::LineEditor(int in_fd, int out_fd, std::string history_file)
 }
 
 LineEditor::~LineEditor() {
-  raw(false);
+  restore();
   delete saved_;
 }
 
+// Raw while a line is typed. Between lines (while a command runs) the terminal stays
+// non-canonical, echo off, but with signals on: Ctrl-C arrives as SIGINT, and whatever
+// else is typed ahead (Ctrl-D too) waits as bytes for the next read(). In canonical mode
+// a typed-ahead Ctrl-D would be taken by the terminal as an end of file, and lost.
 void LineEditor::raw(bool on) {
-  if (on == raw_) return;
-  if (on) {
-    if (!saved_) saved_ = new Saved;
-    if (tcgetattr(in_, &saved_->mode) != 0) return;
-    termios r = saved_->mode;
-    r.c_lflag &= ~static_cast<tcflag_t>(ECHO | ICANON | ISIG | IEXTEN);
-    r.c_iflag &= ~static_cast<tcflag_t>(IXON | ICRNL);
-    r.c_cc[VMIN] = 1;
-    r.c_cc[VTIME] = 0;
-    if (tcsetattr(in_, TCSADRAIN, &r) == 0) raw_ = true;  // keeps what was typed ahead
-  } else {
-    tcsetattr(in_, TCSADRAIN, &saved_->mode);
-    raw_ = false;
+  if (!saved_) {
+    saved_ = new Saved;
+    if (tcgetattr(in_, &saved_->mode) != 0) return void(terminal_ = false);
+    terminal_ = true;
   }
+  if (!terminal_ || on == raw_) return;
+  termios r = saved_->mode;
+  r.c_lflag &= ~static_cast<tcflag_t>(ECHO | ICANON | IEXTEN | (on ? ISIG : 0));
+  r.c_iflag &= ~static_cast<tcflag_t>(IXON | ICRNL);
+  r.c_cc[VMIN] = 1;
+  r.c_cc[VTIME] = 0;
+  if (tcsetattr(in_, TCSADRAIN, &r) == 0) raw_ = on;
+}
+
+void LineEditor::restore() {
+  if (saved_ && terminal_) tcsetattr(in_, TCSADRAIN, &saved_->mode);
 }
 
 void LineEditor::write_out(const std::string& s) {

@@ -24,6 +24,7 @@ class LineEditor {
 
  private:
   void raw(bool on);
+  void restore();  // the terminal as it was before the editor
   void redraw(const std::string& prompt, const std::string& line, size_t cursor);
   void write_out(const std::string& s);
   int read_key();
@@ -32,6 +33,7 @@ class LineEditor {
   std::string history_file_;
   std::vector<std::string> history_;
   bool raw_ = false;
+  bool terminal_ = false;  // the input is a terminal whose mode could be read
   struct Saved;
   Saved* saved_ = nullptr;
 };

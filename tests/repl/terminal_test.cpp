@@ -56,11 +56,24 @@ class Terminal {
     seen_.erase(0, seen_.find(text) + text.size());
     return true;
   }
+  // The REPL's exit status once it has left; -1 if it has not within 10 s (it is killed).
   int exit_status() {
     int status = 0;
-    if (waitpid(pid_, &status, 0) != pid_) return -1;
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    for (int i = 0; i < 1000; ++i) {
+      pid_t done = waitpid(pid_, &status, WNOHANG);
+      if (done == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      drain();
+      std::this_thread::sleep_for(10ms);
+    }
+    return -1;
+  }
+  void drain() {
+    pollfd p{fd_, POLLIN, 0};
+    char buffer[4096];
+    while (poll(&p, 1, 0) > 0 && read(fd_, buffer, sizeof buffer) > 0) {}
   }
 
  private:
