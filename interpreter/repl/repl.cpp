@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "spbd/syntax/edit.h"
+
 namespace spbd::repl {
 
 namespace {
@@ -33,6 +35,9 @@ constexpr Command kCommands[] = {
     {"continue", "continue [for S]", "continue for 5", "go on with the paused task"},
     {"pause", "pause", "pause", "while a task runs: Ctrl-C pauses it; pause says where it is"},
     {"stop", "stop", "stop", "end the task and stop the robot"},
+    {"edit", "edit OP ARGS...", "edit choose square 1 movedBy(1.0)",
+     "an intention-capture edit of the tasks (edit help lists them; docs/editing.md)"},
+    {"undo", "undo", "undo", "take back the last edit"},
     {"?", "? PREDICATE", "? near(robot, _)", "whether a predicate holds now; with _, which ones do"},
     {"facts", "facts", "facts", "every predicate that holds now, with measured values"},
     {"goto", "goto X Y", "goto 2 1.5", "drive to (X, Y), metres, planning around obstacles"},
@@ -52,6 +57,13 @@ const Command* find_command(const std::string& name) {
 }
 
 bool starts_with(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
+
+// "at(1, 0)" typed with quotes, as a shell would need them, is at(1, 0).
+std::string unquoted(const std::string& word) {
+  if (word.size() >= 2 && (word.front() == '"' || word.front() == '\'') && word.back() == word.front())
+    return word.substr(1, word.size() - 2);
+  return word;
+}
 
 }  // namespace
 
@@ -236,6 +248,14 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
     if (!session_.running()) return terminal_.print("nothing is running\n");
     return terminal_.print("paused at " + session_.running_task() + " (continue, step or stop)\n");
   }
+  if (cmd == "edit") {
+    if (w.size() == 2 && w[1].text == "help") return terminal_.print(syntax::edit_command_help());
+    if (w.size() < 2) return error_at(w[0], line, "which edit? edit help lists them");
+    std::vector<std::string> words;
+    for (size_t i = 1; i < w.size(); ++i) words.push_back(unquoted(w[i].text));
+    return show(session_.edit(words));
+  }
+  if (cmd == "undo") return arity(w, 0, 0, line, c->usage) ? show(session_.undo()) : void();
   if (cmd == "trace") {
     if (!arity(w, 1, 1, line, c->usage)) return;
     if (w[1].text != "on" && w[1].text != "off") return error_at(w[1], line, "trace is on or off");

@@ -87,6 +87,7 @@ Reply Session::load(const std::string& path) {
   stop();
   impl_->path = path;
   impl_->text = std::move(*read.text);
+  impl_->undos.clear();
   impl_->recheck();
   Reply r = check();
   r.text = "loaded " + path + " (" + std::to_string(task_names().size()) + " tasks)\n" + r.text;
@@ -145,6 +146,34 @@ Reply Session::define(const std::string& typed, const TypedAt& at) {
   impl_->recheck();
   Reply problems = check();
   if (!impl_->checked->ok()) return failure(said + problems.text);
+  return {true, said};
+}
+
+Reply Session::edit(const std::vector<std::string>& words) {
+  syntax::ParsedEdit parsed = syntax::parse_edit_command(words);
+  if (!parsed.edit) return failure(parsed.error);
+  syntax::EditOutcome out = syntax::apply_edit(impl_->text, *parsed.edit);
+  std::string name = impl_->path.empty() ? "session" : impl_->path;
+  if (!out.ok())
+    return failure(out.at_text ? syntax::render(out.error, syntax::SourceText(name, impl_->text))
+                               : name + ": error: " + out.error.message);
+  stop();
+  std::string hunk = syntax::change_hunk(impl_->text, out.result->change, name);
+  impl_->undos.push_back({out.result->undo, out.result->summary});
+  impl_->text = out.result->text;
+  impl_->recheck();
+  return {true, out.result->summary + "\n" + hunk};
+}
+
+Reply Session::undo() {
+  if (impl_->undos.empty()) return failure("nothing to undo");
+  syntax::EditOutcome out = syntax::apply_change(impl_->text, impl_->undos.back().change);
+  if (!out.ok()) return failure("the text has changed since that edit; it cannot be undone");
+  stop();
+  std::string said = "undid: " + impl_->undos.back().summary + "\n";
+  impl_->undos.pop_back();
+  impl_->text = out.result->text;
+  impl_->recheck();
   return {true, said};
 }
 

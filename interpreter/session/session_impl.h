@@ -9,6 +9,7 @@
 #include "spbd/program/program.h"
 #include "spbd/session/session.h"
 #include "spbd/syntax/diagnostic.h"
+#include "spbd/syntax/edit.h"
 #include "spbd/world/occupancy_grid.h"
 #include "spbd/world/simulator.h"
 
@@ -31,6 +32,11 @@ class Session::Impl {
   std::string path;                           // the document's file, "" before a save
   std::string text;                           // the document, exactly as loaded or typed
   std::shared_ptr<const program::CheckResult> checked;  // the document, checked
+  struct Undo {
+    syntax::TextChange change;
+    std::string summary;
+  };
+  std::vector<Undo> undos;                    // the edits made, last last
 
   // The playback in progress and the program it runs (the document, or a drive).
   std::shared_ptr<const program::CheckResult> playing;

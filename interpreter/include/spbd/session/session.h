@@ -62,6 +62,10 @@ class Session {
   // Defines or redefines the tasks of `text` (one or more `task` definitions), exactly
   // as typed: a task of the same name is replaced in place, a new one appended.
   Reply define(const std::string& text, const TypedAt& at);
+  // An intention-capture edit in its command form ({"choose", "demo_1", "3", "at(1, 0)"};
+  // syntax/edit.h, docs/editing.md) applied to the document; undo() takes back the last.
+  Reply edit(const std::vector<std::string>& words);
+  Reply undo();
   const std::string& path() const;
   const std::string& text() const;
   std::vector<std::string> task_names() const;
