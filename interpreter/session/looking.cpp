@@ -11,11 +11,6 @@ namespace spbd::session {
 
 namespace {
 
-Reply failure(std::string text) {
-  if (!text.empty() && text.back() != '\n') text += '\n';
-  return {false, std::move(text)};
-}
-
 // "task query { neutral until " + atom + " }": checked against the models' catalog.
 constexpr std::string_view kQueryBefore = "task query { neutral until ";
 

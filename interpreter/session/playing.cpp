@@ -8,15 +8,6 @@
 
 namespace spbd::session {
 
-namespace {
-
-Reply failure(std::string text) {
-  if (!text.empty() && text.back() != '\n') text += '\n';
-  return {false, std::move(text)};
-}
-
-}  // namespace
-
 Reply Session::begin(const std::string& task, const std::vector<std::string>& args) {
   if (impl_->text.empty()) return failure("there are no tasks yet: define one (task name { ... }) or load FILE.task");
   if (!impl_->checked->ok()) return failure("the tasks have errors; check shows them");

@@ -18,11 +18,6 @@ namespace {
 
 constexpr size_t kMaxTaskFileBytes = size_t{64} << 20;
 
-Reply failure(std::string text) {
-  if (!text.empty() && text.back() != '\n') text += '\n';
-  return {false, std::move(text)};
-}
-
 // The tasks of a parsed text, with their byte ranges.
 struct TaskText {
   std::string name;
@@ -36,6 +31,11 @@ std::vector<TaskText> tasks_of(const syntax::SyntaxTree& tree) {
 }
 
 }  // namespace
+
+Reply failure(std::string text) {
+  if (!text.empty() && text.back() != '\n') text += '\n';
+  return {false, std::move(text)};
+}
 
 std::string number_text(double n) {
   char buf[32];

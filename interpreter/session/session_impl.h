@@ -57,6 +57,9 @@ class Session::Impl {
                            const std::string& fragment, const TypedAt& at) const;
 };
 
+// A reply that did not work; `text` ends with a newline.
+Reply failure(std::string text);
+
 // `n` with at most two decimals, no trailing zeros: 1.5, 2, -0.25.
 std::string number_text(double n);
 
