@@ -108,16 +108,6 @@ int record(const RecordOptions& o) {
   return exit_status(recorder.ending());
 }
 
-// The recording as the task file names it: relative to the task file's folder, so the
-// two can move together.
-std::string recording_path_from(const std::string& recording, const std::string& out) {
-  std::error_code ec;
-  fs::path rec = fs::weakly_canonical(fs::absolute(recording, ec), ec);
-  fs::path folder = fs::weakly_canonical(fs::absolute(out, ec), ec).parent_path();
-  fs::path relative = rec.lexically_relative(folder);
-  return ec || relative.empty() ? recording : relative.generic_string();
-}
-
 // The recording of `path`, its diagnostics printed; nullopt when it cannot be read.
 std::optional<demo::Recording> load_recording(const std::string& command, const std::string& path) {
   storage::ReadResult read = storage::read_file(path, kMaxInputBytes);
@@ -142,7 +132,7 @@ int compile(const CompileOptions& o) {
       std::cout << "transition " << i << " (" << program::motor_state_name(t.from) << " -> "
                 << program::motor_state_name(t.to) << "): " << (g.kept ? "kept" : "left out") << ", " << g.why << "\n";
     }
-  std::string from = o.out == "-" ? o.recording : recording_path_from(o.recording, o.out);
+  std::string from = o.out == "-" ? o.recording : demo::path_from_task(o.recording, o.out);
   std::string text = demo::compile(*rr.recording, name, from);
   if (o.out == "-") return std::cout << text, kExitOk;
   if (!o.force && fs::exists(o.out))

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <numbers>
 
@@ -133,7 +134,8 @@ std::string step_text(const Transition& t, const std::string& head, const Guess&
 
 GuessedStep guess_step(const Recording& r, size_t index) {
   const Transition& t = r.transitions.at(index);
-  bool by_goto = r.header.driven_by == DrivenBy::Waypoints;
+  bool by_goto = r.header.driven_by == DrivenBy::Waypoints ||
+                 (t.command && *t.command < r.commands.size() && r.commands[*t.command].name == "goto");
   if (by_goto && t.waypoint && *t.waypoint < r.header.waypoints.size()) {
     robot::Point2D w = r.header.waypoints[*t.waypoint];
     Guess g{"", nullptr, "", "at"};
@@ -171,6 +173,15 @@ std::optional<std::string> bad_task_name(const std::string& name) {
   if (syntax::is_motor_state(name) || syntax::find_command(name) || name == "guessed")
     return "'" + name + "' is a word of the language (a motor state, a command or a keyword), not a task name";
   return std::nullopt;
+}
+
+std::string path_from_task(const std::string& recording, const std::string& task_file) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path rec = fs::weakly_canonical(fs::absolute(recording, ec), ec);
+  fs::path folder = fs::weakly_canonical(fs::absolute(task_file, ec), ec).parent_path();
+  fs::path relative = rec.lexically_relative(folder);
+  return ec || relative.empty() ? recording : relative.generic_string();
 }
 
 std::string task_name_for(const std::string& recording_path) {

@@ -53,13 +53,6 @@ void report(std::vector<syntax::Diagnostic>& ds, const Word& w, std::string mess
   ds.push_back({syntax::Severity::Error, w.offset, static_cast<uint32_t>(w.offset + w.text.size()), std::move(message), {}});
 }
 
-std::optional<MotorState> motor_state_of(std::string_view word) {
-  for (MotorState s : {MotorState::Neutral, MotorState::Forward, MotorState::Backward, MotorState::TurnLeft,
-                       MotorState::TurnRight})
-    if (program::motor_state_name(s) == word) return s;
-  return std::nullopt;
-}
-
 std::string not_a_state(std::string_view word) {
   std::vector<std::string_view> states(std::begin(syntax::kMotorStates), std::end(syntax::kMotorStates));
   std::string_view near = syntax::closest_word(word, states);
@@ -68,7 +61,7 @@ std::string not_a_state(std::string_view word) {
 }
 
 std::optional<DriveLine> drive_line(const std::vector<Word>& ws, std::vector<syntax::Diagnostic>& ds) {
-  auto state = motor_state_of(ws[0].text);
+  auto state = motor_state_named(ws[0].text);
   if (!state) return report(ds, ws[0], not_a_state(ws[0].text)), std::nullopt;
   if (ws.size() < 2)
     return report(ds, ws[0], "'" + std::string(ws[0].text) + "' needs the seconds to hold it: " +
@@ -109,15 +102,10 @@ DriveCommand ended(std::string reason) {
   return c;
 }
 
-robot::Velocity velocity_of(MotorState s, const MotorSpeeds& speeds) {
-  switch (s) {
-    case MotorState::Forward: return {speeds.forward, 0};
-    case MotorState::Backward: return {-speeds.backward, 0};
-    case MotorState::TurnLeft: return {0, speeds.turn};
-    case MotorState::TurnRight: return {0, -speeds.turn};
-    case MotorState::Neutral: break;
-  }
-  return {};
+DriveCommand moving(robot::Velocity v) {
+  DriveCommand c;
+  c.velocity = v;
+  return c;
 }
 
 class ScriptDriver : public Driver {
@@ -129,7 +117,7 @@ class ScriptDriver : public Driver {
     double end = 0;
     for (const DriveLine& line : script_.lines) {
       end += line.seconds;
-      if (now < end - 1e-9) return {velocity_of(line.state, speeds_), false, false, {}, std::nullopt};
+      if (now < end - 1e-9) return moving(velocity_of(line.state, speeds_));
     }
     return ended("the drive script ended");
   }
@@ -153,7 +141,7 @@ class LogDriver : public Driver {
     robot::Velocity v;
     for (const VelocitySample& s : log_.samples)
       if (s.time <= now + 1e-9) v = s.velocity;
-    return {v, false, false, {}, std::nullopt};
+    return moving(v);
   }
   void describe(RecordingHeader& h) const override {
     h.driven_by = DrivenBy::VelocityLog;
@@ -189,7 +177,7 @@ class WaypointDriver : public Driver {
       c.failed = true;
       return c;
     }
-    if (r.status == control::Status::Running) return {r.velocity, false, false, {}, std::nullopt};
+    if (r.status == control::Status::Running) return moving(r.velocity);
     DriveCommand arrived;
     arrived.arrived = next_++;
     goto_.reset();
@@ -212,6 +200,24 @@ class WaypointDriver : public Driver {
 };
 
 }  // namespace
+
+robot::Velocity velocity_of(MotorState s, const MotorSpeeds& speeds) {
+  switch (s) {
+    case MotorState::Forward: return {speeds.forward, 0};
+    case MotorState::Backward: return {-speeds.backward, 0};
+    case MotorState::TurnLeft: return {0, speeds.turn};
+    case MotorState::TurnRight: return {0, -speeds.turn};
+    case MotorState::Neutral: break;
+  }
+  return {};
+}
+
+std::optional<MotorState> motor_state_named(std::string_view word) {
+  for (MotorState s : {MotorState::Neutral, MotorState::Forward, MotorState::Backward, MotorState::TurnLeft,
+                       MotorState::TurnRight})
+    if (program::motor_state_name(s) == word) return s;
+  return std::nullopt;
+}
 
 std::optional<DriveScript> parse_drive_script(std::string_view text, std::vector<syntax::Diagnostic>& ds) {
   DriveScript script;

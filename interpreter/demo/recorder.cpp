@@ -69,6 +69,18 @@ void Recorder::sample_path(const robot::SensorFrame& frame) {
   next_path_ = now + options_.path_every;
 }
 
+// Live commands go into the recording as they are given; a goto's waypoint is a new
+// one, or one it moves.
+void Recorder::take_given(std::vector<GivenCommand>& given) {
+  for (GivenCommand& g : given) {
+    emit(command_line(g, recording_.commands.size()));
+    std::vector<robot::Point2D>& ws = recording_.header.waypoints;
+    if (g.waypoint && *g.waypoint == ws.size()) ws.push_back({g.args[0], g.args[1]});
+    else if (g.waypoint && *g.waypoint < ws.size()) ws[*g.waypoint] = {g.args[0], g.args[1]};
+    recording_.commands.push_back(std::move(g));
+  }
+}
+
 bool Recorder::tick() {
   if (!begun_ || ended_) return false;
   robot::SensorFrame frame = robot_.sense();
@@ -82,17 +94,20 @@ bool Recorder::tick() {
     return false;
   }
   DriveCommand command = driver_->next(frame, now);
+  take_given(command.given);
   if (command.done) return end(frame, command.reason, command.failed ? Ending::Failed : Ending::Done), false;
   switch (classifier_.classify(command.velocity, now)) {
     case MotorClassifier::Event::Candidate:
     case MotorClassifier::Event::Replaced:
       pending_ = observe_transition(frame, state_, *classifier_.pending());
+      pending_->command = command.command;
       pending_origin_.begin(pose);
       break;
     case MotorClassifier::Event::Dropped: pending_.reset(); break;
     case MotorClassifier::Event::Committed:
       if (classifier_.state_since() >= now - 1e-9) {  // taken at once (no dwell): observe it now
         pending_ = observe_transition(frame, state_, classifier_.state());
+        pending_->command = command.command;
         pending_origin_.begin(pose);
       }
       commit(frame);

@@ -1,7 +1,9 @@
 // The recording file: JSON Lines, one object a line (docs/recording.md), and its reader.
 #include "spbd/demo/recording.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <limits>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -16,7 +18,11 @@ using nlohmann::json;
 
 constexpr MotorState kStates[] = {MotorState::Neutral, MotorState::Forward, MotorState::Backward,
                                   MotorState::TurnLeft, MotorState::TurnRight};
-constexpr DrivenBy kDrivers[] = {DrivenBy::Waypoints, DrivenBy::DriveScript, DrivenBy::VelocityLog};
+constexpr DrivenBy kDrivers[] = {DrivenBy::Waypoints, DrivenBy::DriveScript, DrivenBy::VelocityLog, DrivenBy::Commands};
+
+// What a live command may be: the commands of the language, a motor state held, or stop.
+constexpr const char* kLiveCommands[] = {"goto", "move_by", "turn_by", "turn_to", "neutral", "forward",
+                                         "backward", "turn_left", "turn_right", "stop"};
 
 // Six decimals (micrometres, microradians) keep the file short and the same on every machine.
 double tidy(double v) {
@@ -48,6 +54,7 @@ std::string_view driven_by_name(DrivenBy d) {
     case DrivenBy::Waypoints: return "waypoints";
     case DrivenBy::DriveScript: return "drive_script";
     case DrivenBy::VelocityLog: return "velocity_log";
+    case DrivenBy::Commands: return "commands";
   }
   return "waypoints";
 }
@@ -55,7 +62,8 @@ std::string_view driven_by_name(DrivenBy d) {
 std::string header_line(const RecordingHeader& h) {
   json waypoints = json::array();
   for (const robot::Point2D& p : h.waypoints) waypoints.push_back(json::array({tidy(p.x), tidy(p.y)}));
-  json j = {{"format", kRecordingFormat}, {"version", kRecordingVersion}, {"world", h.world},
+  int version = h.driven_by == DrivenBy::Commands ? 2 : 1;  // the least version that reads it
+  json j = {{"format", kRecordingFormat}, {"version", version}, {"world", h.world},
             {"seed", h.seed}, {"robot", h.robot}, {"start", pose_json(h.start)}, {"tick", tidy(h.tick)},
             {"driven_by", driven_by_name(h.driven_by)}, {"waypoints", waypoints}, {"source", h.source}};
   return j.dump();
@@ -67,6 +75,7 @@ std::string transition_line(const Transition& t, size_t index) {
   json j = {{"type", "transition"}, {"index", index}, {"t", tidy(t.time)}, {"pose", pose_json(t.pose)},
             {"from", program::motor_state_name(t.from)}, {"to", program::motor_state_name(t.to)}};
   if (t.waypoint) j["waypoint"] = *t.waypoint;
+  if (t.command) j["command"] = *t.command;
   j["observed"] = observed;
   if (!t.errors.empty()) j["errors"] = t.errors;
   return j.dump();
@@ -76,19 +85,40 @@ std::string path_line(const PathSample& s) {
   return json{{"type", "path"}, {"t", tidy(s.time)}, {"pose", pose_json(s.pose)}}.dump();
 }
 
+std::string command_line(const GivenCommand& c, size_t index) {
+  json args = json::array();
+  for (double a : c.args) args.push_back(tidy(a));
+  json j = {{"type", "command"}, {"index", index}, {"t", tidy(c.time)}, {"command", c.name}, {"args", args}};
+  if (c.waypoint) j["waypoint"] = *c.waypoint;
+  return j.dump();
+}
+
 std::string end_line(const RecordingEnd& e) {
   return json{{"type", "end"}, {"t", tidy(e.time)}, {"pose", pose_json(e.pose)}, {"reason", e.reason}}.dump();
 }
 
-// The lines in the order a recorder writes them: path samples and transitions by time.
+// The lines by time, as a recorder writes them (a command before what it causes). The
+// header's waypoints are those of the waypoint driver; a live recording's come from its
+// command lines.
 std::string recording_text(const Recording& r) {
-  std::string out = header_line(r.header) + "\n";
-  size_t p = 0;
+  RecordingHeader header = r.header;
+  if (header.driven_by == DrivenBy::Commands) header.waypoints.clear();
+  std::string out = header_line(header) + "\n";
+  size_t p = 0, c = 0;
+  auto until = [&](double t) {
+    while (true) {
+      bool path = p < r.path.size() && r.path[p].time <= t;
+      bool command = c < r.commands.size() && r.commands[c].time <= t;
+      if (!path && !command) return;
+      if (command && (!path || r.commands[c].time <= r.path[p].time)) out += command_line(r.commands[c], c) + "\n", ++c;
+      else out += path_line(r.path[p++]) + "\n";
+    }
+  };
   for (size_t i = 0; i < r.transitions.size(); ++i) {
-    for (; p < r.path.size() && r.path[p].time <= r.transitions[i].time; ++p) out += path_line(r.path[p]) + "\n";
+    until(r.transitions[i].time);
     out += transition_line(r.transitions[i], i) + "\n";
   }
-  for (; p < r.path.size(); ++p) out += path_line(r.path[p]) + "\n";
+  until(std::numeric_limits<double>::infinity());
   if (r.end) out += end_line(*r.end) + "\n";
   return out;
 }
@@ -114,6 +144,8 @@ class Reader {
   bool read_header(const Line& line, Recording& r);
   bool read_record(const Line& line, const json& j, Recording& r);
   bool read_transition(const Line& line, const json& j, Recording& r);
+  bool read_command(const Line& line, const json& j, Recording& r);
+  std::optional<size_t> index(const Line& line, const json& j, std::string_view field);
   void error(const Line& line, size_t column, std::string message);
   void error_at_field(const Line& line, std::string_view field, std::string message);
   std::optional<double> number(const Line& line, const json& j, std::string_view field);
@@ -224,7 +256,10 @@ bool Reader::read_header(const Line& line, Recording& r) {
   bool known = false;
   for (DrivenBy d : kDrivers)
     if (driven_by_name(d) == *driven) h.driven_by = d, known = true;
-  if (!known) return error_at_field(line, "driven_by", "'driven_by' must be waypoints, drive_script or velocity_log"), false;
+  if (!known)
+    return error_at_field(line, "driven_by", "'driven_by' must be waypoints, drive_script, velocity_log or commands"), false;
+  if (h.driven_by == DrivenBy::Commands && version < 2)
+    return error_at_field(line, "driven_by", "a recording driven by commands has version 2 or more"), false;
   const json& w = j.contains("waypoints") ? j["waypoints"] : json::array();
   if (!w.is_array()) return error_at_field(line, "waypoints", "'waypoints' must be a list of [x, y]"), false;
   for (const json& p : w) {
@@ -243,11 +278,16 @@ bool Reader::read_transition(const Line& line, const json& j, Recording& r) {
   if (*index != static_cast<double>(r.transitions.size()))
     return error_at_field(line, "index", "transition " + std::to_string(static_cast<long>(*index)) + " is out of order: " +
                                              std::to_string(r.transitions.size()) + " was due"), false;
-  Transition tr{*t, *p, *from, *to, std::nullopt, {}, {}};
+  Transition tr{*t, *p, *from, *to, std::nullopt, std::nullopt, {}, {}};
   if (j.contains("waypoint")) {
     if (!j["waypoint"].is_number_unsigned() || j["waypoint"].get<size_t>() >= r.header.waypoints.size())
       return error_at_field(line, "waypoint", "'waypoint' must be the index of one of the header's waypoints"), false;
     tr.waypoint = j["waypoint"].get<size_t>();
+  }
+  if (j.contains("command")) {
+    if (!j["command"].is_number_unsigned() || j["command"].get<size_t>() >= r.commands.size())
+      return error_at_field(line, "command", "'command' must be the index of a command given before it"), false;
+    tr.command = j["command"].get<size_t>();
   }
   if (!j.contains("observed") || !j["observed"].is_array())
     return error_at_field(line, j.contains("observed") ? "observed" : "type", "a transition needs its 'observed' list"), false;
@@ -263,11 +303,58 @@ bool Reader::read_transition(const Line& line, const json& j, Recording& r) {
   return true;
 }
 
+std::optional<size_t> Reader::index(const Line& line, const json& j, std::string_view field) {
+  auto it = j.find(std::string(field));
+  if (it == j.end()) return error(line, 0, "the record has no '" + std::string(field) + "'"), std::nullopt;
+  if (!it->is_number_unsigned())
+    return error_at_field(line, field, "'" + std::string(field) + "' must be a whole number, 0 or more"), std::nullopt;
+  return it->get<size_t>();
+}
+
+// A live command; a goto's waypoint is a new one (the next index) or one it moves.
+bool Reader::read_command(const Line& line, const json& j, Recording& r) {
+  if (r.header.driven_by != DrivenBy::Commands)
+    return error_at_field(line, "type", "a command record belongs to a recording driven by commands"), false;
+  auto k = index(line, j, "index");
+  auto t = number(line, j, "t");
+  auto name = string(line, j, "command");
+  if (!k || !t || !name) return false;
+  if (*k != r.commands.size())
+    return error_at_field(line, "index", "command " + std::to_string(*k) + " is out of order: " +
+                                             std::to_string(r.commands.size()) + " was due"), false;
+  if (std::find(std::begin(kLiveCommands), std::end(kLiveCommands), *name) == std::end(kLiveCommands))
+    return error_at_field(line, "command", "'" + *name + "' is not a command a demonstration is driven by"), false;
+  GivenCommand c{*t, *name, {}, std::nullopt};
+  if (!j.contains("args") || !j["args"].is_array())
+    return error_at_field(line, j.contains("args") ? "args" : "type", "a command needs its 'args' list"), false;
+  for (const json& a : j["args"]) {
+    if (!a.is_number()) return error_at_field(line, "args", "a command's arguments are numbers"), false;
+    c.args.push_back(a.get<double>());
+  }
+  if (j.contains("waypoint")) {
+    auto w = index(line, j, "waypoint");
+    if (!w) return false;
+    if (c.name != "goto" || c.args.size() != 2)
+      return error_at_field(line, "waypoint", "only a goto with its x and y has a 'waypoint'"), false;
+    if (*w > r.header.waypoints.size())
+      return error_at_field(line, "waypoint", "waypoint " + std::to_string(*w) + " is not the next one (" +
+                                                  std::to_string(r.header.waypoints.size()) + ") nor one given before"),
+             false;
+    robot::Point2D p{c.args[0], c.args[1]};
+    if (*w == r.header.waypoints.size()) r.header.waypoints.push_back(p);
+    else r.header.waypoints[*w] = p;
+    c.waypoint = w;
+  }
+  r.commands.push_back(std::move(c));
+  return true;
+}
+
 bool Reader::read_record(const Line& line, const json& j, Recording& r) {
   if (!j.is_object() || !j.contains("type") || !j["type"].is_string())
     return error(line, 0, "each record after the header must be an object with a 'type'"), false;
   std::string type = j["type"].get<std::string>();
   if (type == "transition") return read_transition(line, j, r);
+  if (type == "command") return read_command(line, j, r);
   if (type == "path") {
     auto t = number(line, j, "t");
     auto p = pose(line, j, "pose");
@@ -283,7 +370,7 @@ bool Reader::read_record(const Line& line, const json& j, Recording& r) {
     r.end = RecordingEnd{*t, *p, *reason};
     return true;
   }
-  error_at_field(line, "type", "unknown record type '" + type + "' (transition, path or end)");
+  error_at_field(line, "type", "unknown record type '" + type + "' (transition, command, path or end)");
   return false;
 }
 

@@ -93,10 +93,55 @@ TEST(Recording, AForeignFileIsNotARecording) {
 }
 
 TEST(Recording, ANewerVersionSaysSo) {
-  EXPECT_EQ(diagnostics_of("{\"format\": \"spbd-recording\", \"version\": 2}\n"),
-            "rec.json:1:30: error: the recording has format version 2, newer than this spbd reads (1): use a newer spbd\n"
-            "  {\"format\": \"spbd-recording\", \"version\": 2}\n"
+  EXPECT_EQ(diagnostics_of("{\"format\": \"spbd-recording\", \"version\": 3}\n"),
+            "rec.json:1:30: error: the recording has format version 3, newer than this spbd reads (2): use a newer spbd\n"
+            "  {\"format\": \"spbd-recording\", \"version\": 3}\n"
             "                               ^\n");
+}
+
+// A live recording (version 2): its waypoints come with its goto command lines.
+std::string live_text(const std::string& commands) {
+  return R"({"driven_by":"commands","format":"spbd-recording","robot":"pioneer","seed":1,"source":"",)"
+         R"("start":[0,0,0],"tick":0.1,"version":2,"waypoints":[],"world":"w.world"})"
+         "\n" + commands;
+}
+
+TEST(Recording, ALiveRecordingTakesItsWaypointsFromItsGotos) {
+  ReadRecording rr = read_recording(live_text(
+      R"({"type":"command","index":0,"t":0,"command":"goto","args":[1,2],"waypoint":0})" "\n"
+      R"({"type":"command","index":1,"t":1,"command":"goto","args":[3,2],"waypoint":0})" "\n"
+      R"({"type":"command","index":2,"t":1,"command":"turn_by","args":[1.5]})" "\n"
+      R"({"type":"transition","index":0,"t":1.5,"pose":[3,2,0],"from":"forward","to":"neutral","waypoint":0,"command":1,"observed":[]})" "\n"
+      R"({"type":"end","t":2,"pose":[3,2,0],"reason":"stopped by the user"})" "\n"));
+  ASSERT_TRUE(rr.recording);
+  EXPECT_TRUE(rr.diagnostics.empty());
+  const Recording& r = *rr.recording;
+  ASSERT_EQ(r.header.waypoints.size(), 1u);
+  EXPECT_EQ(r.header.waypoints[0].x, 3);  // moved by the second goto
+  ASSERT_EQ(r.commands.size(), 3u);
+  EXPECT_EQ(r.commands[2].name, "turn_by");
+  EXPECT_EQ(r.transitions[0].command, std::optional<size_t>(1));
+}
+
+TEST(Recording, ABadCommandLineIsNamedWhereItIs) {
+  EXPECT_EQ(diagnostics_of(live_text(R"({"type":"command","index":1,"t":0,"command":"goto","args":[1,2]})" "\n")),
+            "rec.json:2:19: error: command 1 is out of order: 0 was due\n"
+            "  {\"type\":\"command\",\"index\":1,\"t\":0,\"command\":\"goto\",\"args\":[1,2]}\n"
+            "                    ^\n");
+  std::string skip = diagnostics_of(live_text(R"({"type":"command","index":0,"t":0,"command":"goto","args":[1,2],"waypoint":1})" "\n"));
+  EXPECT_NE(skip.find("rec.json:2:65: error: waypoint 1 is not the next one (0) nor one given before"), std::string::npos) << skip;
+  std::string fly = diagnostics_of(live_text(R"({"type":"command","index":0,"t":0,"command":"fly","args":[]})" "\n"));
+  EXPECT_NE(fly.find("error: 'fly' is not a command a demonstration is driven by"), std::string::npos) << fly;
+  std::string unknown = diagnostics_of(live_text(
+      R"({"type":"transition","index":0,"t":1,"pose":[0,0,0],"from":"neutral","to":"forward","command":0,"observed":[]})" "\n"));
+  EXPECT_NE(unknown.find("error: 'command' must be the index of a command given before it"), std::string::npos) << unknown;
+  // Command lines belong to live recordings, and live recordings to version 2.
+  std::string text = recording_text(sample());
+  text.insert(text.find('\n') + 1, R"({"type":"command","index":0,"t":0,"command":"stop","args":[]})" "\n");
+  EXPECT_NE(diagnostics_of(text).find("error: a command record belongs to a recording driven by commands"), std::string::npos);
+  std::string old = live_text("");
+  old.replace(old.find("\"version\":2"), 11, "\"version\":1");
+  EXPECT_NE(diagnostics_of(old).find("error: a recording driven by commands has version 2 or more"), std::string::npos);
 }
 
 TEST(Recording, ABadFieldIsNamedWhereItIs) {

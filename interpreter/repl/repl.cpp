@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "spbd/syntax/edit.h"
@@ -43,6 +44,9 @@ constexpr Command kCommands[] = {
     {"goto", "goto X Y", "goto 2 1.5", "drive to (X, Y), metres, planning around obstacles"},
     {"forward", "forward D", "forward 0.5", "drive D metres forward (backward if negative)"},
     {"turn", "turn A", "turn 90", "turn A degrees (counter-clockwise; negative: clockwise)"},
+    {"demo", "demo start [FILE] | stop", "demo start",
+     "record a demonstration while you drive the robot (goto, forward, turn)"},
+    {"demo compile", "demo compile [NAME]", "demo compile fetch", "make the last demonstration a task (its guesses marked)"},
     {"show", "show", "show", "the robot's pose, the tasks, what runs, the last trace lines"},
     {"render", "render FILE.png", "render hall.png", "draw the overhead view with the robot's path"},
     {"trace", "trace on|off", "trace off", "print trace events while a task runs, or not"},
@@ -109,7 +113,7 @@ std::string Repl::prompt() const {
   if (open_braces_ > 0) return "...> ";
   char t[32];
   std::snprintf(t, sizeof t, "%.1fs", session_.time());
-  std::string running = session_.running() ? " " + session_.running_task() : "";
+  std::string running = session_.running() || session_.demonstrating() ? " " + session_.running_task() : "";
   return std::string("spbd ") + t + running + "> ";
 }
 
@@ -218,7 +222,8 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
   const Command* c = find_command(name);
   if (!c) {
     std::vector<std::string_view> names;
-    for (const Command& k : kCommands) names.push_back(k.name);
+    for (const Command& k : kCommands)
+      if (!std::strchr(k.name, ' ')) names.push_back(k.name);
     std::string message = "there is no command '" + name + "'";
     if (auto near = syntax::closest_word(name, names); !near.empty()) message += "; did you mean '" + std::string(near) + "'?";
     return error_at(w[0], line, message + " (help lists them)");
@@ -238,9 +243,10 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
   if (cmd == "show") return arity(w, 0, 0, line, c->usage) ? show(session_.show()) : void();
   if (cmd == "facts") return arity(w, 0, 0, line, c->usage) ? show(session_.facts()) : void();
   if (cmd == "render") return arity(w, 1, 1, line, c->usage) ? show(session_.render(w[1].text)) : void();
+  if (cmd == "demo") return demo(w, line, "demo start [FILE], demo stop or demo compile [NAME]");
   if (cmd == "stop") {
     if (!arity(w, 0, 0, line, c->usage)) return;
-    if (!session_.running()) return terminal_.print("nothing is running\n");
+    if (!session_.running() && !session_.demonstrating()) return terminal_.print("nothing is running\n");
     return show(session_.stop());
   }
   if (cmd == "pause") {
@@ -315,9 +321,19 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
       values.push_back(*v);
     }
     session::Reply begun = session_.drive(cmd == "goto" ? "goto" : cmd == "forward" ? "move_by" : "turn_by", values);
-    if (!begun.ok || !session_.running()) return show(begun);
+    if (!begun.ok || (!session_.running() && !session_.demonstrating())) return show(begun);
     return advance({});
   }
+}
+
+void Repl::demo(const std::vector<Word>& w, const std::string& line, const std::string& usage) {
+  if (w.size() < 2) return error_at(w[0], line, "demo what? use " + usage);
+  const std::string& what = w[1].text;
+  if (what == "start") return arity(w, 1, 2, line, usage) ? show(session_.demo_start(w.size() > 2 ? w[2].text : "")) : void();
+  if (what == "stop") return arity(w, 1, 1, line, usage) ? show(session_.demo_stop()) : void();
+  if (what == "compile")
+    return arity(w, 1, 2, line, usage) ? show(session_.demo_compile(w.size() > 2 ? w[2].text : "")) : void();
+  return error_at(w[1], line, "demo " + what + "? use " + usage);
 }
 
 std::vector<std::string> Repl::complete(const std::string& line) const {
@@ -327,9 +343,12 @@ std::vector<std::string> Repl::complete(const std::string& line) const {
   size_t index = fresh ? w.size() : w.size() - 1;
   std::vector<std::string> candidates;
   if (index == 0) {
-    for (const Command& c : kCommands) candidates.push_back(c.name);
+    for (const Command& c : kCommands)
+      if (!std::strchr(c.name, ' ')) candidates.push_back(c.name);  // "demo compile" is demo's
   } else if (w[0].text == "run") {
     candidates = session_.task_names();
+  } else if (w[0].text == "demo" && index == 1) {
+    candidates = {"start", "stop", "compile"};
   } else if (w[0].text == "load" || w[0].text == "save" || w[0].text == "render") {
     namespace fs = std::filesystem;
     fs::path prefix(last);

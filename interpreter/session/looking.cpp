@@ -96,6 +96,13 @@ Reply Session::show() const {
   std::vector<std::string> names = task_names();
   for (size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + names[i];
   out += names.empty() ? "none\n" : "\n";
+  if (impl_->demo) {
+    const demo::Recording& r = impl_->demo->recorder->recording();
+    out += "demonstrating: recording to " + impl_->demo->path + " (" + std::to_string(r.transitions.size()) +
+           " transitions, " + std::to_string(r.commands.size()) + " commands so far)\n";
+    std::vector<robot::Point2D> ahead = impl_->demo->driver->waypoints_ahead();
+    for (const robot::Point2D& p : ahead) out += "  heading for (" + number_text(p.x) + ", " + number_text(p.y) + ")\n";
+  }
   if (impl_->playback) {
     out += "running:\n";
     for (const std::string& w : impl_->playback->where()) out += "  " + w + "\n";

@@ -9,6 +9,7 @@
 namespace spbd::session {
 
 Reply Session::begin(const std::string& task, const std::vector<std::string>& args) {
+  if (impl_->demo) return failure("a demonstration is being recorded: demo stop before playing a task");
   if (impl_->text.empty()) return failure("there are no tasks yet: define one (task name { ... }) or load FILE.task");
   if (!impl_->checked->ok()) return failure("the tasks have errors; check shows them");
   const program::Task* t = impl_->checked->program.find(task);
@@ -30,6 +31,7 @@ Reply Session::begin(const std::string& task, const std::vector<std::string>& ar
 }
 
 Reply Session::drive(const std::string& command, const std::vector<double>& values) {
+  if (impl_->demo) return impl_->drive_demo(command, values);
   std::string args;
   for (double v : values) args += (args.empty() ? "" : ", ") + number_text(v);
   std::string text = "task drive { " + command + "(" + args + ") }\n";
@@ -68,6 +70,7 @@ Reply Session::Impl::begin_program(std::shared_ptr<const program::CheckResult> p
 }
 
 Reply Session::advance(const Advance& how, const std::function<bool()>& cancelled) {
+  if (impl_->demo) return impl_->advance_demo(how, cancelled);
   auto& pb = impl_->playback;
   if (!pb || pb->outcome() != runtime::Outcome::Running) return failure("nothing is running: run NAME first");
   double until = time() + how.amount;
@@ -103,15 +106,24 @@ Reply Session::Impl::end_of(const runtime::Result& result) {
   return {good, said};
 }
 
+Reply Session::Impl::stop_playback() {
+  if (!playback) return {true, ""};
+  playback->stop();
+  return end_of(playback->result());
+}
+
+// While demonstrating: the robot stops and what was queued is dropped; the recording goes on.
 Reply Session::stop() {
-  if (!impl_->playback) return {true, ""};
-  impl_->playback->stop();
-  return impl_->end_of(impl_->playback->result());
+  if (!impl_->demo) return impl_->stop_playback();
+  impl_->demo->driver->cancel();
+  impl_->sim.robot(0).stop();
+  return {true, "stopped the robot; the demonstration is still being recorded (demo stop ends it)\n"};
 }
 
 bool Session::running() const { return impl_->playback != nullptr; }
 
 std::string Session::running_task() const {
+  if (impl_->demo) return "demo";
   if (!impl_->playback) return "";
   std::vector<std::string> where = impl_->playback->where();
   return where.empty() ? "" : where.back();

@@ -84,7 +84,7 @@ Session::~Session() = default;
 Reply Session::load(const std::string& path) {
   storage::ReadResult read = storage::read_file(path, kMaxTaskFileBytes);
   if (!read.text) return failure(read.error);
-  stop();
+  impl_->stop_playback();
   impl_->path = path;
   impl_->text = std::move(*read.text);
   impl_->undos.clear();
@@ -125,7 +125,7 @@ Reply Session::define(const std::string& typed, const TypedAt& at) {
   std::vector<TaskText> defined = tasks_of(*parsed.tree);
   if (defined.empty()) return failure(at.name + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
                                       ": error: expected a task definition: task name { ... }");
-  stop();
+  impl_->stop_playback();
   std::string& doc = impl_->text;
   std::string said;
   for (const TaskText& d : defined) {
@@ -157,7 +157,7 @@ Reply Session::edit(const std::vector<std::string>& words) {
   if (!out.ok())
     return failure(out.at_text ? syntax::render(out.error, syntax::SourceText(name, impl_->text))
                                : name + ": error: " + out.error.message);
-  stop();
+  impl_->stop_playback();
   std::string hunk = syntax::change_hunk(impl_->text, out.result->change, name);
   impl_->undos.push_back({out.result->undo, out.result->summary});
   impl_->text = out.result->text;
@@ -169,7 +169,7 @@ Reply Session::undo() {
   if (impl_->undos.empty()) return failure("nothing to undo");
   syntax::EditOutcome out = syntax::apply_change(impl_->text, impl_->undos.back().change);
   if (!out.ok()) return failure("the text has changed since that edit; it cannot be undone");
-  stop();
+  impl_->stop_playback();
   std::string said = "undid: " + impl_->undos.back().summary + "\n";
   impl_->undos.pop_back();
   impl_->text = out.result->text;

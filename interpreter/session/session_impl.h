@@ -3,8 +3,10 @@
 #pragma once
 
 #include <deque>
+#include <optional>
 #include <memory>
 
+#include "spbd/demo/recorder.h"
 #include "spbd/perception/perception.h"
 #include "spbd/program/program.h"
 #include "spbd/session/session.h"
@@ -46,10 +48,26 @@ class Session::Impl {
   std::vector<robot::Point2D> trail;          // where the robot went, for render()
   bool transition_seen = false;               // advance(Transition) waits for one
 
+  // The demonstration being recorded, and the last one recorded.
+  struct Demonstration {
+    std::unique_ptr<demo::RecordingWriter> writer;
+    std::unique_ptr<demo::LiveDriver> driver;
+    std::unique_ptr<demo::Recorder> recorder;
+    std::string path;
+  };
+  std::unique_ptr<Demonstration> demo;
+  std::optional<demo::Recording> recorded;
+  std::string recorded_path;
+
+  Reply advance_demo(const Advance& how, const std::function<bool()>& cancelled);
+  Reply drive_demo(const std::string& command, const std::vector<double>& values);
+
   void recheck();
   Reply begin_program(std::shared_ptr<const program::CheckResult> program, const std::string& task,
                       const std::map<std::string, program::Value>& args, const std::string& file_name);
   Reply end_of(const runtime::Result& result);
+  // Ends the playback, if one runs (a demonstration goes on).
+  Reply stop_playback();
   void look();
   // A fragment typed by the user, put inside `before` + fragment + `after` to parse it:
   // its diagnostics rendered at the fragment's place in the typed line.

@@ -75,5 +75,90 @@ TEST(Session, APausedTaskGoesOnAndAStoppedOneIsOver) {
   EXPECT_FALSE(r.ok);
 }
 
+// A fresh folder for a demonstration's files.
+fs::path scratch(const std::string& name) {
+  fs::path p = fs::path(::testing::TempDir()) / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+TEST(Session, ADemonstrationDrivenLiveIsRecordedSavedAndCompiledIntoATask) {
+  auto s = open_hall();
+  fs::path folder = scratch("live_demo");
+  ASSERT_TRUE(s->load(write("live_demo/mine.task", "# my tasks\ntask a { forward until movedBy(1) }\n").string()).ok);
+  Reply r = s->demo_start();
+  ASSERT_TRUE(r.ok) << r.text;
+  EXPECT_TRUE(s->demonstrating());
+  EXPECT_EQ(s->demo_path(), (folder / "demo_1.json").string());
+  EXPECT_EQ(s->running_task(), "demo");
+  ASSERT_TRUE(s->drive("goto", {2, 0}).ok);
+  r = s->advance({});
+  EXPECT_TRUE(r.ok) << r.text;
+  EXPECT_NEAR(s->pose().x, 2, 0.1);
+  ASSERT_TRUE(s->drive("turn_by", {90}).ok);  // degrees, as typed
+  ASSERT_TRUE(s->drive("move_by", {1}).ok);   // queued behind the turn
+  r = s->advance({});
+  EXPECT_TRUE(r.ok) << r.text;
+  EXPECT_NEAR(s->pose().y, 1, 0.1);
+  EXPECT_FALSE(s->begin("a", {}).ok);  // no playback while demonstrating
+  r = s->demo_stop();
+  ASSERT_TRUE(r.ok) << r.text;
+  EXPECT_EQ(r.text.rfind("recorded ", 0), 0u) << r.text;
+  EXPECT_FALSE(s->demonstrating());
+  EXPECT_TRUE(fs::exists(folder / "demo_1.json"));
+  EXPECT_FALSE(fs::exists(folder / "demo_1.json.partial"));
+
+  r = s->demo_compile("hop");
+  ASSERT_TRUE(r.ok) << r.text;
+  EXPECT_EQ(s->text().rfind("# my tasks\ntask a { forward until movedBy(1) }\n\ntask hop from \"demo_1.json\" {\n", 0), 0u)
+      << s->text();
+  EXPECT_NE(s->text().find("  achieve at(2.00, 0.00) @("), std::string::npos) << s->text();
+  EXPECT_NE(s->text().find("  turn_left until turnedBy(90) @("), std::string::npos) << s->text();
+  EXPECT_NE(s->text().find("  forward until movedBy(1.00) @("), std::string::npos) << s->text();
+  // Compiled again, it replaces itself; the next demonstration takes the next free file.
+  std::string once = s->text();
+  ASSERT_TRUE(s->demo_compile("hop").ok);
+  EXPECT_EQ(s->text(), once);
+  ASSERT_TRUE(s->demo_start().ok);
+  EXPECT_EQ(s->demo_path(), (folder / "demo_2.json").string());
+  ASSERT_TRUE(s->demo_stop().ok);
+  EXPECT_TRUE(s->demo_compile("").ok);  // named after its file
+  EXPECT_NE(s->text().find("task demo_2 from \"demo_2.json\" {}"), std::string::npos) << s->text();
+}
+
+TEST(Session, ADemonstrationRefusesWhatWouldLoseOrMixThings) {
+  auto s = open_hall();
+  fs::path folder = scratch("refusals");
+  std::string taken = write("refusals/taken.json", "mine\n").string();
+  EXPECT_EQ(s->demo_start(taken).text, taken + " is there already: name another file (demo start FILE.json)\n");
+  EXPECT_EQ(s->demo_stop().text, "no demonstration is being recorded: demo start first\n");
+  EXPECT_EQ(s->demo_compile("x").text, "nothing has been demonstrated yet: demo start, drive, demo stop\n");
+  ASSERT_TRUE(s->define("task far { forward until movedBy(2) }", {}).ok);
+  ASSERT_TRUE(s->begin("far", {}).ok);
+  EXPECT_EQ(s->demo_start((folder / "d.json").string()).text, "a task is running: stop it before demonstrating\n");
+  s->stop();
+  ASSERT_TRUE(s->demo_start((folder / "d.json").string()).ok);
+  EXPECT_FALSE(s->demo_start((folder / "e.json").string()).ok);
+  EXPECT_EQ(s->demo_compile("x").text, "a demonstration is being recorded: demo stop first, then compile it\n");
+  EXPECT_EQ(s->drive("goto", {1}).text, "goto takes x and y\n");
+  // Ctrl-C while the robot moves: it stops, the queue is dropped, the recording goes on.
+  ASSERT_TRUE(s->drive("move_by", {3}).ok);
+  ASSERT_TRUE(s->drive("turn_by", {90}).ok);
+  int polls = 0;
+  Reply r = s->advance({}, [&] { return ++polls == 10; });
+  EXPECT_EQ(r.text.rfind("stopped 1 s", 0), 0u) << r.text;
+  EXPECT_TRUE(s->demonstrating());
+  double x = s->pose().x;
+  r = s->advance({Advance::Until::Seconds, 2});
+  EXPECT_NEAR(s->pose().x, x, 0.05) << "the dropped commands stay dropped";
+  EXPECT_TRUE(s->demo_stop().ok);
+  EXPECT_FALSE(s->demo_compile("neutral").ok);  // not a name a task can have
+  std::string text = s->text();
+  EXPECT_TRUE(s->demo_compile("forward_far").ok);
+  EXPECT_NE(s->text(), text);
+  EXPECT_EQ(s->demo_repoint(0, 1, 1).text, "no demonstration is being recorded: demo start first\n");
+}
+
 }  // namespace
 }  // namespace spbd::session

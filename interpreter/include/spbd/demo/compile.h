@@ -30,6 +30,10 @@ std::string compile(const Recording& recording, const std::string& name, const s
 // Whether `name` may name a task: an identifier that is not a keyword, a motor state or
 // a command. The reason when not.
 std::optional<std::string> bad_task_name(const std::string& name);
+// The recording's path as a task file at `task_file` names it (`from "..."`): relative
+// to the task file's folder, so that the two can move together.
+std::string path_from_task(const std::string& recording, const std::string& task_file);
+
 // A task name made from a recording's file name: "demos/demo 3.json" -> "demo_3".
 std::string task_name_for(const std::string& recording_path);
 

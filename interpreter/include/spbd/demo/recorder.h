@@ -71,6 +71,10 @@ struct DriveCommand {
   bool failed = false;              // ...because it could not go on
   std::string reason;               // why it ended, for a person
   std::optional<size_t> arrived;    // the waypoint reached at this tick
+  // Live driving: the commands given since the last tick (the recording writes them),
+  // and the command this tick carries out, or whose pause it is.
+  std::vector<GivenCommand> given;
+  std::optional<size_t> command;
 };
 
 class Driver {
@@ -85,6 +89,10 @@ class Driver {
 // The velocities of the drive script's motor states: playback's (robot::MotorSpeeds,
 // the robot's own when its description has them), so that a script moves as its program will.
 using robot::MotorSpeeds;
+// The velocity a motor state is driven at.
+robot::Velocity velocity_of(MotorState state, const MotorSpeeds& speeds);
+// The motor state of that name ("turn_left"), if it is one.
+std::optional<MotorState> motor_state_named(std::string_view name);
 
 // A drive script: one motor state held for some seconds a line.
 struct DriveLine {
@@ -123,6 +131,41 @@ std::unique_ptr<Driver> drive_to_waypoints(std::vector<robot::Point2D> waypoints
                                            const robot::MotionLimits& limits, WaypointOptions options = {});
 std::unique_ptr<Driver> drive_by_script(DriveScript script, MotorSpeeds speeds = {});
 std::unique_ptr<Driver> drive_by_log(VelocityLog log);
+
+// Driven live, by commands given while the recording runs: the REPL's goto, forward and
+// turn, the studio's taps and drags. Each command is carried out in turn (goto through a
+// planned path, as a waypoint; move_by, turn_by and turn_to through their controllers;
+// a motor state held for some seconds at the robot's speeds), and the robot stands still
+// for a moment after each, as it does when a user waits before giving the next. With no
+// command it stands still; it never ends the recording by itself.
+class LiveDriver : public Driver {
+ public:
+  LiveDriver(control::Planner planner, const robot::MotionLimits& limits, MotorSpeeds speeds = {},
+             WaypointOptions options = {});
+  ~LiveDriver() override;
+
+  // Queues a command (GivenCommand's names and SI units); why not, when it is not one.
+  std::optional<std::string> give(const std::string& name, std::vector<double> args);
+  // Moves waypoint `index` (a goto given before and not yet reached) to `point`: the robot
+  // heads for the new place at once if it was on its way there.
+  std::optional<std::string> repoint(size_t index, robot::Point2D point);
+  // Drops the command under way and those queued: the robot stops.
+  void cancel();
+  // Nothing under way or queued, and the pause after the last command is over.
+  bool idle() const;
+  // The reason the last command failed (a goto that found no way), once.
+  std::optional<std::string> take_failure();
+  // Where the robot is headed: the waypoints given and not yet reached, in order.
+  std::vector<robot::Point2D> waypoints_ahead() const;
+
+  DriveCommand next(const robot::SensorFrame& frame, double now) override;
+  void describe(RecordingHeader& header) const override;
+
+  struct State;
+
+ private:
+  std::unique_ptr<State> state_;
+};
 
 struct RecorderOptions {
   double tick = 0.1;          // seconds of robot time per sample
@@ -166,6 +209,7 @@ class Recorder {
   Transition observe_transition(const robot::SensorFrame& frame, MotorState from, MotorState to);
   void commit(const robot::SensorFrame& frame);
   void sample_path(const robot::SensorFrame& frame);
+  void take_given(std::vector<GivenCommand>& given);
   void end(const robot::SensorFrame& frame, std::string reason, Ending ending);
 
   robot::Robot& robot_;

@@ -19,10 +19,15 @@ namespace spbd::demo {
 using program::MotorState;
 
 inline constexpr const char* kRecordingFormat = "spbd-recording";
-inline constexpr int kRecordingVersion = 1;
+// The newest version this spbd reads and writes. A recording is written with the least
+// version that reads it: 1, unless it was driven by live commands (2).
+inline constexpr int kRecordingVersion = 2;
 
 // How the robot was driven.
-enum class DrivenBy { Waypoints, DriveScript, VelocityLog };
+// How the robot was driven: to waypoints given at the start, by a drive script, from a
+// velocity log, or live, by commands given while the demonstration ran (the REPL's
+// goto, forward and turn; the studio's taps).
+enum class DrivenBy { Waypoints, DriveScript, VelocityLog, Commands };
 std::string_view driven_by_name(DrivenBy d);
 
 struct RecordingHeader {
@@ -33,7 +38,17 @@ struct RecordingHeader {
   double tick = 0.1;          // seconds between samples of the motor state
   DrivenBy driven_by = DrivenBy::Waypoints;
   std::string source;         // the drive script or velocity log, when one was given
-  std::vector<robot::Point2D> waypoints;  // pointed at, in order (Waypoints only)
+  std::vector<robot::Point2D> waypoints;  // pointed at, in order (Waypoints; for Commands, as the gotos give them)
+};
+
+// A command given live (DrivenBy::Commands): "goto" (x, y in metres), "move_by" (m),
+// "turn_by" and "turn_to" (radians), a motor state held for some seconds, or "stop"
+// (the user cancelled what was under way and queued).
+struct GivenCommand {
+  double time = 0;                  // seconds since the recording began
+  std::string name;
+  std::vector<double> args;         // SI units
+  std::optional<size_t> waypoint;   // a goto's waypoint: a new one, or one it moves (a drag)
 };
 
 // An observed atom: the measured values (SI units) and the text in the .task's units.
@@ -48,6 +63,7 @@ struct Transition {
   MotorState from = MotorState::Neutral;
   MotorState to = MotorState::Neutral;
   std::optional<size_t> waypoint;    // the waypoint (index) the robot had just reached
+  std::optional<size_t> command;     // live: the command (index) carried out when the new state began
   std::vector<ObservedAtom> observed;
   std::vector<std::string> errors;   // models that failed here (their atoms are missing)
 };
@@ -67,6 +83,7 @@ struct Recording {
   RecordingHeader header;
   std::vector<Transition> transitions;
   std::vector<PathSample> path;
+  std::vector<GivenCommand> commands;  // live commands, in the order given
   std::optional<RecordingEnd> end;  // none when the recording was cut short
 };
 
@@ -74,6 +91,7 @@ struct Recording {
 std::string header_line(const RecordingHeader& header);
 std::string transition_line(const Transition& transition, size_t index);
 std::string path_line(const PathSample& sample);
+std::string command_line(const GivenCommand& command, size_t index);
 std::string end_line(const RecordingEnd& end);
 // The whole file.
 std::string recording_text(const Recording& recording);

@@ -50,6 +50,7 @@ class Repl {
   static std::vector<Word> words_of(const std::string& line);
   void execute(const std::string& line);
   void dispatch(const std::vector<Word>& w, const std::string& line);
+  void demo(const std::vector<Word>& w, const std::string& line, const std::string& usage);
   void advance(const session::Advance& how);
   void show(const session::Reply& reply);
   void error_at(const Word& w, const std::string& line, const std::string& message);

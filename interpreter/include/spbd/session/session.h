@@ -86,6 +86,25 @@ class Session {
   // Each trace event as it happens.
   void on_event(std::function<void(const runtime::TraceEvent&)> sink);
 
+  // --- demonstration (docs/demonstration.md) -----------------------------------------
+  // Begins recording a demonstration to `path` (JSON Lines, docs/recording.md; "": the
+  // first free demo_N.json beside the document). Until demo_stop(), drive() gives the
+  // recording's live driver its commands (a goto is a waypoint pointed at; several queue
+  // up as a path), advance() runs the recording, stop() halts the robot and drops what
+  // was queued, and the recording goes on. A running playback must be stopped first.
+  Reply demo_start(const std::string& path = "");
+  // Ends the recording and saves it (atomically); the reply says where, and what it holds.
+  Reply demo_stop();
+  // Defines task NAME compiled from the last recording (its guesses marked `guessed`), or
+  // redefines it in place; NAME "" names it after the recording's file.
+  Reply demo_compile(const std::string& name);
+  // Moves waypoint `index` of the demonstration (given and not yet reached) to (x, y):
+  // the studio's drag of a waypoint, even while the robot heads there.
+  Reply demo_repoint(size_t index, double x, double y);
+  bool demonstrating() const;
+  // The recording's file while demonstrating, or the last one's after.
+  std::string demo_path() const;
+
   // --- the robot and its world -----------------------------------------------------
   // `atom` as typed ("near(robot, _)"): whether it holds; with `_`, which atoms hold.
   Reply query(const std::string& atom, const TypedAt& at);
