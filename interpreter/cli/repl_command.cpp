@@ -21,7 +21,8 @@ namespace {
 
 struct ReplOptions {
   std::string world = SPBD_EXAMPLE_WORLD, script;
-  std::vector<std::string> files, models;
+  std::string file;  // the session edits one document
+  std::vector<std::string> models;
   uint64_t seed = 1;
   bool echo = false, realtime = false, quiet = false;
 };
@@ -70,7 +71,7 @@ int session_loop(const ReplOptions& o) {
   ro.echo = o.echo;
   ro.input = o.script.empty() ? "repl" : o.script;
   repl::Repl repl(*s, t, ro);
-  for (const std::string& f : o.files) repl.feed("load " + f);
+  if (!o.file.empty()) repl.feed("load " + o.file);
   std::signal(SIGINT, on_interrupt);  // never ends the session: it pauses a task
 
   if (terminal) {
@@ -99,7 +100,7 @@ int session_loop(const ReplOptions& o) {
 Run add_repl(CLI::App& app) {
   auto* cmd = app.add_subcommand("repl", "An interactive session: drive the robot, ask what it perceives, define and run tasks.");
   auto o = std::make_shared<ReplOptions>();
-  cmd->add_option("files", o->files, "FILE.task to load");
+  cmd->add_option("file", o->file, "the FILE.task to work on (one: load replaces it, save writes it)");
   cmd->add_option("--world", o->world, "a Stage worldfile or a ROS map (default: the example hall)");
   cmd->add_option("-e", o->script, "read the commands from this file instead of the terminal");
   cmd->add_option("--models", o->models, "a Lua file of predicate models; repeatable")

@@ -90,7 +90,8 @@ Reply Session::load(const std::string& path) {
   impl_->undos.clear();
   impl_->recheck();
   Reply r = check();
-  r.text = "loaded " + path + " (" + std::to_string(task_names().size()) + " tasks)\n" + r.text;
+  size_t n = task_names().size();
+  r.text = "loaded " + path + " (" + std::to_string(n) + (n == 1 ? " task)\n" : " tasks)\n") + r.text;
   return r;
 }
 

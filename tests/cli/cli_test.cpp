@@ -216,4 +216,17 @@ TEST_F(Cli, RunReportsAModelErrorWithItsPlaceAndExitsOne) {
   EXPECT_NE(o.out.find("no object named 'ghost'"), std::string::npos) << o.out;
 }
 
+// The REPL edits one document: a second file would be loaded over the first and lost
+// from the session without a word, so it is refused.
+TEST_F(Cli, TheReplTakesOneTaskFileAndSaysSoForTwo) {
+  file("a.task", kClean);
+  file("b.task", kClean);
+  Outcome o = spbd("repl --quiet a.task b.task");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("The following argument was not expected: b.task"), std::string::npos) << o.err;
+  o = spbd("repl --quiet a.task", "list\n");
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find("loaded a.task (1 task)"), std::string::npos) << o.out;
+}
+
 }  // namespace
