@@ -39,6 +39,9 @@ constexpr Command kCommands[] = {
     {"edit", "edit OP ARGS...", "edit choose square 1 movedBy(1.0)",
      "an intention-capture edit of the tasks (edit help lists them; docs/editing.md)"},
     {"undo", "undo", "undo", "take back the last edit"},
+    {"transitions", "transitions TASK", "transitions demo_1",
+     "the transitions of the recording TASK was compiled from, and the step each became"},
+    {"restore", "restore TASK K", "restore demo_1 4", "put transition K's step back into TASK (undo takes it back)"},
     {"?", "? PREDICATE", "? near(robot, _)", "whether a predicate holds now; with _, which ones do"},
     {"facts", "facts", "facts", "every predicate that holds now, with measured values"},
     {"goto", "goto X Y", "goto 2 1.5", "drive to (X, Y), metres, planning around obstacles"},
@@ -262,6 +265,14 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
     return show(session_.edit(words));
   }
   if (cmd == "undo") return arity(w, 0, 0, line, c->usage) ? show(session_.undo()) : void();
+  if (cmd == "transitions") return arity(w, 1, 1, line, c->usage) ? show(session_.transitions(w[1].text).reply) : void();
+  if (cmd == "restore") {
+    if (!arity(w, 2, 2, line, c->usage)) return;
+    auto k = number(w, 2, line, "the transition");
+    if (!k) return;
+    if (*k < 0 || *k != std::floor(*k)) return error_at(w[2], line, "the transition is a whole number, 0 or more");
+    return show(session_.restore(w[1].text, static_cast<size_t>(*k)));
+  }
   if (cmd == "trace") {
     if (!arity(w, 1, 1, line, c->usage)) return;
     if (w[1].text != "on" && w[1].text != "off") return error_at(w[1], line, "trace is on or off");
@@ -345,7 +356,7 @@ std::vector<std::string> Repl::complete(const std::string& line) const {
   if (index == 0) {
     for (const Command& c : kCommands)
       if (!std::strchr(c.name, ' ')) candidates.push_back(c.name);  // "demo compile" is demo's
-  } else if (w[0].text == "run") {
+  } else if (w[0].text == "run" || w[0].text == "transitions" || w[0].text == "restore") {
     candidates = session_.task_names();
   } else if (w[0].text == "demo" && index == 1) {
     candidates = {"start", "stop", "compile"};

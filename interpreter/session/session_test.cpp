@@ -127,6 +127,43 @@ TEST(Session, ADemonstrationDrivenLiveIsRecordedSavedAndCompiledIntoATask) {
   EXPECT_NE(s->text().find("task demo_2 from \"demo_2.json\" {}"), std::string::npos) << s->text();
 }
 
+TEST(Session, ADiscardedTransitionIsRestoredWhereItBelongsFromTheRecording) {
+  auto s = open_hall();
+  fs::path folder = scratch("restoring");
+  ASSERT_TRUE(s->load(write("restoring/t.task", "").string()).ok);
+  ASSERT_TRUE(s->demo_start().ok);
+  ASSERT_TRUE(s->drive("move_by", {0.5}).ok);
+  ASSERT_TRUE(s->drive("turn_by", {-90}).ok);
+  ASSERT_TRUE(s->drive("move_by", {0.5}).ok);
+  ASSERT_TRUE(s->advance({}).ok);
+  ASSERT_TRUE(s->demo_stop().ok);
+  ASSERT_TRUE(s->demo_compile("zig").ok);
+  std::string compiled = s->text();
+  Transitions ts = s->transitions("zig");
+  ASSERT_TRUE(ts.reply.ok) << ts.reply.text;
+  ASSERT_EQ(ts.list.size(), 6u);  // out of rest, stop; out of rest, stop; out of rest, stop
+  std::vector<std::optional<size_t>> steps;
+  for (const TransitionView& v : ts.list) steps.push_back(v.step);
+  EXPECT_EQ(steps, (std::vector<std::optional<size_t>>{std::nullopt, 1, std::nullopt, 2, std::nullopt, 3}));
+  EXPECT_EQ(ts.list[3].from, "turn_right");
+  EXPECT_EQ(ts.list[3].step_text.rfind("turn_right until turnedBy(90) @(", 0), 0u) << ts.list[3].step_text;
+  ASSERT_TRUE(s->edit({"discard", "zig", "2"}).ok);
+  EXPECT_FALSE(s->transitions("zig").list[3].step);
+  Reply r = s->restore("zig", 3);
+  ASSERT_TRUE(r.ok) << r.text;
+  EXPECT_EQ(s->text(), compiled);  // back where it was, byte for byte
+  EXPECT_EQ(s->restore("zig", 3).text, "transition 3 is step 2 of 'zig' already\n");
+  EXPECT_EQ(s->restore("zig", 6).text, "the recording of 'zig' has 6 transitions (0 to 5), not 6\n");
+  // A restored neutral step (left out by compile) goes between the steps around it.
+  ASSERT_TRUE(s->restore("zig", 2).ok);
+  EXPECT_EQ(s->transitions("zig").list[2].step, std::optional<size_t>(2));
+  ASSERT_TRUE(s->undo().ok);
+  EXPECT_EQ(s->text(), compiled);
+  fs::remove(folder / "demo_1.json");
+  EXPECT_FALSE(s->transitions("zig").reply.ok);
+  EXPECT_FALSE(s->restore("zig", 2).ok);
+}
+
 TEST(Session, ADemonstrationRefusesWhatWouldLoseOrMixThings) {
   auto s = open_hall();
   fs::path folder = scratch("refusals");

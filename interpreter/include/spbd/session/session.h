@@ -48,6 +48,23 @@ struct Advance {
   double amount = 0;  // ticks or seconds
 };
 
+// A transition of the recording a task was compiled from, as the editor shows it: a dot
+// on the map at its pose, the step it became if the task still has it, what held there.
+struct TransitionView {
+  size_t index = 0;                  // in the recording, from 0
+  robot::Pose2D pose;                // metres, radians
+  std::string from, to;              // motor states
+  std::optional<size_t> step;        // the task's step (1-based) that came from it; none: left out or discarded
+  std::string step_text;             // the step compile writes for it: what restoring inserts
+  std::string why;                   // the rule that guessed it, and whether compile kept it
+  std::vector<std::string> observed; // what held, as the text writes atoms
+};
+
+struct Transitions {
+  Reply reply;  // why there are none: no such task, no `from`, an unreadable recording
+  std::vector<TransitionView> list;
+};
+
 class Session {
  public:
   // Loads the world and the models; errors (with file:line:col) in the reply, and no session.
@@ -102,6 +119,12 @@ class Session {
   // the studio's drag of a waypoint, even while the robot heads there.
   Reply demo_repoint(size_t index, double x, double y);
   bool demonstrating() const;
+  // The transitions of the recording task `task` names (`from "..."`, relative to the
+  // document's folder), each with the step it became.
+  Transitions transitions(const std::string& task) const;
+  // Puts the step of transition `index` back into `task`, where it belongs among the
+  // steps that came from the recording (an `insert` edit: undo takes it back).
+  Reply restore(const std::string& task, size_t index);
   // The recording's file while demonstrating, or the last one's after.
   std::string demo_path() const;
 
