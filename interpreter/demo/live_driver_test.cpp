@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "demo/testing.h"
 #include "runtime/fake_robot.h"
 #include "spbd/demo/compile.h"
 #include "spbd/demo/recorder.h"
@@ -13,11 +14,8 @@ namespace spbd::demo {
 namespace {
 
 using runtime::testing::FakeRobot;
-
-perception::Perception& models() {
-  static perception::Perception p = std::move(*perception::Perception::create().perception);
-  return p;
-}
+using testing::models;
+using testing::states;
 
 // A recorder with a live driver in an empty 8 m room, begun; `lines` gets what it writes.
 struct Live {
@@ -44,13 +42,6 @@ struct Live {
     return n;
   }
 };
-
-std::string states(const Recording& r) {
-  std::string out;
-  for (const Transition& t : r.transitions)
-    out += std::string(program::motor_state_name(t.from)) + "->" + std::string(program::motor_state_name(t.to)) + " ";
-  return out;
-}
 
 TEST(LiveDriver, StandsStillUntilGivenACommandAndNeverEndsTheRecordingItself) {
   Live live;

@@ -10,6 +10,7 @@
 #include <iterator>
 #include <numbers>
 
+#include "demo/testing.h"
 #include "runtime/fake_robot.h"
 #include "spbd/demo/compile.h"
 #include "spbd/demo/recorder.h"
@@ -18,11 +19,8 @@ namespace spbd::demo {
 namespace {
 
 using runtime::testing::FakeRobot;
-
-perception::Perception& models() {
-  static perception::Perception p = std::move(*perception::Perception::create().perception);
-  return p;
-}
+using testing::models;
+using testing::states;
 
 perception::Context context_for(const FakeRobot& robot) {
   perception::Context c;
@@ -43,13 +41,6 @@ double measured(const Transition& t, const std::string& predicate) {
     if (o.atom.predicate == predicate) return o.atom.args.at(0).number;
   ADD_FAILURE() << "no " << predicate << " observed";
   return NAN;
-}
-
-std::string states(const Recording& r) {
-  std::string out;
-  for (const Transition& t : r.transitions)
-    out += std::string(program::motor_state_name(t.from)) + "->" + std::string(program::motor_state_name(t.to)) + " ";
-  return out;
 }
 
 TEST(Recorder, ADriveScriptIsRecordedTransitionByTransition) {
