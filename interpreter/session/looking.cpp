@@ -45,9 +45,11 @@ bool has_any(const perception::Atom& atom) {
 
 }  // namespace
 
-// The latest frame, from where the last motor state or command began.
+// The latest frame, from where the last motor state or command began (while
+// demonstrating: where the recorder's current motor state began).
 void Session::Impl::look() {
   frame = sim.robot(0).sense();
+  if (demo) return perception.look(frame, demo->recorder->context());
   context.origin.follow(perception::best_pose(frame));
   perception.look(frame, context);
 }

@@ -198,6 +198,9 @@ class Recorder {
   const Recording& record(Driver& driver, RecordingHeader header);
 
   const Recording& recording() const { return recording_; }
+  // What the predicates are asked with now: relative ones measure from where the
+  // current motor state began (for queries while the demonstration runs).
+  const perception::Context& context() const { return context_; }
   bool ended() const { return ended_; }
   // How it ended: the drive came to its end, could not go on (a goto failed), ran out
   // of time, or was stopped by finish() before either.
