@@ -71,6 +71,7 @@ TEST(MoveBy, OneMetreForward) {
   auto sim = pioneer_in_a_room({1, 2, 30 * kDeg});
   MoveByController move(1.0, sim.robot(0).description().limits);
   EXPECT_EQ(move.describe(), "move_by(1)");
+  EXPECT_EQ(MoveByController(-2.5e300, sim.robot(0).description().limits).describe(), "move_by(-2.5e+300)");
   testing::Run run = drive(sim, move, 10);
   ASSERT_EQ(run.status, Status::Done) << run.reason;
   EXPECT_NEAR(std::hypot(run.pose.x - 1, run.pose.y - 2), 1.0, 0.02);

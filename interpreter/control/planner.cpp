@@ -11,9 +11,12 @@
 namespace spbd::control {
 
 std::string describe_point(Point2D p) {
-  char text[64];
-  std::snprintf(text, sizeof text, "(%.2f, %.2f)", p.x, p.y);
-  return text;
+  auto number = [](double v) {
+    char text[48];
+    std::snprintf(text, sizeof text, std::abs(v) >= 1e9 ? "%.6g" : "%.2f", v);
+    return std::string(text);
+  };
+  return "(" + number(p.x) + ", " + number(p.y) + ")";
 }
 
 double Plan::length() const { return path_length(path); }

@@ -135,6 +135,8 @@ TEST(Planner, PlacesOffTheMapAreRefused) {
   Planner planner(room_with_wall(), kPioneer);
   EXPECT_EQ(planner.plan({-3, 0}, {12, 3}).reason, "the goal (12.00, 3.00) is outside the map");
   EXPECT_EQ(planner.plan({-9, 0}, {3, 0}).error, PlanError::StartOutsideMap);
+  // A huge number typed by mistake is said in a few digits, not three hundred.
+  EXPECT_EQ(planner.plan({-3, 0}, {1e308, 0}).reason, "the goal (1e+308, 0.00) is outside the map");
 }
 
 // A robot that stopped closer to a wall than the margin can still leave, and a goal

@@ -38,7 +38,8 @@ Reply failure(std::string text) {
 }
 
 std::string number_text(double n) {
-  char buf[32];
+  char buf[48];
+  if (std::abs(n) >= 1e9) return std::snprintf(buf, sizeof buf, "%.6g", n), std::string(buf);
   std::snprintf(buf, sizeof buf, "%.2f", std::abs(n) < 0.005 ? 0.0 : n);
   std::string s = buf;
   while (s.back() == '0') s.pop_back();
