@@ -7,24 +7,17 @@
 #include <fstream>
 #include <sstream>
 
-namespace fs = std::filesystem;
+#include "../support/harness.h"
 
 namespace {
+
+using namespace spbd::tests;
 
 struct Outcome {
   int status;
   std::string out;
   std::string err;
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 class Cli : public testing::Test {
  protected:
@@ -39,8 +32,8 @@ class Cli : public testing::Test {
   Outcome spbd(const std::string& args, const std::string& input = "") {
     spit(dir_ / "stdin", input);
     std::string cmd = "cd '" + dir_.string() + "' && '" SPBD_EXE "' " + args + " <stdin >stdout 2>stderr";
-    int raw = std::system(cmd.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(dir_ / "stdout"), slurp(dir_ / "stderr")};
+    int status = run_shell(cmd);
+    return {status, slurp(dir_ / "stdout"), slurp(dir_ / "stderr")};
   }
   fs::path file(const std::string& name, const std::string& text) {
     spit(dir_ / name, text);

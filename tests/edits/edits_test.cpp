@@ -13,18 +13,13 @@
 #include <fstream>
 #include <sstream>
 
-namespace fs = std::filesystem;
+#include "../support/harness.h"
 
 namespace {
 
-fs::path here() { return fs::path(SPBD_SOURCE_DIR) / "tests" / "edits"; }
+using namespace spbd::tests;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+fs::path here() { return fs::path(SPBD_SOURCE_DIR) / "tests" / "edits"; }
 
 std::vector<std::string> lines_of(const std::string& s) {
   std::vector<std::string> out;
@@ -59,13 +54,7 @@ std::string on_disk(const std::string& before, const std::string& after) {
   return out;
 }
 
-std::vector<std::string> cases() {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(here()))
-    if (e.path().extension() == ".cmd") names.push_back(e.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+std::vector<std::string> cases() { return stems(here(), ".cmd"); }
 
 std::vector<fs::path> fixtures() {
   std::vector<fs::path> out;
@@ -86,21 +75,13 @@ TEST_P(Edit, OutputAndFilesMatchTheGolden) {
   for (const std::string& line : lines_of(slurp(here() / (GetParam() + ".cmd")))) {
     if (line.empty() || line[0] == '#') continue;
     std::string cmd = "cd '" + dir.string() + "' && '" SPBD_EXE "' edit " + line + " >out 2>&1";
-    int raw = std::system(cmd.c_str());
-    transcript += "$ spbd edit " + line + "\n" + slurp(dir / "out") +
-                  "exit: " + std::to_string(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1) + "\n";
+    int status = run_shell(cmd);
+    transcript += "$ spbd edit " + line + "\n" + slurp(dir / "out") + "exit: " + std::to_string(status) + "\n";
   }
   for (const fs::path& f : fixtures())
     transcript += "--- " + f.filename().string() + " on disk: " + on_disk(slurp(f), slurp(dir / f.filename()));
   fs::remove_all(dir);
-  fs::path golden = here() / (GetParam() + ".out");
-  const char* update = std::getenv("SPBD_UPDATE_GOLDENS");
-  if (update && *update && std::string(update) != "0") {
-    std::ofstream(golden, std::ios::binary) << transcript;
-    return;
-  }
-  ASSERT_TRUE(fs::exists(golden)) << golden << " is missing; run with SPBD_UPDATE_GOLDENS=1 to create it";
-  EXPECT_EQ(transcript, slurp(golden));
+  expect_golden(here() / (GetParam() + ".out"), transcript, "spbd edit, " + GetParam() + ".cmd");
 }
 
 INSTANTIATE_TEST_SUITE_P(Golden, Edit, testing::ValuesIn(cases()), [](const auto& p) { return p.param; });
