@@ -37,8 +37,11 @@ target_link_libraries(spbd_ompl INTERFACE ${OMPL_LIBRARIES})
 target_include_directories(spbd_interpreter
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(spbd_interpreter PRIVATE spbd_warnings ${OpenCV_LIBS} PNG::PNG PkgConfig::Lua spbd_ompl
-                                               nlohmann_json::nlohmann_json)
+# The build's own helper targets stay out of the installed package, which names OMPL
+# through a target of its own (cmake/spbdConfig.cmake.in).
+target_link_libraries(spbd_interpreter PRIVATE $<BUILD_INTERFACE:spbd_warnings> ${OpenCV_LIBS} PNG::PNG PkgConfig::Lua
+                                               $<BUILD_INTERFACE:spbd_ompl> nlohmann_json::nlohmann_json)
+target_link_libraries(spbd_interpreter INTERFACE $<INSTALL_INTERFACE:spbd::ompl>)
 target_include_directories(spbd_interpreter SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # Unit tests sit beside the code they test: every *_test.cpp of a part builds into that
@@ -68,3 +71,20 @@ target_include_directories(spbd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spbd PRIVATE spbd_interpreter spbd_warnings CLI11::CLI11)
 # The REPL's world when none is given: the example hall of the source tree.
 target_compile_definitions(spbd PRIVATE SPBD_EXAMPLE_WORLD="${PROJECT_SOURCE_DIR}/examples/worlds/patrol.world")
+
+# The installed package (DESIGN.md section 7): the library as spbd::spbd with its public
+# headers, the spbd program, and find_package(spbd) files. tests/embed builds an
+# outside program against it.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(spbd_interpreter PROPERTIES EXPORT_NAME spbd OUTPUT_NAME spbd)
+install(TARGETS spbd_interpreter EXPORT spbdTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS spbd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/spbd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(SPBD_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/spbd)
+install(EXPORT spbdTargets NAMESPACE spbd:: DESTINATION ${SPBD_PACKAGE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/spbdConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/spbdConfig.cmake INSTALL_DESTINATION ${SPBD_PACKAGE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/spbdConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/spbdConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/spbdConfigVersion.cmake
+        DESTINATION ${SPBD_PACKAGE_DIR})
