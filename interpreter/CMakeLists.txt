@@ -75,7 +75,6 @@ target_compile_definitions(spbd PRIVATE SPBD_EXAMPLE_WORLD="${PROJECT_SOURCE_DIR
 # The installed package (DESIGN.md section 7): the library as spbd::spbd with its public
 # headers, the spbd program, and find_package(spbd) files. tests/embed builds an
 # outside program against it.
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set_target_properties(spbd_interpreter PROPERTIES EXPORT_NAME spbd OUTPUT_NAME spbd)
 install(TARGETS spbd_interpreter EXPORT spbdTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
