@@ -24,7 +24,7 @@ PACKAGES=(
   liblua5.4-dev                      # predicate models (stdlib/models/*.lua), embedded
   libompl-dev                        # goto's path planning (OMPL 1.5; brings Boost and Eigen)
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev  # named by OMPL's CMake file
-  lua5.4                             # bench/ compares the parser with luac5.4 -p
+  lua5.4                             # the Lua module's test; bench/ compares the parser with luac5.4 -p
 )
 JOBS=2  # the machines have 2 cores
 
