@@ -5,8 +5,9 @@ target_link_libraries(spbd_runs_tests PRIVATE spbd_warnings GTest::gtest_main)
 add_dependencies(spbd_runs_tests spbd)
 gtest_discover_tests(spbd_runs_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
-# The examples in changed copies of the example hall, asserting outcomes.
+# The examples in changed copies of the example hall (changed_worlds.h), asserting outcomes.
 add_executable(spbd_changed_world_tests changed_world_test.cpp)
 target_compile_definitions(spbd_changed_world_tests PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(spbd_changed_world_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(spbd_changed_world_tests PRIVATE spbd_interpreter spbd_warnings GTest::gtest_main)
 gtest_discover_tests(spbd_changed_world_tests DISCOVERY_TIMEOUT 60)

@@ -8,36 +8,17 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <sstream>
 
+#include "runs/changed_worlds.h"
 #include "spbd/perception/world_objects.h"
 #include "spbd/runtime/playback.h"
-#include "spbd/world/loader.h"
-#include "spbd/world/simulator.h"
 
 namespace spbd {
 namespace {
 
-namespace fs = std::filesystem;
-
-fs::path root() { return fs::path(SPBD_SOURCE_DIR); }
-
-world::World hall() {
-  world::WorldDiagnostics ds;
-  auto w = world::load_world((root() / "examples" / "worlds" / "patrol.world").string(), {}, ds);
-  EXPECT_TRUE(w) << ds.render();
-  return *w;
-}
-
-world::WorldObject& object(world::World& w, const std::string& name) {
-  for (auto& o : w.objects)
-    if (o.name == name) return o;
-  throw std::runtime_error("no object " + name);
-}
-
-double distance(robot::Point2D a, robot::Point2D b) { return std::hypot(a.x - b.x, a.y - b.y); }
-double deg(double d) { return d * std::numbers::pi / 180; }
+using hall::distance;
+using hall::object;
 
 struct Played {
   runtime::Result result;
@@ -50,7 +31,7 @@ struct Played {
 // Plays the example file's last task in `w`; the planner's map is that of `mapped`
 // (the same room unless a test hides something from it).
 Played play(const std::string& example, world::World w, const world::World& mapped, double max_time) {
-  std::ifstream in(root() / "examples" / example);
+  std::ifstream in(std::filesystem::path(SPBD_SOURCE_DIR) / "examples" / example);
   std::stringstream text;
   text << in.rdbuf();
   program::CheckResult checked = program::check_text(text.str());
@@ -76,25 +57,15 @@ Played play(const std::string& example, world::World w, const world::World& mapp
   return out;
 }
 
-size_t index_of(const world::World& w, const std::string& name) {
-  for (size_t k = 0; k < w.objects.size(); ++k)
-    if (w.objects[k].name == name) return k;
-  return SIZE_MAX;
-}
-
-// Adjacent: the robot's front (0.23 m from its centre) within a hand of the object's side.
 void expect_adjacent(const Played& p, const world::World& w, const std::string& name, double half_size) {
-  robot::Point2D at = p.objects_at_end[index_of(w, name)];
-  EXPECT_LT(distance({p.end.x, p.end.y}, at), 0.23 + half_size + 0.25)
-      << "the robot ended at (" << p.end.x << ", " << p.end.y << "), the " << name << " is at (" << at.x << ", "
-      << at.y << ")";
+  EXPECT_TRUE(hall::adjacent(p.end, p.objects_at_end[hall::index_of(w, name)], half_size)) << "the " << name;
 }
 
 TEST(ChangedWorld, NaiveTrackingFindsATargetMovedByAMetreAndMore) {
-  for (robot::Point2D moved : {robot::Point2D{1.5, 3.0}, robot::Point2D{-2.5, 2.0}, robot::Point2D{-2.5, 4.0}}) {
-    world::World w = hall();
-    object(w, "target").pose = {moved.x, moved.y, 0};
-    ASSERT_GE(distance(moved, {-1.5, 3}), 1.0);
+  for (const hall::Change& moved : hall::targets_moved()) {
+    world::World w = hall::changed(moved);
+    const robot::Pose2D& at = object(w, "target").pose;
+    ASSERT_GE(distance({at.x, at.y}, {-1.5, 3}), 1.0) << moved.name;
     Played p = play("t03_naive_tracking.task", w, w, 120);
     EXPECT_EQ(p.result.outcome, runtime::Outcome::Broken) << p.result.reason;
     EXPECT_NE(p.result.reason.find("adjacent(front)"), std::string::npos);
@@ -103,10 +74,7 @@ TEST(ChangedWorld, NaiveTrackingFindsATargetMovedByAMetreAndMore) {
 }
 
 TEST(ChangedWorld, BravePatrollingCatchesAnIntruderComingFromTheOtherSide) {
-  world::World w = hall();
-  auto& beat = object(w, "intruder").motion->waypoints;
-  std::reverse(beat.begin(), beat.end());  // (10, 4) -> (1, 4) -> (1, 7) -> (10, 7)
-  object(w, "intruder").pose = {10, 4, deg(180)};
+  world::World w = hall::changed(hall::intruder_from_the_other_side());
   Played p = play("t04_brave_patrolling.task", w, w, 300);
   EXPECT_EQ(p.result.outcome, runtime::Outcome::Completed) << p.result.reason;
   bool spotted = false;
@@ -126,8 +94,8 @@ TEST(ChangedWorld, BravePatrollingCatchesAnIntruderComingFromTheOtherSide) {
 }
 
 TEST(ChangedWorld, TrajectoryFollowingDrawsTheFourFromAShiftedStart) {
-  world::World w = hall();
-  w.robots[0].start = {1.0, 1.5, deg(90)};
+  world::World w = hall::changed(hall::start_shifted());
+  ASSERT_LT(distance({w.robots[0].start.x, w.robots[0].start.y}, {1.0, 1.5}), 1e-9);
   Played p = play("t02_trajectory_following.task", w, w, 120);
   EXPECT_EQ(p.result.outcome, runtime::Outcome::Completed) << p.result.reason;
   // The first stroke: 2 m along the starting heading, from wherever the robot started.
@@ -142,7 +110,7 @@ TEST(ChangedWorld, TrajectoryFollowingDrawsTheFourFromAShiftedStart) {
 }
 
 TEST(ChangedWorld, PatrollingGoesAroundABoxThatIsNotOnTheMap) {
-  world::World mapped = hall();
+  world::World mapped = hall::hall();
   world::World w = mapped;
   world::WorldObject box;
   box.name = "box";
