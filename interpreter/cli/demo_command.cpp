@@ -2,6 +2,7 @@
 // compile a recording to a .task program with guessed guards.
 #include <filesystem>
 #include <iostream>
+#include <numbers>
 
 #include "cli/commands.h"
 #include "cli/simulation.h"
@@ -24,6 +25,8 @@ struct RecordOptions {
   std::string world, waypoints, drive, velocity_log, out;
   std::vector<std::string> models;
   std::vector<double> start;
+  std::vector<double> going, turning;  // the classifier's thresholds, entering and leaving; empty: its defaults
+  double dwell = demo::ClassifierOptions{}.dwell;
   uint64_t seed = 1;
   double max_time = 600;
 };
@@ -68,6 +71,26 @@ std::unique_ptr<demo::Driver> make_driver(const RecordOptions& o, const Simulati
   return driver;
 }
 
+// The classifier the options ask for; nullopt (the error printed) when a pair of
+// thresholds does not enter above where it leaves, which would flip the state each tick.
+std::optional<demo::ClassifierOptions> classifier_of(const RecordOptions& o) {
+  demo::ClassifierOptions c;
+  auto pair = [](const std::vector<double>& v, const char* flag, const char* unit, double scale, double& enter,
+                 double& exit) {
+    if (v.empty()) return true;
+    if (!(v[0] > v[1]))
+      return std::cerr << "spbd demo record: " << flag << " takes ENTER,EXIT (" << unit << ") with ENTER above EXIT, not "
+                       << v[0] << "," << v[1] << "\n", false;
+    enter = v[0] * scale, exit = v[1] * scale;
+    return true;
+  };
+  if (!pair(o.going, "--going", "m/s", 1, c.linear_enter, c.linear_exit)) return std::nullopt;
+  if (!pair(o.turning, "--turning", "degrees/s", std::numbers::pi / 180, c.angular_enter, c.angular_exit))
+    return std::nullopt;
+  c.dwell = o.dwell;
+  return c;
+}
+
 int exit_status(demo::Recorder::Ending ending) {
   switch (ending) {
     case demo::Recorder::Ending::TimedOut: return kExitTimedOut;
@@ -77,6 +100,8 @@ int exit_status(demo::Recorder::Ending ending) {
 }
 
 int record(const RecordOptions& o) {
+  std::optional<demo::ClassifierOptions> classifier = classifier_of(o);
+  if (!classifier) return kExitUsage;
   std::optional<perception::Perception> perception = load_perception(o.models);
   if (!perception) return kExitDiagnostics;
   std::optional<Simulation> s = load_simulation("demo record", o.world, o.start, o.seed);
@@ -93,6 +118,7 @@ int record(const RecordOptions& o) {
   context.map = &s->map;
   demo::RecorderOptions options;
   options.max_time = o.max_time;
+  options.classifier = *classifier;
   demo::Recorder recorder(robot, *perception, std::move(context), options);
   recorder.on_line([&](const std::string& line) { writer.add(line); });
   demo::RecordingHeader header;
@@ -194,6 +220,16 @@ void add_record(CLI::App& demo, std::shared_ptr<RecordOptions> o) {
   cmd->add_option("--start", o->start, "x,y,a: where the robot starts on a map (metres, degrees)")->delimiter(',')->expected(3);
   cmd->add_option("--models", o->models, "a Lua file of predicate models; repeatable")
       ->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--going", o->going,
+                  "ENTER,EXIT: a run is commanded faster than ENTER m/s (either way), until slower than EXIT "
+                  "(default 0.05,0.02)")
+      ->delimiter(',')->expected(2)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--turning", o->turning,
+                  "ENTER,EXIT: a turn is turning faster than ENTER degrees/s, not going, until slower than EXIT "
+                  "(default 8.6,2.9)")
+      ->delimiter(',')->expected(2)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--dwell", o->dwell, "seconds a new motor state must last to count (default 0.3; 0: at once)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", o->seed, "the seed of all randomness (default 1)");
   cmd->add_option("--max-time", o->max_time, "seconds of robot time before the recording ends (default 600)")
       ->check(CLI::PositiveNumber);

@@ -161,6 +161,44 @@ TEST_F(DemoCli, TheTimeLimitEndsTheRecording) {
   EXPECT_EQ(r.out, "recorded 2 transitions in 2 s (the recording reached its time limit (2 s)): rec.json\n");
 }
 
+// The classifier's thresholds (docs/demonstration.md), set for one recording.
+TEST_F(DemoCli, TheClassifierThresholdsAreFlags) {
+  // A joystick let go for a tenth of a second: a blip the dwell drops, unless it is 0.
+  spit(dir_ / "blip.log", "0 0.3 0\n1.0 0 0\n1.1 0.3 0\n2.0 0 0\n2.5 0 0\n");
+  Outcome plain = record("--velocity-log blip.log");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.out, "recorded 2 transitions in 2.5 s (the velocity log ended): rec.json\n");
+  Outcome at_once = record("--velocity-log blip.log --dwell 0", "at_once.json");
+  ASSERT_EQ(at_once.status, 0) << at_once.err;
+  EXPECT_EQ(at_once.out, "recorded 4 transitions in 2.5 s (the velocity log ended): at_once.json\n");
+  // 0.3 m/s is not going when going starts at 0.5 m/s.
+  Outcome slow = record("--velocity-log blip.log --going 0.5,0.4", "slow.json");
+  ASSERT_EQ(slow.status, 0) << slow.err;
+  EXPECT_EQ(slow.out, "recorded 0 transitions in 2.5 s (the velocity log ended): slow.json\n");
+  // A slow turn, 5.7 degrees/s: below the default 8.6, a turn from 3 on.
+  spit(dir_ / "turn.log", "0 0 0.1\n2.0 0 0\n2.5 0 0\n");
+  Outcome no_turn = record("--velocity-log turn.log", "no_turn.json");
+  EXPECT_EQ(no_turn.out, "recorded 0 transitions in 2.5 s (the velocity log ended): no_turn.json\n");
+  Outcome turn = record("--velocity-log turn.log --turning 3,1", "turn.json");
+  EXPECT_EQ(turn.out, "recorded 2 transitions in 2.5 s (the velocity log ended): turn.json\n");
+  ASSERT_EQ(spbd("demo compile turn.json -o turn.task").status, 0);
+  EXPECT_NE(slurp(dir_ / "turn.task").find("turn_left until turnedBy("), std::string::npos) << slurp(dir_ / "turn.task");
+}
+
+TEST_F(DemoCli, ThresholdsThatWouldFlipEachTickAreRefused) {
+  spit(dir_ / "d.txt", "forward 1\n");
+  Outcome going = record("--drive d.txt --going 0.02,0.05");
+  EXPECT_EQ(going.status, 2);
+  EXPECT_EQ(going.err, "spbd demo record: --going takes ENTER,EXIT (m/s) with ENTER above EXIT, not 0.02,0.05\n");
+  Outcome turning = record("--drive d.txt --turning 5,5");
+  EXPECT_EQ(turning.status, 2);
+  EXPECT_EQ(turning.err, "spbd demo record: --turning takes ENTER,EXIT (degrees/s) with ENTER above EXIT, not 5,5\n");
+  EXPECT_EQ(record("--drive d.txt --dwell -1").status, 2);
+  EXPECT_EQ(record("--drive d.txt --going 0.1").status, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "rec.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "rec.json.partial"));
+}
+
 TEST_F(DemoCli, AWorldThatCannotBeLoaded) {
   Outcome r = spbd("demo record --world nowhere.world --waypoints 1,1 -o rec.json");
   EXPECT_EQ(r.status, 1);
