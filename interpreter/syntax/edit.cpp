@@ -696,12 +696,15 @@ class Editor {
       if (t.name() == name) refuse_at(t.name_span(), "there is already a task '" + name + "'");
   }
 
-  // The value Parameterize turns into a parameter: the atom's (or command's) argument.
+  // The value Parameterize turns into a parameter: the atom's (or command's, or task
+  // call's) argument.
   ValueView literal(const Edit& e, StepView s) const {
     AtomPattern p = atom_pattern(e.atom);
     std::vector<ValueView> values;
     if (s.kind() == NodeKind::CommandStep && s.word() == p.name) {
       values = s.values();
+    } else if (s.kind() == NodeKind::CallStep && s.word() == p.name) {
+      for (ArgView a : CallView(s.node()).args()) values.push_back(a.value());
     } else {
       std::vector<AtomView> atoms = guard_atoms(s);  // an achieve's goal too
       for (AtomView a : s.provenance().seen()) atoms.push_back(a);
@@ -709,6 +712,7 @@ class Editor {
       if (!a) refuse_at(s.span(), where_step(e) + " has no " + p.text);
       values = a.args();
     }
+    if (values.empty()) refuse_at(s.span(), p.text + " has no arguments; there is no literal to turn into a parameter");
     if (e.arg > 0) {
       if (static_cast<size_t>(e.arg) > values.size())
         refuse_at(s.span(), p.text + " has " + std::to_string(values.size()) + " arguments; there is no argument " +

@@ -345,6 +345,24 @@ TEST(Edit, TurnALiteralIntoAParameter) {
   EXPECT_NE(refusal(fixture(), parameterize("demo_1", "1", "movedBy", "until")).find("cannot name a parameter"), std::string::npos);
 }
 
+// A literal in a call's arguments (Section VIII-B: the square drawn at another size):
+// the calling task gets the parameter, the call passes it on.
+TEST(Edit, TurnACallsArgumentIntoAParameter) {
+  const std::string text =
+      "task square(side = 1.0) {\n  forward until movedBy(side)\n}\n\n"
+      "task two_squares {\n  square   # the small one\n  square(side = 2.5)   # the big one\n}\n";
+  EXPECT_EQ(line_diff(text, applied(text, parameterize("two_squares", "2", "square", "big"))),
+            (LineDiff{{"task two_squares {", "  square   # the small one", "  square(side = 2.5)   # the big one"},
+                      {"task two_squares(big = 2.5) {", "  square   # the small one",
+                       "  square(side = big)   # the big one"}}));
+  EXPECT_EQ(applied("task t {\n  box(width = 2, depth = 3)\n}\n", parameterize("t", "1", "box", "depth", 2)),
+            "task t(depth = 3) {\n  box(width = 2, depth = depth)\n}\n");
+  EXPECT_EQ(refusal("task t {\n  box(width = 2, depth = 3)\n}\n", parameterize("t", "1", "box", "x")),
+            "box has 2 numbers; say which argument becomes the parameter (1, 2, ...)");
+  EXPECT_EQ(refusal(text, parameterize("two_squares", "1", "square", "side")),
+            "square has no arguments; there is no literal to turn into a parameter");
+}
+
 TEST(Edit, RenameATaskAndItsCalls) {
   Edit e = make(EditOp::Rename, "patrol_step");
   e.name = "leg";

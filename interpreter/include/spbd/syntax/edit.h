@@ -27,7 +27,7 @@ enum class EditOp {
   AddBranch,     // add 'on guard -> handler' to the body
   RemoveBranch,  // remove the branch whose guard is `guard` (or the only one)
   Combine,       // a new task `name` of the `tasks` in 'and', 'or' or 'loop' (`how`)
-  Parameterize,  // turn a literal argument of `atom` into parameter `name` with that default
+  Parameterize,  // turn a literal argument of `atom` (an atom, a command, a task call) into parameter `name` with that default
   Rename,        // rename the task to `name`, and every call of it
   Replace,       // a raw text change (offset, old, new): what undo applies
 };
