@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "spbd/syntax/edit.h"
@@ -38,11 +39,17 @@ constexpr Command kCommands[] = {
     {"edit", "edit OP ARGS...", "edit choose square 1 movedBy(1.0)",
      "an intention-capture edit of the tasks (edit help lists them; docs/editing.md)"},
     {"undo", "undo", "undo", "take back the last edit"},
+    {"transitions", "transitions TASK", "transitions demo_1",
+     "the transitions of the recording TASK was compiled from, and the step each became"},
+    {"restore", "restore TASK K", "restore demo_1 4", "put transition K's step back into TASK (undo takes it back)"},
     {"?", "? PREDICATE", "? near(robot, _)", "whether a predicate holds now; with _, which ones do"},
     {"facts", "facts", "facts", "every predicate that holds now, with measured values"},
     {"goto", "goto X Y", "goto 2 1.5", "drive to (X, Y), metres, planning around obstacles"},
     {"forward", "forward D", "forward 0.5", "drive D metres forward (backward if negative)"},
     {"turn", "turn A", "turn 90", "turn A degrees (counter-clockwise; negative: clockwise)"},
+    {"demo", "demo start [FILE] | stop", "demo start",
+     "record a demonstration while you drive the robot (goto, forward, turn)"},
+    {"demo compile", "demo compile [NAME]", "demo compile fetch", "make the last demonstration a task (its guesses marked)"},
     {"show", "show", "show", "the robot's pose, the tasks, what runs, the last trace lines"},
     {"render", "render FILE.png", "render hall.png", "draw the overhead view with the robot's path"},
     {"trace", "trace on|off", "trace off", "print trace events while a task runs, or not"},
@@ -109,7 +116,7 @@ std::string Repl::prompt() const {
   if (open_braces_ > 0) return "...> ";
   char t[32];
   std::snprintf(t, sizeof t, "%.1fs", session_.time());
-  std::string running = session_.running() ? " " + session_.running_task() : "";
+  std::string running = session_.running() || session_.demonstrating() ? " " + session_.running_task() : "";
   return std::string("spbd ") + t + running + "> ";
 }
 
@@ -218,7 +225,8 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
   const Command* c = find_command(name);
   if (!c) {
     std::vector<std::string_view> names;
-    for (const Command& k : kCommands) names.push_back(k.name);
+    for (const Command& k : kCommands)
+      if (!std::strchr(k.name, ' ')) names.push_back(k.name);
     std::string message = "there is no command '" + name + "'";
     if (auto near = syntax::closest_word(name, names); !near.empty()) message += "; did you mean '" + std::string(near) + "'?";
     return error_at(w[0], line, message + " (help lists them)");
@@ -238,9 +246,10 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
   if (cmd == "show") return arity(w, 0, 0, line, c->usage) ? show(session_.show()) : void();
   if (cmd == "facts") return arity(w, 0, 0, line, c->usage) ? show(session_.facts()) : void();
   if (cmd == "render") return arity(w, 1, 1, line, c->usage) ? show(session_.render(w[1].text)) : void();
+  if (cmd == "demo") return demo(w, line, "demo start [FILE], demo stop or demo compile [NAME]");
   if (cmd == "stop") {
     if (!arity(w, 0, 0, line, c->usage)) return;
-    if (!session_.running()) return terminal_.print("nothing is running\n");
+    if (!session_.running() && !session_.demonstrating()) return terminal_.print("nothing is running\n");
     return show(session_.stop());
   }
   if (cmd == "pause") {
@@ -256,6 +265,14 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
     return show(session_.edit(words));
   }
   if (cmd == "undo") return arity(w, 0, 0, line, c->usage) ? show(session_.undo()) : void();
+  if (cmd == "transitions") return arity(w, 1, 1, line, c->usage) ? show(session_.transitions(w[1].text).reply) : void();
+  if (cmd == "restore") {
+    if (!arity(w, 2, 2, line, c->usage)) return;
+    auto k = number(w, 2, line, "the transition");
+    if (!k) return;
+    if (*k < 0 || *k != std::floor(*k)) return error_at(w[2], line, "the transition is a whole number, 0 or more");
+    return show(session_.restore(w[1].text, static_cast<size_t>(*k)));
+  }
   if (cmd == "trace") {
     if (!arity(w, 1, 1, line, c->usage)) return;
     if (w[1].text != "on" && w[1].text != "off") return error_at(w[1], line, "trace is on or off");
@@ -315,9 +332,19 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
       values.push_back(*v);
     }
     session::Reply begun = session_.drive(cmd == "goto" ? "goto" : cmd == "forward" ? "move_by" : "turn_by", values);
-    if (!begun.ok || !session_.running()) return show(begun);
+    if (!begun.ok || (!session_.running() && !session_.demonstrating())) return show(begun);
     return advance({});
   }
+}
+
+void Repl::demo(const std::vector<Word>& w, const std::string& line, const std::string& usage) {
+  if (w.size() < 2) return error_at(w[0], line, "demo what? use " + usage);
+  const std::string& what = w[1].text;
+  if (what == "start") return arity(w, 1, 2, line, usage) ? show(session_.demo_start(w.size() > 2 ? w[2].text : "")) : void();
+  if (what == "stop") return arity(w, 1, 1, line, usage) ? show(session_.demo_stop()) : void();
+  if (what == "compile")
+    return arity(w, 1, 2, line, usage) ? show(session_.demo_compile(w.size() > 2 ? w[2].text : "")) : void();
+  return error_at(w[1], line, "demo " + what + "? use " + usage);
 }
 
 std::vector<std::string> Repl::complete(const std::string& line) const {
@@ -327,9 +354,12 @@ std::vector<std::string> Repl::complete(const std::string& line) const {
   size_t index = fresh ? w.size() : w.size() - 1;
   std::vector<std::string> candidates;
   if (index == 0) {
-    for (const Command& c : kCommands) candidates.push_back(c.name);
-  } else if (w[0].text == "run") {
+    for (const Command& c : kCommands)
+      if (!std::strchr(c.name, ' ')) candidates.push_back(c.name);  // "demo compile" is demo's
+  } else if (w[0].text == "run" || w[0].text == "transitions" || w[0].text == "restore") {
     candidates = session_.task_names();
+  } else if (w[0].text == "demo" && index == 1) {
+    candidates = {"start", "stop", "compile"};
   } else if (w[0].text == "load" || w[0].text == "save" || w[0].text == "render") {
     namespace fs = std::filesystem;
     fs::path prefix(last);

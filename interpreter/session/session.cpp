@@ -38,7 +38,8 @@ Reply failure(std::string text) {
 }
 
 std::string number_text(double n) {
-  char buf[32];
+  char buf[48];
+  if (std::abs(n) >= 1e9) return std::snprintf(buf, sizeof buf, "%.6g", n), std::string(buf);
   std::snprintf(buf, sizeof buf, "%.2f", std::abs(n) < 0.005 ? 0.0 : n);
   std::string s = buf;
   while (s.back() == '0') s.pop_back();
@@ -84,13 +85,14 @@ Session::~Session() = default;
 Reply Session::load(const std::string& path) {
   storage::ReadResult read = storage::read_file(path, kMaxTaskFileBytes);
   if (!read.text) return failure(read.error);
-  stop();
+  impl_->stop_playback();
   impl_->path = path;
   impl_->text = std::move(*read.text);
   impl_->undos.clear();
   impl_->recheck();
   Reply r = check();
-  r.text = "loaded " + path + " (" + std::to_string(task_names().size()) + " tasks)\n" + r.text;
+  size_t n = task_names().size();
+  r.text = "loaded " + path + " (" + std::to_string(n) + (n == 1 ? " task)\n" : " tasks)\n") + r.text;
   return r;
 }
 
@@ -125,7 +127,7 @@ Reply Session::define(const std::string& typed, const TypedAt& at) {
   std::vector<TaskText> defined = tasks_of(*parsed.tree);
   if (defined.empty()) return failure(at.name + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
                                       ": error: expected a task definition: task name { ... }");
-  stop();
+  impl_->stop_playback();
   std::string& doc = impl_->text;
   std::string said;
   for (const TaskText& d : defined) {
@@ -157,7 +159,7 @@ Reply Session::edit(const std::vector<std::string>& words) {
   if (!out.ok())
     return failure(out.at_text ? syntax::render(out.error, syntax::SourceText(name, impl_->text))
                                : name + ": error: " + out.error.message);
-  stop();
+  impl_->stop_playback();
   std::string hunk = syntax::change_hunk(impl_->text, out.result->change, name);
   impl_->undos.push_back({out.result->undo, out.result->summary});
   impl_->text = out.result->text;
@@ -169,7 +171,7 @@ Reply Session::undo() {
   if (impl_->undos.empty()) return failure("nothing to undo");
   syntax::EditOutcome out = syntax::apply_change(impl_->text, impl_->undos.back().change);
   if (!out.ok()) return failure("the text has changed since that edit; it cannot be undone");
-  stop();
+  impl_->stop_playback();
   std::string said = "undid: " + impl_->undos.back().summary + "\n";
   impl_->undos.pop_back();
   impl_->text = out.result->text;

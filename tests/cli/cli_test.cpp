@@ -7,24 +7,17 @@
 #include <fstream>
 #include <sstream>
 
-namespace fs = std::filesystem;
+#include "../support/harness.h"
 
 namespace {
+
+using namespace spbd::tests;
 
 struct Outcome {
   int status;
   std::string out;
   std::string err;
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 class Cli : public testing::Test {
  protected:
@@ -39,8 +32,8 @@ class Cli : public testing::Test {
   Outcome spbd(const std::string& args, const std::string& input = "") {
     spit(dir_ / "stdin", input);
     std::string cmd = "cd '" + dir_.string() + "' && '" SPBD_EXE "' " + args + " <stdin >stdout 2>stderr";
-    int raw = std::system(cmd.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(dir_ / "stdout"), slurp(dir_ / "stderr")};
+    int status = run_shell(cmd);
+    return {status, slurp(dir_ / "stdout"), slurp(dir_ / "stderr")};
   }
   fs::path file(const std::string& name, const std::string& text) {
     spit(dir_ / name, text);
@@ -214,6 +207,19 @@ TEST_F(Cli, RunReportsAModelErrorWithItsPlaceAndExitsOne) {
   EXPECT_EQ(o.status, 1);
   EXPECT_NE(o.out.find("t.task:2:17"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("no object named 'ghost'"), std::string::npos) << o.out;
+}
+
+// The REPL edits one document: a second file would be loaded over the first and lost
+// from the session without a word, so it is refused.
+TEST_F(Cli, TheReplTakesOneTaskFileAndSaysSoForTwo) {
+  file("a.task", kClean);
+  file("b.task", kClean);
+  Outcome o = spbd("repl --quiet a.task b.task");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("The following argument was not expected: b.task"), std::string::npos) << o.err;
+  o = spbd("repl --quiet a.task", "list\n");
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find("loaded a.task (1 task)"), std::string::npos) << o.out;
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "runs/changed_worlds.h"
+#include "../support/changed_worlds.h"
 #include "spbd/perception/world_objects.h"
 #include "spbd/runtime/playback.h"
 

@@ -2,7 +2,7 @@
 // tests/demo/acceptance/NAME.session is what a user types, one `spbd` command line a
 // line (a shell reads it, so quotes and `>>` work; $REPO is the repository's top, $HERE
 // this folder). It runs in a scratch folder holding patrol.world and its changed copies
-// (tests/runs/changed_worlds.h), written as NAME.world: record, compile, edit, run.
+// (tests/support/changed_worlds.h), written as NAME.world: record, compile, edit, run.
 //
 // Goldens: NAME.compiled.task (what each `demo compile` wrote, before any edit),
 // NAME.task (the program the runs play) and NAME.out (each line, its output and exit
@@ -11,34 +11,29 @@
 // the outcome in every world, and that the session made as many edits as
 // docs/demonstration.md counts for its experiment.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <regex>
 #include <sstream>
 
-#include "runs/changed_worlds.h"
+#include "../../support/changed_worlds.h"
+#include "../../support/harness.h"
 
 namespace spbd {
 namespace {
 
 namespace fs = std::filesystem;
+using tests::run_shell;
+using tests::slurp;
+using tests::spit;
 
 fs::path root() { return fs::path(SPBD_SOURCE_DIR); }
 fs::path here() { return root() / "tests" / "demo" / "acceptance"; }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::vector<std::string> lines_of(const std::string& s) {
   std::vector<std::string> out;
@@ -116,10 +111,10 @@ Ran run_line(const fs::path& dir, const std::string& line) {
   // standard output.
   std::string cmd = "cd '" + dir.string() + "' && export REPO='" + root().string() + "' HERE='" + here().string() +
                     "' && '" SPBD_EXE "' >.out 2>&1 " + line + " </dev/null";
-  int raw = std::system(cmd.c_str());
+  int status = run_shell(cmd);
   std::string out = slurp(dir / ".out");
   for (size_t at; (at = out.find(dir.string())) != std::string::npos;) out.replace(at, dir.string().size(), ".");
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
+  return {status, out};
 }
 
 std::map<std::string, std::string> task_files(const fs::path& dir) {
@@ -148,19 +143,8 @@ std::string option(const std::string& line, const std::string& name) {
   return line.substr(at, line.find(' ', at) - at);
 }
 
-bool updating() {
-  const char* update = std::getenv("SPBD_UPDATE_GOLDENS");
-  return update && *update && std::string(update) != "0";
-}
-
 void expect_golden(const std::string& file, const std::string& actual) {
-  fs::path golden = here() / file;
-  if (updating()) {
-    std::ofstream(golden, std::ios::binary) << actual;
-    return;
-  }
-  ASSERT_TRUE(fs::exists(golden)) << golden << " is missing; run with SPBD_UPDATE_GOLDENS=1 to create it";
-  EXPECT_EQ(actual, slurp(golden)) << "tests/demo/acceptance/" << file;
+  tests::expect_golden(here() / file, actual, "tests/demo/acceptance/" + file);
 }
 
 // Plays tests/demo/acceptance/NAME.session and checks its goldens. Every line but a
@@ -169,8 +153,8 @@ Session play(const std::string& name) {
   fs::path dir = fs::temp_directory_path() / ("spbd_acceptance_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::ofstream(dir / "patrol.world", std::ios::binary) << hall::text();
-  for (const hall::Change& c : changes()) std::ofstream(dir / (c.name + ".world"), std::ios::binary) << hall::changed_text(c);
+  spit(dir / "patrol.world", hall::text());
+  for (const hall::Change& c : changes()) spit(dir / (c.name + ".world"), hall::changed_text(c));
 
   Session s;
   std::string transcript, compiled, played;
