@@ -18,7 +18,6 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include "../../support/changed_worlds.h"
@@ -73,10 +72,18 @@ struct TraceLine {
 };
 
 std::optional<TraceLine> parse_trace_line(const std::string& line) {
-  static const std::regex form(R"(^ *([0-9.]+)  \((-?[0-9.]+), (-?[0-9.]+), (-?[0-9]+)\) +(\S+\.task:\d+:\d+  )?(.*)$)");
-  std::smatch m;
-  if (!std::regex_match(line, m, form)) return std::nullopt;
-  return TraceLine{std::stod(m[1]), {std::stod(m[2]), std::stod(m[3]), hall::deg(std::stod(m[4]))}, m[6], line};
+  double time, x, y, degrees;
+  int used = 0;
+  if (std::sscanf(line.c_str(), " %lf (%lf, %lf, %lf)%n", &time, &x, &y, &degrees, &used) != 4 || used == 0)
+    return std::nullopt;
+  std::string rest = line.substr(static_cast<size_t>(used));
+  rest.erase(0, rest.find_first_not_of(' '));
+  // The place in the file (FILE.task:L:C), when there is one, ends at two spaces.
+  size_t gap = rest.find("  ");
+  if (gap != std::string::npos && rest.substr(0, gap).find(".task:") != std::string::npos &&
+      rest.substr(0, gap).find(' ') == std::string::npos)
+    rest.erase(0, gap + 2);
+  return TraceLine{time, {x, y, hall::deg(degrees)}, rest, line};
 }
 
 struct PlayedRun {
