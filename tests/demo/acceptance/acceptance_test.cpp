@@ -250,7 +250,7 @@ TEST(Acceptance, NaiveTracking) {
     EXPECT_EQ(run.status, 0);
     EXPECT_EQ(run.end().text, "broken: break when adjacent(front)");
     EXPECT_FALSE(run.lines("objectSpotted(target, center) holds").empty());
-    const robot::Pose2D& target = hall::object(world_named(run.world), "target").pose;
+    robot::Pose2D target = hall::object(world_named(run.world), "target").pose;  // a copy: the world is a temporary
     EXPECT_TRUE(hall::adjacent(run.end().pose, {target.x, target.y}, 0.15)) << "the target";
   }
 }
