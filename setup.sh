@@ -3,8 +3,10 @@
 #
 #   ./setup.sh main   build, then spbd's main job: check and format the examples, and
 #                     play brave patrolling back in the example hall (build/patrol.png)
-#   ./setup.sh test   build with warnings as errors and run every test; then build
-#                     with AddressSanitizer + UndefinedBehaviorSanitizer and run them again
+#   ./setup.sh test   build with warnings as errors and run every test (the studio's
+#                     browser tests too: Chromium and playwright-core are installed for
+#                     them); then build with AddressSanitizer + UndefinedBehaviorSanitizer
+#                     and run them again (less the browser tests)
 #   ./setup.sh build  install and build only
 #
 # Missing Debian packages are installed with apt-get (as root, or through sudo).
@@ -17,6 +19,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev          # unit and golden tests
   libbenchmark-dev                   # bench/
   libcli11-dev                       # the spbd command line
+  libcpp-httplib-dev                 # spbd studio's HTTP server
   nlohmann-json3-dev                 # recordings, edits as JSON, JSON traces read back
   libopencv-dev libopencv-contrib-dev  # the overhead view, ArUco markers, distance fields
   libpng-dev                         # PNG floorplans and maps read, overhead views written
@@ -32,7 +35,7 @@ log() { printf '== %s\n' "$*" >&2; }
 
 install_missing() {
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
@@ -44,6 +47,19 @@ install_missing() {
   log "installing ${missing[*]}"
   "${sudo[@]}" apt-get update -qq
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+# The browser tests' tools (./setup.sh test): Debian's Chromium, node and npm (unless a
+# node is there already), and playwright-core at the version tests/studio/package-lock.json pins.
+browser_tools() {
+  local wanted=()
+  [ -x /usr/bin/chromium ] || wanted+=(chromium)
+  command -v node >/dev/null && command -v npm >/dev/null || wanted+=(nodejs npm)
+  [ ${#wanted[@]} -eq 0 ] || install_missing "${wanted[@]}"
+  if [ ! -d tests/studio/node_modules/playwright-core ]; then
+    log "npm ci in tests/studio (playwright-core; it downloads no browser)"
+    (cd tests/studio && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error)
+  fi
 }
 
 # build DIR [cmake options...]
@@ -84,7 +100,8 @@ case "$job" in
   main|test|build) ;;
   *) echo "usage: ./setup.sh main|test|build" >&2; exit 2 ;;
 esac
-install_missing
+install_missing "${PACKAGES[@]}"
+if [ "$job" = test ]; then browser_tools; fi
 log "build"
 build build -DSPBD_WERROR=ON
 case "$job" in

@@ -1,6 +1,6 @@
 # The interpreter library (syntax, program, ...) and the spbd executable.
 # Every .cpp of the library's parts, less the unit tests beside them.
-set(SPBD_PARTS syntax program storage robot world perception control runtime demo session repl)
+set(SPBD_PARTS syntax program storage robot world perception control runtime demo session repl studio)
 set(SPBD_SOURCES)
 foreach(part ${SPBD_PARTS})
   file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
@@ -8,7 +8,8 @@ foreach(part ${SPBD_PARTS})
   list(APPEND SPBD_SOURCES ${part_sources})
 endforeach()
 add_library(spbd_interpreter STATIC ${SPBD_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/standard_predicates.cpp
-                                     ${CMAKE_CURRENT_BINARY_DIR}/standard_models.cpp)
+                                     ${CMAKE_CURRENT_BINARY_DIR}/standard_models.cpp
+                                     ${CMAKE_CURRENT_BINARY_DIR}/editor_files.cpp)
 # stdlib/predicates.txt is built into the library, so that spbd needs no files at run time.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SPBD_STDLIB_DIR}/predicates.txt)
 file(READ ${SPBD_STDLIB_DIR}/predicates.txt SPBD_PREDICATES_HEX HEX)
@@ -25,6 +26,22 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/standard_models.cpp
   DEPENDS ${SPBD_MODEL_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
   COMMENT "Embedding stdlib/models/*.lua" VERBATIM)
 
+# The studio's page (editor/*.html, *.js, *.css), built in the same way.
+file(GLOB SPBD_EDITOR_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/editor/*.html ${PROJECT_SOURCE_DIR}/editor/*.js
+                                              ${PROJECT_SOURCE_DIR}/editor/*.css)
+list(SORT SPBD_EDITOR_FILES)
+string(REPLACE ";" "|" SPBD_EDITOR_FILE_LIST "${SPBD_EDITOR_FILES}")
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/editor_files.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/editor_files.cpp -DBASE=${PROJECT_SOURCE_DIR}/editor
+          -DHEADER=studio/editor_files.h -DNAMESPACE=spbd::studio -DFUNCTION=editor_files
+          "-DFILES=${SPBD_EDITOR_FILE_LIST}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${SPBD_EDITOR_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding editor/" VERBATIM)
+
+# cpp-httplib (studio/ only): Debian's libcpp-httplib-dev is a compiled library with a
+# pkg-config file (its Cflags name the TLS and compression options it was built with).
+pkg_check_modules(httplib REQUIRED IMPORTED_TARGET cpp-httplib)
+
 # OMPL (control/ only, never in a public header) as one target. Its include list names
 # /usr/include itself, which as a system directory would break #include_next in the C++
 # library's headers, so that one is left out.
@@ -38,7 +55,7 @@ target_include_directories(spbd_interpreter
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spbd_interpreter PRIVATE spbd_warnings ${OpenCV_LIBS} PNG::PNG PkgConfig::Lua spbd_ompl
-                                               nlohmann_json::nlohmann_json)
+                                               nlohmann_json::nlohmann_json PkgConfig::httplib)
 target_include_directories(spbd_interpreter SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # Unit tests sit beside the code they test: every *_test.cpp of a part builds into that
@@ -56,6 +73,11 @@ foreach(part ${SPBD_PARTS})
     if(part STREQUAL "control")
       target_link_libraries(spbd_${part}_tests PRIVATE spbd_ompl)  # a test pins OMPL's seeding
     endif()
+    if(part STREQUAL "studio")  # its tests are httplib clients of a studio, and start spbd itself
+      target_link_libraries(spbd_${part}_tests PRIVATE PkgConfig::httplib nlohmann_json::nlohmann_json)
+      target_compile_definitions(spbd_${part}_tests PRIVATE SPBD_BINARY="$<TARGET_FILE:spbd>")
+      add_dependencies(spbd_${part}_tests spbd)
+    endif()
     # Names start with the part's ("perception.LuaSandboxBudget..."): ctest -R perception.
     gtest_discover_tests(spbd_${part}_tests TEST_PREFIX "${part}." DISCOVERY_TIMEOUT 60)
   endif()
@@ -63,7 +85,8 @@ endforeach()
 
 # The spbd executable: argument parsing and one file per subcommand, over the library.
 add_executable(spbd cli/main.cpp cli/check_command.cpp cli/fmt_command.cpp cli/sim_command.cpp cli/run_command.cpp
-                    cli/repl_command.cpp cli/demo_command.cpp cli/simulation.cpp cli/edit_command.cpp)
+                    cli/repl_command.cpp cli/demo_command.cpp cli/simulation.cpp cli/edit_command.cpp
+                    cli/studio_command.cpp)
 target_include_directories(spbd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spbd PRIVATE spbd_interpreter spbd_warnings CLI11::CLI11)
 # The REPL's world when none is given: the example hall of the source tree.

@@ -20,5 +20,6 @@ Run add_run(CLI::App& app);
 Run add_repl(CLI::App& app);
 Run add_demo(CLI::App& app);
 Run add_edit(CLI::App& app);
+Run add_studio(CLI::App& app);
 
 }  // namespace spbd::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(spbd::cli::add_repl);
   add(spbd::cli::add_demo);
   add(spbd::cli::add_edit);
+  add(spbd::cli::add_studio);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

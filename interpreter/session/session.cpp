@@ -57,6 +57,7 @@ Session::Impl::Impl(Options o, world::World w, perception::Perception p)
 }
 
 void Session::Impl::recheck() {
+  ++version;
   checked = std::make_shared<const program::CheckResult>(program::check_text(text, catalog));
 }
 
@@ -152,16 +153,20 @@ Reply Session::define(const std::string& typed, const TypedAt& at) {
 Reply Session::edit(const std::vector<std::string>& words) {
   syntax::ParsedEdit parsed = syntax::parse_edit_command(words);
   if (!parsed.edit) return failure(parsed.error);
-  syntax::EditOutcome out = syntax::apply_edit(impl_->text, *parsed.edit);
-  std::string name = impl_->path.empty() ? "session" : impl_->path;
+  return impl_->apply(*parsed.edit);
+}
+
+Reply Session::Impl::apply(const syntax::Edit& edit) {
+  syntax::EditOutcome out = syntax::apply_edit(text, edit);
+  std::string name = path.empty() ? "session" : path;
   if (!out.ok())
-    return failure(out.at_text ? syntax::render(out.error, syntax::SourceText(name, impl_->text))
+    return failure(out.at_text ? syntax::render(out.error, syntax::SourceText(name, text))
                                : name + ": error: " + out.error.message);
-  stop();
-  std::string hunk = syntax::change_hunk(impl_->text, out.result->change, name);
-  impl_->undos.push_back({out.result->undo, out.result->summary});
-  impl_->text = out.result->text;
-  impl_->recheck();
+  if (playback) playback->stop(), end_of(playback->result());  // as Session::stop()
+  std::string hunk = syntax::change_hunk(text, out.result->change, name);
+  undos.push_back({out.result->undo, out.result->summary});
+  text = out.result->text;
+  recheck();
   return {true, out.result->summary + "\n" + hunk};
 }
 

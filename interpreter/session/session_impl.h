@@ -37,6 +37,7 @@ class Session::Impl {
     std::string summary;
   };
   std::vector<Undo> undos;                    // the edits made, last last
+  uint64_t version = 0;                       // grows with every recheck (every new text)
 
   // The playback in progress and the program it runs (the document, or a drive).
   std::shared_ptr<const program::CheckResult> playing;
@@ -47,6 +48,8 @@ class Session::Impl {
   bool transition_seen = false;               // advance(Transition) waits for one
 
   void recheck();
+  // An intention-capture edit applied to the document (edit() and edit_json()).
+  Reply apply(const syntax::Edit& edit);
   Reply begin_program(std::shared_ptr<const program::CheckResult> program, const std::string& task,
                       const std::map<std::string, program::Value>& args, const std::string& file_name);
   Reply end_of(const runtime::Result& result);

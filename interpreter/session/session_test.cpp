@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 namespace spbd::session {
 namespace {
@@ -73,6 +74,90 @@ TEST(Session, APausedTaskGoesOnAndAStoppedOneIsOver) {
   EXPECT_EQ(r.text.rfind("stopped by the user", 0), 0u) << r.text;
   r = s->advance({});
   EXPECT_FALSE(r.ok);
+}
+
+
+TEST(Session, ReplacedTextIsKeptWithItsErrorsAndUndoTakesItBack) {
+  auto s = open_hall();
+  ASSERT_TRUE(s->define("task a { forward until movedBy(1) }", {}).ok);
+  std::string good = s->text();
+  uint64_t v = s->version();
+  Reply r = s->replace_text("task a { forward until }\n");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.text.find("session:1:24: error:"), std::string::npos) << r.text;
+  EXPECT_EQ(s->text(), "task a { forward until }\n");
+  EXPECT_EQ(s->version(), v + 1);
+  auto doc = nlohmann::json::parse(s->document_json());
+  EXPECT_FALSE(doc["ok"]);
+  ASSERT_FALSE(doc["diagnostics"].empty());
+  EXPECT_EQ(doc["diagnostics"][0]["line"], 1);
+  EXPECT_EQ(doc["diagnostics"][0]["col"], 24);
+  EXPECT_TRUE(s->undo().ok);
+  EXPECT_EQ(s->text(), good);
+  EXPECT_EQ(s->version(), v + 2);
+}
+
+TEST(Session, AnEditInJsonAppliesAndABadOneChangesNothing) {
+  auto s = open_hall();
+  ASSERT_TRUE(s->define("task a {\n  forward until movedBy(1) @(1, 0, 0) seen { clear(front) }  # go\n}", {}).ok);
+  std::string before = s->text();
+  uint64_t v = s->version();
+  Reply r = s->edit_json(R"j({"op": "choose", "task": "a", "step": "1")j");
+  EXPECT_FALSE(r.ok);
+  r = s->edit_json(R"j({"op": "choose", "task": "a", "step": "7", "atom": "clear(front)"})j");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.text.find("there is no step 7"), std::string::npos) << r.text;
+  EXPECT_EQ(s->text(), before);
+  EXPECT_EQ(s->version(), v);
+  r = s->edit_json(R"j({"op": "choose", "task": "a", "step": "1", "atom": "clear(front)"})j");
+  EXPECT_TRUE(r.ok) << r.text;
+  EXPECT_EQ(s->text(), "task a {\n  forward until movedBy(1) and clear(front) @(1, 0, 0)  # go\n}\n");
+  EXPECT_EQ(s->version(), v + 1);
+}
+
+TEST(Session, TheDocumentInJsonHasEachStepWithItsPoseAndWhatWasSeen) {
+  auto s = open_hall();
+  ASSERT_TRUE(s->define("task a {\n  forward until movedBy(1) @(1.5, -2, 90) guessed seen { at(1.5, -2) clear(front) }\n"
+                        "  loop 2 { turn_left until turnedBy(90) }\n}", {}).ok);
+  auto doc = nlohmann::json::parse(s->document_json());
+  EXPECT_TRUE(doc["ok"]);
+  ASSERT_EQ(doc["tasks"].size(), 1u);
+  const auto& steps = doc["tasks"][0]["steps"];
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(steps[0]["path"], "1");
+  EXPECT_EQ(steps[0]["line"], 2);
+  EXPECT_EQ(steps[0]["col"], 3);
+  EXPECT_EQ(steps[0]["motor"], "forward");
+  EXPECT_EQ(steps[0]["guard"], nlohmann::json::array({"movedBy(1)"}));
+  EXPECT_EQ(steps[0]["seen"], nlohmann::json::array({"at(1.5, -2)", "clear(front)"}));
+  EXPECT_EQ(steps[0]["guessed"], true);
+  EXPECT_DOUBLE_EQ(steps[0]["pose"]["x"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(steps[0]["pose"]["y"].get<double>(), -2);
+  EXPECT_NEAR(steps[0]["pose"]["a"].get<double>(), 90, 1e-9);
+  EXPECT_EQ(steps[1]["path"], "2");
+  EXPECT_EQ(steps[1]["kind"], "block");
+  EXPECT_EQ(steps[1]["text"], "loop 2 { turn_left until turnedBy(90) }");
+  EXPECT_EQ(steps[2]["path"], "2.1");
+  EXPECT_EQ(steps[2]["guard"], nlohmann::json::array({"turnedBy(90)"}));
+}
+
+TEST(Session, TheWorldAndTheRobotInJsonAreWhatTheSimulatorHas) {
+  auto s = open_hall();
+  auto world = nlohmann::json::parse(s->world_json());
+  std::vector<std::string> names;
+  for (const auto& o : world["objects"]) names.push_back(o["name"]);
+  EXPECT_NE(std::find(names.begin(), names.end(), "crate"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "intruder"), names.end());
+  EXPECT_EQ(world["robot"]["name"], "pioneer");
+  EXPECT_GE(world["robot"]["footprint"].size(), 3u);
+  auto robot = nlohmann::json::parse(s->robot_json(true));
+  EXPECT_DOUBLE_EQ(robot["pose"]["x"].get<double>(), 0);
+  EXPECT_NEAR(robot["pose"]["a"].get<double>(), 90, 1e-9);
+  EXPECT_FALSE(robot["running"]);
+  EXPECT_EQ(robot["laser"].size(), 180u);
+  std::string error;
+  std::string png = s->overhead_png(error);
+  EXPECT_EQ(png.substr(1, 3), "PNG") << error;
 }
 
 }  // namespace

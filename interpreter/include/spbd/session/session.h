@@ -95,6 +95,27 @@ class Session {
   double time() const;     // robot time, seconds
   robot::Pose2D pose() const;
 
+  // --- for a graphical front end (the studio): the whole text, edits and state as JSON
+  // Replaces the whole document with `text`, kept even when it has errors (the reply
+  // says them; ok only when it checks cleanly); undo() takes it back. Stops what ran.
+  Reply replace_text(const std::string& text);
+  // An edit in its JSON form (spbd/program/edit_json.h), as edit() does it.
+  Reply edit_json(const std::string& json);
+  // Grows by one with every change of the document's text (load, define, edits, undo).
+  uint64_t version() const;
+  // The document (session/README.md shows the keys): its version, path, whether it
+  // checks, the diagnostics with line:col, and each task's steps with their place in the
+  // text, guard atoms, and the @(x, y, a) pose and seen { } atoms a demonstration left.
+  std::string document_json() const;
+  // The world to draw: the floorplan grid as runs of occupied cells, the objects as
+  // polygons in world coordinates, the robot's footprint.
+  std::string world_json() const;
+  // The robot now: time, pose (degrees), what runs and where, the moving objects' poses,
+  // and with `laser` the laser's hit points in world coordinates.
+  std::string robot_json(bool laser) const;
+  // The overhead view (render()'s picture) as PNG bytes; empty, with `error`, on failure.
+  std::string overhead_png(std::string& error) const;
+
   class Impl;
 
  private:

@@ -1,0 +1,294 @@
+// The overhead view: the world drawn on a canvas (grid, walls, objects with names, the
+// robot with its heading and trail, the laser, transition dots), panned and zoomed with
+// two fingers or the wheel. A tap (a touch that hardly moved) is reported in world
+// coordinates, or as the dot it hit.
+
+const DOT_RADIUS = 11;       // px drawn; the touch target is twice as wide (44 px)
+const TAP_SLOP = 10;         // px a finger may move and still tap
+
+// Stage's X11 colour names that CSS lacks (gray30 ...); the rest CSS knows.
+function cssColour(name) {
+  const grey = /^gr[ae]y(\d+)$/.exec(name || '');
+  if (grey) { const v = Math.round(Number(grey[1]) * 2.55); return `rgb(${v},${v},${v})`; }
+  return name || 'grey';
+}
+
+export class MapView {
+  constructor(canvas, { onTap, onDot }) {
+    this.canvas = canvas;
+    this.ctx = canvas.getContext('2d');
+    this.onTap = onTap;
+    this.onDot = onDot;
+    this.view = { x: 0, y: 0, scale: 50 };   // world point at the canvas centre, px per metre
+    this.world = null;
+    this.walls = null;                       // the grid's occupied cells, drawn once
+    this.robot = null;                       // the latest robot state
+    this.objects = new Map();                // moving objects' poses by index
+    this.trail = [];
+    this.laser = [];
+    this.dots = [];                          // {x, y, a, colour, label, key}
+    this.selectedDot = null;
+    this.target = null;                      // the last tapped point
+    this.pointers = new Map();
+    this.gesture = null;
+    this.listen();
+    new ResizeObserver(() => this.resize()).observe(canvas);
+    this.resize();
+  }
+
+  setWorld(world) {
+    this.world = world;
+    const g = world.grid;
+    this.walls = null;
+    if (g && g.width > 0 && g.height > 0 && g.runs.length) {
+      const off = document.createElement('canvas');
+      off.width = g.width; off.height = g.height;
+      const c = off.getContext('2d');
+      c.fillStyle = '#455a64';
+      for (const [row, col, len] of g.runs) c.fillRect(col, g.height - 1 - row, len, 1);
+      this.walls = off;
+    }
+    this.fit();
+  }
+
+  // The whole world in view.
+  fit() {
+    const b = this.bounds();
+    const w = this.canvas.clientWidth || 800, h = this.canvas.clientHeight || 600;
+    this.view.x = (b.minX + b.maxX) / 2;
+    this.view.y = (b.minY + b.maxY) / 2;
+    this.view.scale = Math.max(5, Math.min(w / (b.maxX - b.minX + 1), h / (b.maxY - b.minY + 1)));
+    this.draw();
+  }
+
+  bounds() {
+    let minX = Infinity, minY = Infinity, maxX = -Infinity, maxY = -Infinity;
+    const add = (x, y) => { minX = Math.min(minX, x); maxX = Math.max(maxX, x); minY = Math.min(minY, y); maxY = Math.max(maxY, y); };
+    const w = this.world;
+    if (w && w.grid && w.grid.width > 0) {
+      const g = w.grid;
+      add(g.origin[0], g.origin[1]);
+      add(g.origin[0] + g.width * g.resolution, g.origin[1] + g.height * g.resolution);
+    }
+    if (w) for (const o of w.objects) for (const s of o.shapes) for (const [x, y] of s) add(o.pose.x + x, o.pose.y + y);
+    if (this.robot) add(this.robot.pose.x, this.robot.pose.y);
+    if (minX === Infinity) return { minX: -5, minY: -5, maxX: 5, maxY: 5 };
+    return { minX, minY, maxX, maxY };
+  }
+
+  resize() {
+    const r = window.devicePixelRatio || 1;
+    this.canvas.width = Math.round(this.canvas.clientWidth * r);
+    this.canvas.height = Math.round(this.canvas.clientHeight * r);
+    this.draw();
+  }
+
+  // World metres to canvas CSS pixels, and back (y is up in the world).
+  toScreen(x, y) {
+    return { x: this.canvas.clientWidth / 2 + (x - this.view.x) * this.view.scale,
+             y: this.canvas.clientHeight / 2 - (y - this.view.y) * this.view.scale };
+  }
+  toWorld(px, py) {
+    return { x: this.view.x + (px - this.canvas.clientWidth / 2) / this.view.scale,
+             y: this.view.y - (py - this.canvas.clientHeight / 2) / this.view.scale };
+  }
+
+  setRobot(robot, laser) {
+    this.robot = robot;
+    for (const o of robot.objects || []) this.objects.set(o.index, o.pose);
+    const last = this.trail[this.trail.length - 1];
+    const p = robot.pose;
+    if (!last || Math.hypot(last.x - p.x, last.y - p.y) > 0.02) this.trail.push({ x: p.x, y: p.y });
+    if (this.trail.length > 5000) this.trail.splice(0, this.trail.length - 5000);
+    this.laser = laser ? (robot.laser || []) : [];
+    this.scheduleDraw();
+  }
+
+  setDots(dots, selectedKey) {
+    this.dots = dots;
+    this.selectedDot = selectedKey;
+    this.scheduleDraw();
+  }
+
+  scheduleDraw() {
+    if (this.pending) return;
+    this.pending = true;
+    requestAnimationFrame(() => { this.pending = false; this.draw(); });
+  }
+
+  draw() {
+    const c = this.ctx, r = window.devicePixelRatio || 1;
+    c.setTransform(r, 0, 0, r, 0, 0);
+    c.clearRect(0, 0, this.canvas.clientWidth, this.canvas.clientHeight);
+    this.drawGrid();
+    if (!this.world) return;
+    const g = this.world.grid;
+    if (this.walls) {
+      const tl = this.toScreen(g.origin[0], g.origin[1] + g.height * g.resolution);
+      c.imageSmoothingEnabled = false;
+      c.drawImage(this.walls, tl.x, tl.y, g.width * g.resolution * this.view.scale, g.height * g.resolution * this.view.scale);
+    }
+    this.world.objects.forEach((o, i) => this.drawObject(o, this.objects.get(i) || o.pose));
+    this.drawTrail();
+    this.drawLaser();
+    this.drawDots();
+    this.drawTarget();
+    this.drawRobot();
+  }
+
+  drawGrid() {
+    const c = this.ctx, w = this.canvas.clientWidth, h = this.canvas.clientHeight;
+    const a = this.toWorld(0, h), b = this.toWorld(w, 0);
+    const step = this.view.scale < 8 ? 10 : 1;
+    c.strokeStyle = '#e0e0e0'; c.lineWidth = 1;
+    c.beginPath();
+    for (let x = Math.ceil(a.x / step) * step; x <= b.x; x += step) { const s = this.toScreen(x, 0); c.moveTo(s.x, 0); c.lineTo(s.x, h); }
+    for (let y = Math.ceil(a.y / step) * step; y <= b.y; y += step) { const s = this.toScreen(0, y); c.moveTo(0, s.y); c.lineTo(w, s.y); }
+    c.stroke();
+    const o = this.toScreen(0, 0);
+    c.strokeStyle = '#b0bec5';
+    c.beginPath(); c.moveTo(o.x, 0); c.lineTo(o.x, h); c.moveTo(0, o.y); c.lineTo(w, o.y); c.stroke();
+  }
+
+  polygon(points, pose) {
+    const c = this.ctx, cos = Math.cos(pose.a * Math.PI / 180), sin = Math.sin(pose.a * Math.PI / 180);
+    c.beginPath();
+    points.forEach(([x, y], k) => {
+      const s = this.toScreen(pose.x + cos * x - sin * y, pose.y + sin * x + cos * y);
+      if (k === 0) c.moveTo(s.x, s.y); else c.lineTo(s.x, s.y);
+    });
+    c.closePath();
+  }
+
+  drawObject(o, pose) {
+    const c = this.ctx;
+    c.fillStyle = cssColour(o.color);
+    for (const s of o.shapes) { this.polygon(s, pose); c.fill(); }
+    const s = this.toScreen(pose.x, pose.y);
+    c.fillStyle = '#263238'; c.font = '13px system-ui';
+    c.fillText(o.name + (o.fiducial ? ` #${o.fiducial}` : ''), s.x + 8, s.y - 8);
+  }
+
+  drawTrail() {
+    if (this.trail.length < 2) return;
+    const c = this.ctx;
+    c.strokeStyle = '#1e88e5'; c.lineWidth = 2;
+    c.beginPath();
+    this.trail.forEach((p, k) => { const s = this.toScreen(p.x, p.y); if (k === 0) c.moveTo(s.x, s.y); else c.lineTo(s.x, s.y); });
+    c.stroke();
+  }
+
+  drawLaser() {
+    if (!this.laser.length || !this.robot) return;
+    const c = this.ctx, o = this.toScreen(this.robot.pose.x, this.robot.pose.y);
+    c.strokeStyle = 'rgba(229, 57, 53, 0.25)'; c.lineWidth = 1;
+    c.beginPath();
+    for (const [x, y] of this.laser) { const s = this.toScreen(x, y); c.moveTo(o.x, o.y); c.lineTo(s.x, s.y); }
+    c.stroke();
+  }
+
+  drawDots() {
+    const c = this.ctx;
+    for (const d of this.dots) {
+      const s = this.toScreen(d.x, d.y);
+      const selected = d.key === this.selectedDot;
+      c.beginPath(); c.arc(s.x, s.y, selected ? DOT_RADIUS + 4 : DOT_RADIUS, 0, 2 * Math.PI);
+      c.fillStyle = d.colour; c.fill();
+      c.lineWidth = selected ? 4 : 2; c.strokeStyle = selected ? '#000' : 'white'; c.stroke();
+      const a = d.a * Math.PI / 180;
+      c.beginPath(); c.moveTo(s.x, s.y); c.lineTo(s.x + Math.cos(a) * 22, s.y - Math.sin(a) * 22);
+      c.strokeStyle = d.colour; c.lineWidth = 3; c.stroke();
+      c.fillStyle = 'white'; c.font = 'bold 11px system-ui'; c.textAlign = 'center'; c.textBaseline = 'middle';
+      c.fillText(d.label, s.x, s.y);
+      c.textAlign = 'start'; c.textBaseline = 'alphabetic';
+    }
+  }
+
+  drawTarget() {
+    if (!this.target) return;
+    const c = this.ctx, s = this.toScreen(this.target.x, this.target.y);
+    c.strokeStyle = '#00897b'; c.lineWidth = 3;
+    c.beginPath(); c.arc(s.x, s.y, 12, 0, 2 * Math.PI); c.moveTo(s.x - 18, s.y); c.lineTo(s.x + 18, s.y);
+    c.moveTo(s.x, s.y - 18); c.lineTo(s.x, s.y + 18); c.stroke();
+  }
+
+  drawRobot() {
+    if (!this.robot || !this.world) return;
+    const c = this.ctx, p = this.robot.pose, r = this.world.robot;
+    c.fillStyle = cssColour(r.color); c.strokeStyle = '#000'; c.lineWidth = 1.5;
+    this.polygon(r.footprint, p); c.fill(); c.stroke();
+    const s = this.toScreen(p.x, p.y), a = p.a * Math.PI / 180, len = Math.max(24, (r.radius + 0.2) * this.view.scale);
+    c.strokeStyle = '#000'; c.lineWidth = 3;
+    c.beginPath(); c.moveTo(s.x, s.y); c.lineTo(s.x + Math.cos(a) * len, s.y - Math.sin(a) * len); c.stroke();
+    const tip = { x: s.x + Math.cos(a) * len, y: s.y - Math.sin(a) * len };
+    c.beginPath();
+    c.moveTo(tip.x, tip.y);
+    c.lineTo(tip.x - Math.cos(a - 0.5) * 10, tip.y + Math.sin(a - 0.5) * 10);
+    c.lineTo(tip.x - Math.cos(a + 0.5) * 10, tip.y + Math.sin(a + 0.5) * 10);
+    c.closePath(); c.fillStyle = '#000'; c.fill();
+  }
+
+  // --- pointers: one finger taps or pans, two pinch; the wheel zooms -----------------
+  listen() {
+    const el = this.canvas;
+    el.addEventListener('pointerdown', (e) => {
+      el.setPointerCapture(e.pointerId);
+      this.pointers.set(e.pointerId, { x: e.offsetX, y: e.offsetY, x0: e.offsetX, y0: e.offsetY });
+      this.gesture = this.pointers.size === 1 ? { kind: 'tap' } : { kind: 'pinch', ...this.pinch() };
+    });
+    el.addEventListener('pointermove', (e) => {
+      const p = this.pointers.get(e.pointerId);
+      if (!p) return;
+      const dx = e.offsetX - p.x, dy = e.offsetY - p.y;
+      p.x = e.offsetX; p.y = e.offsetY;
+      if (!this.gesture) return;
+      if (this.gesture.kind === 'tap' && Math.hypot(p.x - p.x0, p.y - p.y0) > TAP_SLOP) this.gesture.kind = 'pan';
+      if (this.gesture.kind === 'pan') {
+        this.view.x -= dx / this.view.scale; this.view.y += dy / this.view.scale; this.scheduleDraw();
+      } else if (this.gesture.kind === 'pinch' && this.pointers.size === 2) {
+        const now = this.pinch(), before = this.gesture;
+        const anchor = this.toWorld(before.cx, before.cy);
+        this.view.scale = Math.min(400, Math.max(3, this.view.scale * now.d / before.d));
+        const moved = this.toWorld(now.cx, now.cy);
+        this.view.x += anchor.x - moved.x; this.view.y += anchor.y - moved.y;
+        this.gesture = { kind: 'pinch', ...now };
+        this.scheduleDraw();
+      }
+    });
+    const end = (e) => {
+      const p = this.pointers.get(e.pointerId);
+      this.pointers.delete(e.pointerId);
+      if (p && this.gesture && this.gesture.kind === 'tap' && e.type === 'pointerup') this.tap(p.x0, p.y0);
+      this.gesture = this.pointers.size ? { kind: 'none' } : null;
+    };
+    el.addEventListener('pointerup', end);
+    el.addEventListener('pointercancel', end);
+    el.addEventListener('wheel', (e) => {
+      e.preventDefault();
+      const anchor = this.toWorld(e.offsetX, e.offsetY);
+      this.view.scale = Math.min(400, Math.max(3, this.view.scale * Math.exp(-e.deltaY / 500)));
+      const moved = this.toWorld(e.offsetX, e.offsetY);
+      this.view.x += anchor.x - moved.x; this.view.y += anchor.y - moved.y;
+      this.scheduleDraw();
+    }, { passive: false });
+  }
+
+  pinch() {
+    const [a, b] = [...this.pointers.values()];
+    return { d: Math.max(1, Math.hypot(a.x - b.x, a.y - b.y)), cx: (a.x + b.x) / 2, cy: (a.y + b.y) / 2 };
+  }
+
+  // The dot under (px, py) within 22 px (a 44 px target), else the floor.
+  tap(px, py) {
+    let best = null, bestDistance = 2 * DOT_RADIUS;
+    for (const d of this.dots) {
+      const s = this.toScreen(d.x, d.y), dist = Math.hypot(s.x - px, s.y - py);
+      if (dist <= bestDistance) { best = d; bestDistance = dist; }
+    }
+    if (best) return this.onDot(best);
+    const w = this.toWorld(px, py);
+    this.target = w;
+    this.scheduleDraw();
+    this.onTap(w);
+  }
+}

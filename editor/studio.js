@@ -1,0 +1,306 @@
+// The studio's page: the overhead view, the .task text beside it, the task list,
+// playback and driving. All state lives in the server's session; this page shows it
+// and sends what the user touches or types (/api/...), and follows /api/events.
+import { MapView } from './map.js';
+
+const $ = (id) => document.getElementById(id);
+const TEXT_DELAY_MS = 150;           // typing pauses this long before the text is sent
+const DOT_COLOURS = ['#8e24aa', '#3949ab', '#00897b', '#f4511e', '#6d4c41', '#d81b60'];
+
+const studio = {
+  state: null,        // the last /api/state (or a POST's answer's state)
+  good: null,         // the last document that checked cleanly: the graphics show it
+  robot: null,
+  selectedTask: null,
+  selectedStep: null, // {task, path}
+  currentStep: null,  // {line, col} of the step playing now, from the trace
+  sending: false,     // a text change is on its way
+  dirty: false,       // the textarea holds text the server has not acknowledged
+};
+window.studio = studio;  // for the browser tests and the curious
+
+const map = new MapView($('map'), {
+  onTap: (p) => drive(p),
+  onDot: (d) => selectStep(d.task, d.path),
+});
+studio.map = map;
+
+// --- talking to the server -----------------------------------------------------------
+
+async function api(path, body) {
+  const init = body === undefined ? { method: 'POST' } : {
+    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) };
+  const res = await fetch('/api/' + path, init);
+  const answer = await res.json().catch(() => ({ error: `${res.status} ${res.statusText}` }));
+  if (!res.ok) { showStatus(answer.error || `${res.status}`, true); return { error: answer.error, status: res.status, answer }; }
+  if (answer.state) show(answer.state);
+  return answer;
+}
+
+async function refresh() {
+  const res = await fetch('/api/state');
+  if (res.ok) show(await res.json());
+}
+
+function drive(p) {
+  return api('drive', { command: 'goto', values: [round2(p.x), round2(p.y)] });
+}
+
+const round2 = (v) => Math.round(v * 100) / 100;
+
+// --- the text ------------------------------------------------------------------------
+
+const textarea = $('text');
+let textTimer = null;
+textarea.addEventListener('input', () => {
+  studio.dirty = true;
+  $('saved').textContent = 'editing…';
+  paintBackdrop();
+  clearTimeout(textTimer);
+  textTimer = setTimeout(sendText, TEXT_DELAY_MS);
+});
+textarea.addEventListener('scroll', () => {
+  $('backdrop').scrollTop = textarea.scrollTop;
+  $('backdrop').scrollLeft = textarea.scrollLeft;
+});
+
+async function sendText() {
+  if (studio.sending) { textTimer = setTimeout(sendText, TEXT_DELAY_MS); return; }
+  studio.sending = true;
+  const text = textarea.value;
+  const version = studio.state ? studio.state.document.version : undefined;
+  const answer = await api('text', { text, version });
+  studio.sending = false;
+  if (answer.status === 409) {  // another page changed it first: theirs is shown
+    studio.dirty = false;
+    await refresh();
+    return;
+  }
+  if (textarea.value === text) studio.dirty = false;
+  if (!answer.error && !studio.dirty) $('saved').textContent = 'saved';
+  paintBackdrop();  // the marks of the errors of the text just acknowledged
+}
+
+// The text's lines, with errors and the step playing now marked behind the textarea.
+function paintBackdrop() {
+  const lines = textarea.value.split('\n');
+  const marks = new Map();
+  const doc = studio.state && studio.state.document;
+  if (doc && !studio.dirty)
+    for (const d of doc.diagnostics)
+      for (let l = d.line; l <= Math.max(d.line, d.end_line); ++l) marks.set(l, d.severity === 'error' ? 'err' : 'warn');
+  if (studio.currentStep && !marks.has(studio.currentStep.line)) marks.set(studio.currentStep.line, 'current');
+  const esc = (s) => s.replace(/&/g, '&amp;').replace(/</g, '&lt;');
+  $('backdrop').innerHTML = lines.map((l, i) => {
+    const m = marks.get(i + 1);
+    return m ? `<span class="${m}">${esc(l) || ' '}</span>` : esc(l);
+  }).join('\n') + '\n';
+}
+
+// --- showing the state ---------------------------------------------------------------
+
+function show(state) {
+  studio.state = state;
+  const doc = state.document;
+  if (doc.ok) studio.good = doc;
+  $('file').textContent = state.file;
+  if (!studio.dirty && !studio.sending && textarea.value !== state.text) {
+    const at = textarea.selectionStart;
+    textarea.value = state.text;
+    textarea.selectionStart = textarea.selectionEnd = Math.min(at, state.text.length);
+  }
+  if (!studio.dirty) $('saved').textContent = 'saved';
+  showDiagnostics(doc);
+  paintBackdrop();
+  showRobot(state.robot, state.mode, state.outcome);
+  showTasks();
+}
+
+function showDiagnostics(doc) {
+  const list = $('diagnostics');
+  list.replaceChildren(...doc.diagnostics.map((d) => {
+    const li = document.createElement('li');
+    li.className = d.severity;
+    li.textContent = `${d.line}:${d.col}: ${d.severity}: ${d.message}`;
+    li.addEventListener('click', () => jumpTo(d.begin));
+    return li;
+  }));
+  if (!doc.ok && studio.good) {
+    const li = document.createElement('li');
+    li.className = 'warning';
+    li.textContent = 'The map and the task list show the last text without errors.';
+    list.append(li);
+  }
+}
+
+function jumpTo(offset) {
+  textarea.focus();
+  textarea.selectionStart = textarea.selectionEnd = offset;
+}
+
+// The tasks and steps of the last good document; the dots of its @(x, y, a) poses.
+function showTasks() {
+  const doc = studio.good;
+  const tasks = doc ? doc.tasks : [];
+  if (!tasks.some((t) => t.name === studio.selectedTask)) studio.selectedTask = tasks.length ? tasks[0].name : null;
+  $('tasks').replaceChildren(...tasks.map((t) => {
+    const li = document.createElement('li');
+    li.dataset.task = t.name;
+    if (t.name === studio.selectedTask) li.className = 'selected';
+    const name = button(t.name + (t.params.length ? `(${t.params.map((p) => p.name).join(', ')})` : ''), () => {
+      studio.selectedTask = t.name; showTasks();
+    });
+    name.className = 'name';
+    const run = button('▶ Run', () => api('run', { task: t.name }));
+    run.setAttribute('aria-label', `Run ${t.name}`);
+    li.append(name, run);
+    return li;
+  }));
+  const task = tasks.find((t) => t.name === studio.selectedTask);
+  $('steps-title').textContent = task ? `Steps of ${task.name}` : 'Steps';
+  const current = studio.currentStep;
+  $('steps').replaceChildren(...(task ? task.steps : []).map((s) => {
+    const li = document.createElement('li');
+    li.dataset.path = s.path;
+    if (current && current.line === s.line && current.col === s.col) li.classList.add('current');
+    const sel = studio.selectedStep;
+    if (sel && sel.task === task.name && sel.path === s.path) li.classList.add('selected');
+    const b = button('', () => selectStep(task.name, s.path));
+    if (s.pose) {
+      const dot = document.createElement('span');
+      dot.className = 'dot';
+      dot.style.background = dotColour(task.steps, s);
+      b.append(dot);
+    }
+    b.append(`${s.path}  ${s.text.trim()}`);
+    li.append(b);
+    return li;
+  }));
+  $('run').disabled = !task;
+  $('run').textContent = task ? `Run ${task.name}` : 'Run';
+  showDots();
+  showTransition();
+}
+
+function dotColour(steps, step) {
+  const withPose = steps.filter((s) => s.pose);
+  return DOT_COLOURS[withPose.indexOf(step) % DOT_COLOURS.length];
+}
+
+function showDots() {
+  const doc = studio.good;
+  const dots = [];
+  for (const t of doc ? doc.tasks : []) {
+    if (t.name !== studio.selectedTask) continue;
+    const withPose = t.steps.filter((s) => s.pose);
+    withPose.forEach((s, k) => dots.push({
+      x: s.pose.x, y: s.pose.y, a: s.pose.a, colour: DOT_COLOURS[k % DOT_COLOURS.length],
+      label: String(k + 1), key: `${t.name}/${s.path}`, task: t.name, path: s.path }));
+  }
+  const sel = studio.selectedStep;
+  map.setDots(dots, sel ? `${sel.task}/${sel.path}` : null);
+}
+
+function findStep(taskName, path) {
+  const t = studio.good && studio.good.tasks.find((x) => x.name === taskName);
+  return t && t.steps.find((s) => s.path === path);
+}
+
+function selectStep(task, path) {
+  studio.selectedTask = task;
+  studio.selectedStep = { task, path };
+  showTasks();
+}
+
+// The selected transition: its pose, its guard's atoms and the atoms seen there.
+function showTransition() {
+  const sel = studio.selectedStep;
+  const step = sel && findStep(sel.task, sel.path);
+  $('transition').hidden = !step;
+  if (!step) return;
+  $('transition-title').textContent = `Step ${step.path} of ${sel.task}`;
+  $('transition-pose').textContent = step.pose ? `@(${step.pose.x}, ${step.pose.y}, ${step.pose.a})` : 'no pose recorded';
+  const edit = (op, atom) => api('edit', { op, task: sel.task, step: step.path, atom });
+  $('chosen').replaceChildren(...step.guard.map((a) => button(a, () => edit('unchoose', a))));
+  $('seen').replaceChildren(...(step.seen || []).map((a) => button(a, () => edit('choose', a))));
+}
+
+$('discard').addEventListener('click', async () => {
+  const sel = studio.selectedStep;
+  if (!sel) return;
+  const answer = await api('edit', { op: 'discard', task: sel.task, step: sel.path });
+  if (!answer.error) { studio.selectedStep = null; showTasks(); }
+});
+$('close-transition').addEventListener('click', () => { studio.selectedStep = null; showTasks(); });
+
+function button(text, onClick) {
+  const b = document.createElement('button');
+  b.type = 'button';
+  b.textContent = text;
+  b.addEventListener('click', onClick);
+  return b;
+}
+
+// --- the robot and playback ----------------------------------------------------------
+
+function showRobot(robot, mode, outcome) {
+  studio.robot = robot;
+  studio.mode = mode;
+  map.setRobot(robot, $('laser').checked);
+  const running = mode !== 'idle';
+  $('pause').disabled = !(mode === 'running' || mode === 'stepping');
+  $('continue').disabled = mode !== 'paused';
+  $('step').disabled = !running;
+  $('stop').disabled = !running;
+  $('undo').disabled = !(studio.state && studio.state.document.undo);
+  const p = robot.pose;
+  const where = `t=${robot.time.toFixed(1)} s  (${p.x.toFixed(2)}, ${p.y.toFixed(2)}, ${Math.round(p.a)}°)`;
+  const said = running ? `${mode}: ${robot.task || ''}` : (outcome || '').trim();
+  showStatus(`${said}   ${where}`, /^(failed|error|timed)/.test(said));
+}
+
+function showStatus(text, bad) {
+  $('status').textContent = text;
+  $('status').classList.toggle('bad', !!bad);
+}
+
+// The trace says which step plays: its place in the text (file:line:col).
+function follow(trace) {
+  let changed = false;
+  for (const e of trace) {
+    if (e.event === 'step' && e.where) {
+      const m = /:(\d+):(\d+)$/.exec(e.where);
+      if (m) { studio.currentStep = { line: Number(m[1]), col: Number(m[2]) }; changed = true; }
+    }
+    if (e.event === 'end') { studio.currentStep = null; changed = true; }
+  }
+  if (changed) { showTasks(); paintBackdrop(); }
+}
+
+function listen() {
+  const source = new EventSource('/api/events' + ($('laser').checked ? '?laser=1' : ''));
+  source.onmessage = (m) => {
+    const e = JSON.parse(m.data);
+    follow(e.trace);
+    if (studio.state) { studio.state.mode = e.mode; studio.state.outcome = e.outcome; studio.state.robot = e.robot; }
+    showRobot(e.robot, e.mode, e.outcome);
+    if (studio.state && e.version !== studio.state.document.version && !studio.sending) refresh();
+  };
+  studio.events = source;
+}
+
+$('laser').addEventListener('change', () => { studio.events.close(); listen(); });
+$('run').addEventListener('click', () => studio.selectedTask && api('run', { task: studio.selectedTask }));
+for (const what of ['pause', 'continue', 'step', 'stop', 'undo']) $(what).addEventListener('click', () => api(what));
+$('fit').addEventListener('click', () => map.fit());
+
+async function start() {
+  const world = await (await fetch('/api/world')).json();
+  map.setWorld(world);
+  await refresh();
+  map.fit();
+  listen();
+  document.body.dataset.ready = 'yes';
+}
+
+start();

@@ -1,0 +1,475 @@
+// The studio's server: the page, the JSON API over one Session, the event stream, and
+// the simulation thread that plays the session back in real time.
+#include "spbd/studio/studio.h"
+
+#include <httplib.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "spbd/program/edit_json.h"
+#include "spbd/storage/files.h"
+#include "studio/editor_files.h"
+
+namespace spbd::studio {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr size_t kTraceKept = 500;           // trace lines a late page can still catch up on
+constexpr size_t kMaxPageFileBytes = size_t{4} << 20;
+
+// What the simulation thread does with the session's playback.
+enum class Mode { Idle, Running, Paused, Stepping };
+
+const char* mode_name(Mode m) {
+  switch (m) {
+    case Mode::Idle: return "idle";
+    case Mode::Running: return "running";
+    case Mode::Paused: return "paused";
+    case Mode::Stepping: return "stepping";
+  }
+  return "idle";
+}
+
+void send_json(httplib::Response& res, int status, const std::string& body) {
+  res.status = status;
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(body, "application/json");
+}
+
+void send_error(httplib::Response& res, int status, const std::string& message) {
+  std::string m = message;
+  while (!m.empty() && m.back() == '\n') m.pop_back();
+  send_json(res, status, json{{"error", m}}.dump());
+}
+
+std::string content_type(const std::string& name) {
+  std::string ext = fs::path(name).extension().string();
+  if (ext == ".html") return "text/html; charset=utf-8";
+  if (ext == ".js") return "text/javascript; charset=utf-8";
+  if (ext == ".css") return "text/css; charset=utf-8";
+  if (ext == ".svg") return "image/svg+xml";
+  if (ext == ".png") return "image/png";
+  if (ext == ".md") return "text/markdown; charset=utf-8";
+  return "application/octet-stream";
+}
+
+// A request body that must be a JSON object; nullopt (and a 400 sent) when it is not.
+std::optional<json> body_object(const httplib::Request& req, httplib::Response& res) {
+  json j = json::parse(req.body, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    send_error(res, 400, "the request body is not a JSON object");
+    return std::nullopt;
+  }
+  return j;
+}
+
+}  // namespace
+
+class Studio::Impl {
+ public:
+  Impl(std::unique_ptr<session::Session> s, Options o) : options(std::move(o)), session(std::move(s)) {}
+
+  Options options;
+  std::unique_ptr<session::Session> session;
+  std::string folder;  // resolved
+  std::string file;    // resolved, inside folder
+
+  std::mutex m;  // guards the session and everything below it
+  Mode mode = Mode::Idle;
+  std::string outcome;                                 // what the last playback came to, for people
+  std::deque<std::pair<uint64_t, std::string>> trace;  // (number, JSON line), the last kTraceKept
+  uint64_t trace_count = 0;
+  bool transition = false;  // a guard held (or a break or branch fired) in the last tick
+  bool quitting = false;
+  std::condition_variable wake;
+
+  httplib::Server server;
+  int port = 0;
+  std::thread simulation;
+
+  void routes();
+  void simulate();
+  bool allowed(const httplib::Request& req, httplib::Response& res) const;
+  void page_file(const std::string& name, httplib::Response& res) const;
+
+  // All of these run with `m` held.
+  std::string state() const;
+  std::string event(bool laser, uint64_t& seen) const;
+  void settle();
+  void answer(httplib::Response& res, const session::Reply& r);
+  // The text after a change: saved, or the change taken back and a 500 sent.
+  bool saved(httplib::Response& res);
+  void start(Mode how, const std::string& what);
+
+  void on_text(const httplib::Request& req, httplib::Response& res);
+  void on_edit(const httplib::Request& req, httplib::Response& res);
+  void on_run(const httplib::Request& req, httplib::Response& res);
+  void on_drive(const httplib::Request& req, httplib::Response& res);
+  void on_control(const std::string& what, httplib::Response& res);
+  void on_open(const httplib::Request& req, httplib::Response& res);
+  void on_events(const httplib::Request& req, httplib::Response& res);
+};
+
+// --- state ---------------------------------------------------------------------------
+
+std::string Studio::Impl::state() const {
+  std::error_code ec;
+  std::string relative = fs::relative(session->path(), folder, ec).string();
+  return "{\"document\":" + session->document_json() + ",\"text\":" + json(session->text()).dump() +
+         ",\"robot\":" + session->robot_json(false) + ",\"mode\":\"" + mode_name(mode) +
+         "\",\"outcome\":" + json(outcome).dump() + ",\"file\":" + json(relative).dump() + "}";
+}
+
+// One event of the stream: the robot, the mode, the document's version, new trace lines.
+std::string Studio::Impl::event(bool laser, uint64_t& seen) const {
+  json lines = json::array();
+  for (const auto& [n, line] : trace)
+    if (n >= seen) lines.push_back(json::parse(line, nullptr, false));
+  seen = trace_count;
+  return "{\"robot\":" + session->robot_json(laser) + ",\"mode\":\"" + mode_name(mode) +
+         "\",\"outcome\":" + json(outcome).dump() + ",\"version\":" + std::to_string(session->version()) +
+         ",\"trace\":" + lines.dump() + "}";
+}
+
+// A change of the text ends what ran; the mode follows the session.
+void Studio::Impl::settle() {
+  if (mode != Mode::Idle && !session->running()) mode = Mode::Idle;
+}
+
+void Studio::Impl::answer(httplib::Response& res, const session::Reply& r) {
+  settle();
+  send_json(res, 200, "{\"ok\":" + std::string(r.ok ? "true" : "false") + ",\"message\":" + json(r.text).dump() +
+                          ",\"state\":" + state() + "}");
+}
+
+bool Studio::Impl::saved(httplib::Response& res) {
+  session::Reply r = session->save();
+  if (r.ok) return true;
+  session->undo();
+  send_error(res, 500, "not saved, so not changed: " + r.text);
+  return false;
+}
+
+void Studio::Impl::start(Mode how, const std::string& what) {
+  mode = session->running() ? how : Mode::Idle;
+  outcome = what;
+  wake.notify_all();
+}
+
+// --- the simulation thread -----------------------------------------------------------
+
+// While something runs: one control tick, then wait until the wall clock has caught up
+// with the robot's time. The lock is free while it waits.
+void Studio::Impl::simulate() {
+  std::unique_lock lock(m);
+  Clock::time_point next = Clock::now();
+  while (!quitting) {
+    settle();
+    if (mode != Mode::Running && mode != Mode::Stepping) {
+      wake.wait(lock);
+      next = Clock::now();
+      continue;
+    }
+    transition = false;
+    double before = session->time();
+    session::Reply r = session->advance({session::Advance::Until::Ticks, 1});
+    if (!session->running()) mode = Mode::Idle, outcome = r.text;
+    else if (mode == Mode::Stepping && transition) mode = Mode::Paused, outcome = "paused at " + session->running_task();
+    next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(session->time() - before, 0.01)));
+    if (next < Clock::now()) next = Clock::now();  // behind: no burst to catch up
+    wake.wait_until(lock, next);
+  }
+}
+
+// --- requests ------------------------------------------------------------------------
+
+bool Studio::Impl::allowed(const httplib::Request& req, httplib::Response& res) const {
+  if (options.allow_remote) return true;
+  if (!local_host(req.get_header_value("Host")))
+    return send_error(res, 403, "the studio answers only requests to this machine (Host: " +
+                                    req.get_header_value("Host") + "); start it with --allow-remote for others"),
+           false;
+  if (req.has_header("Origin") && !local_origin(req.get_header_value("Origin"), port))
+    return send_error(res, 403, "requests from pages of other sites are refused (Origin: " +
+                                    req.get_header_value("Origin") + ")"),
+           false;
+  return true;
+}
+
+void Studio::Impl::page_file(const std::string& name, httplib::Response& res) const {
+  if (!options.editor_dir.empty()) {
+    storage::ReadResult read = storage::read_file((fs::path(options.editor_dir) / name).string(), kMaxPageFileBytes);
+    if (!read.text) return send_error(res, 404, "no such file: " + name);
+    res.set_header("Cache-Control", "no-cache");
+    return res.set_content(*read.text, content_type(name));
+  }
+  for (const EmbeddedFile& f : editor_files())
+    if (f.path == "editor/" + name) {
+      res.set_header("Cache-Control", "no-cache");
+      return res.set_content(std::string(f.text), content_type(name));
+    }
+  send_error(res, 404, "no such file: " + name);
+}
+
+void Studio::Impl::on_text(const httplib::Request& req, httplib::Response& res) {
+  auto body = body_object(req, res);
+  if (!body) return;
+  if (!body->contains("text") || !(*body)["text"].is_string())
+    return send_error(res, 400, "a text change is {\"text\": \"...\"}, with an optional \"version\"");
+  std::lock_guard lock(m);
+  if (body->contains("version") &&
+      (!(*body)["version"].is_number_unsigned() || (*body)["version"].get<uint64_t>() != session->version()))
+    return send_json(res, 409, json{{"error", "the text has changed since this page read it (now version " +
+                                                  std::to_string(session->version()) + ")"},
+                                    {"version", session->version()}}.dump());
+  uint64_t before = session->version();
+  session::Reply r = session->replace_text((*body)["text"].get<std::string>());
+  if (session->version() != before && !saved(res)) return;
+  if (session->version() == before) session->save();  // unchanged, but on disk as acknowledged
+  answer(res, r);
+}
+
+void Studio::Impl::on_edit(const httplib::Request& req, httplib::Response& res) {
+  if (!body_object(req, res)) return;
+  program::EditFromJson parsed = program::edit_from_json(req.body);
+  if (!parsed.edit) return send_error(res, 400, parsed.error);
+  std::lock_guard lock(m);
+  session::Reply r = session->edit_json(req.body);
+  if (!r.ok) return send_error(res, 422, r.text);
+  if (!saved(res)) return;
+  answer(res, r);
+}
+
+void Studio::Impl::on_run(const httplib::Request& req, httplib::Response& res) {
+  auto body = body_object(req, res);
+  if (!body) return;
+  if (!body->contains("task") || !(*body)["task"].is_string())
+    return send_error(res, 400, "run is {\"task\": \"name\", \"args\": {\"side\": \"1.5\"}}");
+  std::vector<std::string> args;
+  if (body->contains("args")) {
+    if (!(*body)["args"].is_object()) return send_error(res, 400, "\"args\" is an object of name: value");
+    for (const auto& [name, value] : (*body)["args"].items())
+      args.push_back(name + "=" + (value.is_string() ? value.get<std::string>() : value.dump()));
+  }
+  std::lock_guard lock(m);
+  std::string task = (*body)["task"].get<std::string>();
+  session::Reply r = session->begin(task, args);
+  if (!r.ok) return send_error(res, 422, r.text);
+  start(Mode::Running, session->running() ? "running " + task : r.text);
+  answer(res, r);
+}
+
+void Studio::Impl::on_drive(const httplib::Request& req, httplib::Response& res) {
+  auto body = body_object(req, res);
+  if (!body) return;
+  std::string command = body->value("command", "goto");
+  std::vector<double> values;
+  if (body->contains("values") && (*body)["values"].is_array())
+    for (const json& v : (*body)["values"])
+      if (v.is_number() && std::isfinite(v.get<double>())) values.push_back(v.get<double>());
+      else return send_error(res, 400, "\"values\" are numbers (metres, degrees)");
+  else return send_error(res, 400, "drive is {\"command\": \"goto\", \"values\": [x, y]}");
+  if (command != "goto" && command != "move_by" && command != "turn_by" && command != "turn_to")
+    return send_error(res, 400, "drive's command is goto, move_by, turn_by or turn_to, not '" + command + "'");
+  std::lock_guard lock(m);
+  session::Reply r = session->drive(command, values);
+  if (!r.ok) return send_error(res, 422, r.text);
+  start(Mode::Running, session->running() ? "driving: " + command : r.text);
+  answer(res, r);
+}
+
+void Studio::Impl::on_control(const std::string& what, httplib::Response& res) {
+  std::lock_guard lock(m);
+  settle();
+  if (what == "undo") {
+    session::Reply r = session->undo();
+    if (!r.ok) return send_error(res, 409, r.text);
+    session::Reply s = session->save();
+    if (!s.ok) return send_error(res, 500, "undone, but not saved: " + s.text);
+    return answer(res, r);
+  }
+  if (what == "stop") {
+    session::Reply r = session->running() ? session->stop() : session::Reply{true, "nothing is running\n"};
+    if (!r.text.empty() && session->running() == false) outcome = r.text;
+    mode = Mode::Idle;
+    return answer(res, r);
+  }
+  if (!session->running()) return send_error(res, 409, "nothing is running: run a task first");
+  if (what == "pause") mode = Mode::Paused, outcome = "paused at " + session->running_task();
+  if (what == "continue") start(Mode::Running, "running " + session->running_task());
+  if (what == "step") start(Mode::Stepping, "stepping to the next transition");
+  answer(res, {true, outcome + "\n"});
+}
+
+void Studio::Impl::on_open(const httplib::Request& req, httplib::Response& res) {
+  auto body = body_object(req, res);
+  if (!body) return;
+  if (!body->contains("path") || !(*body)["path"].is_string())
+    return send_error(res, 400, "open is {\"path\": \"file.task\"}, relative to the studio's folder");
+  std::string error;
+  std::string path = path_inside(folder, (*body)["path"].get<std::string>(), error);
+  if (path.empty()) return send_error(res, 403, error);
+  std::lock_guard lock(m);
+  session::Reply r = session->load(path);
+  if (session->path() != path) return send_error(res, 404, r.text);
+  mode = Mode::Idle;
+  answer(res, r);
+}
+
+void Studio::Impl::on_events(const httplib::Request& req, httplib::Response& res) {
+  bool laser = req.has_param("laser") && req.get_param_value("laser") == "1";
+  auto seen = std::make_shared<uint64_t>(0);
+  {
+    std::lock_guard lock(m);
+    *seen = trace_count;  // a new page reads the past from /api/state, not the stream
+  }
+  auto period = std::chrono::duration<double>(1.0 / std::max(options.events_per_second, 1.0));
+  res.set_header("Cache-Control", "no-store");
+  res.set_chunked_content_provider("text/event-stream", [this, laser, seen, period](size_t, httplib::DataSink& sink) {
+    std::string data;
+    {
+      std::unique_lock lock(m);
+      if (wake.wait_for(lock, period, [this] { return quitting; })) return sink.done(), false;
+      data = "data: " + event(laser, *seen) + "\n\n";
+    }
+    return sink.write(data.data(), data.size());
+  });
+}
+
+void Studio::Impl::routes() {
+  server.set_payload_max_length(options.max_request_bytes);
+  server.new_task_queue = [] { return new httplib::ThreadPool(16); };  // each open page holds one for its stream
+  server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    return allowed(req, res) ? httplib::Server::HandlerResponse::Unhandled : httplib::Server::HandlerResponse::Handled;
+  });
+  server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    if (res.status == 413) send_error(res, 413, "the request is larger than the studio takes");
+    else send_error(res, res.status, "no such page or request");
+  });
+  server.Get("/", [this](const httplib::Request&, httplib::Response& res) { page_file("index.html", res); });
+  server.Get(R"(/([A-Za-z0-9_-]+\.[a-z]+))", [this](const httplib::Request& req, httplib::Response& res) {
+    page_file(req.matches[1], res);
+  });
+  server.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
+    std::lock_guard lock(m);
+    settle();
+    send_json(res, 200, state());
+  });
+  server.Get("/api/world", [this](const httplib::Request&, httplib::Response& res) {
+    std::lock_guard lock(m);
+    send_json(res, 200, session->world_json());
+  });
+  server.Get("/api/render", [this](const httplib::Request&, httplib::Response& res) {
+    std::string error, png;
+    {
+      std::lock_guard lock(m);
+      png = session->overhead_png(error);
+    }
+    if (png.empty()) return send_error(res, 500, error);
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(png, "image/png");
+  });
+  server.Get("/api/files", [this](const httplib::Request&, httplib::Response& res) {
+    json files = json::array();
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(folder, ec))
+      if (e.is_regular_file() && e.path().extension() == ".task") files.push_back(e.path().filename().string());
+    std::sort(files.begin(), files.end());
+    send_json(res, 200, json{{"files", files}}.dump());
+  });
+  server.Get("/api/events", [this](const httplib::Request& req, httplib::Response& res) { on_events(req, res); });
+  server.Post("/api/text", [this](const httplib::Request& req, httplib::Response& res) { on_text(req, res); });
+  server.Post("/api/edit", [this](const httplib::Request& req, httplib::Response& res) { on_edit(req, res); });
+  server.Post("/api/run", [this](const httplib::Request& req, httplib::Response& res) { on_run(req, res); });
+  server.Post("/api/drive", [this](const httplib::Request& req, httplib::Response& res) { on_drive(req, res); });
+  server.Post("/api/open", [this](const httplib::Request& req, httplib::Response& res) { on_open(req, res); });
+  for (const char* what : {"undo", "pause", "continue", "step", "stop"})
+    server.Post(std::string("/api/") + what,
+                [this, w = std::string(what)](const httplib::Request&, httplib::Response& res) { on_control(w, res); });
+}
+
+// --- the studio ------------------------------------------------------------------------
+
+std::unique_ptr<Studio> Studio::open(std::unique_ptr<session::Session> session, Options options,
+                                     session::Reply& reply) {
+  std::error_code ec;
+  fs::path file = fs::absolute(options.file.empty() ? "untitled.task" : options.file, ec);
+  std::string folder = options.folder.empty() ? file.parent_path().string() : options.folder;
+  folder = fs::weakly_canonical(fs::absolute(folder, ec), ec).string();
+  std::string error;
+  std::string inside = path_inside(folder, fs::path(file).lexically_proximate(folder).string(), error);
+  if (inside.empty()) return reply = {false, "spbd studio: " + error + "\n"}, nullptr;
+  reply = fs::exists(inside, ec) ? session->load(inside) : session->save(inside);
+  if (session->path() != inside) return reply.ok = false, nullptr;
+  auto impl = std::make_unique<Impl>(std::move(session), std::move(options));
+  impl->folder = folder;
+  impl->file = inside;
+  impl->session->on_event([raw = impl.get()](const runtime::TraceEvent& e) {
+    raw->trace.emplace_back(raw->trace_count++, runtime::to_jsonl(e));
+    if (raw->trace.size() > kTraceKept) raw->trace.pop_front();
+    if (e.kind == runtime::TraceEvent::Kind::Holds || e.kind == runtime::TraceEvent::Kind::Break ||
+        e.kind == runtime::TraceEvent::Kind::Branch)
+      raw->transition = true;
+  });
+  impl->routes();
+  return std::unique_ptr<Studio>(new Studio(std::move(impl)));
+}
+
+Studio::Studio(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Studio::~Studio() {
+  stop();
+  if (impl_->simulation.joinable()) impl_->simulation.join();
+}
+
+bool Studio::bind(std::string& error) {
+  std::string host = impl_->options.host;
+  if (!impl_->options.allow_remote && host != "127.0.0.1" && host != "localhost" && host != "::1")
+    return error = "the studio listens on " + host + " only with --allow-remote", false;
+  int port = impl_->options.port == 0 ? impl_->server.bind_to_any_port(host)
+                                      : (impl_->server.bind_to_port(host, impl_->options.port) ? impl_->options.port : -1);
+  if (port <= 0) return error = "cannot listen on " + host + ":" + std::to_string(impl_->options.port) +
+                                " (in use? try --port 0 for any free port)", false;
+  impl_->port = port;
+  return true;
+}
+
+int Studio::port() const { return impl_->port; }
+
+std::string Studio::address() const {
+  std::string host = impl_->options.host == "0.0.0.0" || impl_->options.host.empty() ? "127.0.0.1" : impl_->options.host;
+  if (host.find(':') != std::string::npos) host = "[" + host + "]";
+  return "http://" + host + ":" + std::to_string(impl_->port) + "/";
+}
+
+void Studio::serve() {
+  {
+    std::lock_guard lock(impl_->m);
+    if (impl_->quitting) return;
+  }
+  if (!impl_->simulation.joinable()) impl_->simulation = std::thread([this] { impl_->simulate(); });
+  impl_->server.listen_after_bind();
+}
+
+void Studio::stop() {
+  {
+    std::lock_guard lock(impl_->m);
+    impl_->quitting = true;
+    impl_->wake.notify_all();
+  }
+  impl_->server.stop();
+}
+
+}  // namespace spbd::studio

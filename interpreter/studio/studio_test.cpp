@@ -1,0 +1,347 @@
+// The studio's API, spoken to by an httplib client over a real socket: every endpoint,
+// its errors, who is let in, which files may be touched, and what reaches the disk.
+#include "spbd/studio/studio.h"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+namespace spbd::studio {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr const char* kTasks =
+    "# the studio's test file\n"
+    "task far { forward until movedBy(3) }\n"
+    "\n"
+    "task hop {\n"
+    "  forward until movedBy(0.5) @(0, 0.5, 90) seen { clear(front) }  # a hop\n"
+    "  turn_left until turnedBy(90)\n"
+    "}\n";
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A studio on a free port over a copy of kTasks in a folder of its own.
+class StudioTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder = fs::path(::testing::TempDir()) / ("studio_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    file = folder / "tasks.task";
+    std::ofstream(file, std::ios::binary) << kTasks;
+    session::Options so;
+    so.world = SPBD_SOURCE_DIR "/examples/worlds/patrol.world";
+    session::Reply r;
+    auto s = session::Session::open(so, r);
+    ASSERT_TRUE(s) << r.text;
+    Options o;
+    o.file = file.string();
+    o.port = 0;
+    o.editor_dir = SPBD_SOURCE_DIR "/editor";
+    o.max_request_bytes = 64 * 1024;
+    studio = Studio::open(std::move(s), o, r);
+    ASSERT_TRUE(studio) << r.text;
+    std::string error;
+    ASSERT_TRUE(studio->bind(error)) << error;
+    server = std::thread([this] { studio->serve(); });
+  }
+  void TearDown() override {
+    if (studio) studio->stop();
+    if (server.joinable()) server.join();
+  }
+
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", studio->port());
+    c.set_read_timeout(5, 0);
+    return c;
+  }
+  json get(const std::string& path) {
+    auto res = client().Get(path.c_str());
+    EXPECT_TRUE(res);
+    if (!res) return {};
+    EXPECT_EQ(res->status, 200) << path << ": " << res->body;
+    return json::parse(res->body, nullptr, false);
+  }
+  // POSTs `body`; the status and the JSON answer.
+  std::pair<int, json> post(const std::string& path, const std::string& body) {
+    auto res = client().Post(path.c_str(), body, "application/json");
+    EXPECT_TRUE(res);
+    if (!res) return {0, {}};
+    return {res->status, json::parse(res->body, nullptr, false)};
+  }
+  json state() { return get("/api/state"); }
+  // Polls the state until `ready` holds (at most `seconds`).
+  json wait_for(const std::function<bool(const json&)>& ready, double seconds = 10) {
+    auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    json s = state();
+    while (!ready(s) && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      s = state();
+    }
+    return s;
+  }
+
+  fs::path folder, file;
+  std::unique_ptr<Studio> studio;
+  std::thread server;
+};
+
+TEST_F(StudioTest, TheStateHasTheTextItsTasksAndTheRobot) {
+  json s = state();
+  EXPECT_EQ(s["text"], kTasks);
+  EXPECT_EQ(s["file"], "tasks.task");
+  EXPECT_EQ(s["mode"], "idle");
+  EXPECT_TRUE(s["document"]["ok"]);
+  ASSERT_EQ(s["document"]["tasks"].size(), 2u);
+  EXPECT_EQ(s["document"]["tasks"][1]["name"], "hop");
+  EXPECT_EQ(s["document"]["tasks"][1]["steps"][0]["seen"], json::array({"clear(front)"}));
+  EXPECT_EQ(s["document"]["tasks"][1]["steps"][0]["pose"]["y"], 0.5);
+  EXPECT_DOUBLE_EQ(s["robot"]["pose"]["x"].get<double>(), 0);
+}
+
+TEST_F(StudioTest, ATextIsSavedBeforeItIsAcknowledgedEvenWithErrors) {
+  uint64_t v = state()["document"]["version"];
+  std::string broken = "task far { forward until }\n";
+  auto [status, answer] = post("/api/text", json{{"text", broken}, {"version", v}}.dump());
+  EXPECT_EQ(status, 200) << answer;
+  EXPECT_FALSE(answer["ok"]);
+  EXPECT_EQ(read(file), broken);
+  const json& d = answer["state"]["document"]["diagnostics"].at(0);
+  EXPECT_EQ(d["line"], 1);
+  EXPECT_EQ(d["col"], 26);
+  EXPECT_EQ(answer["state"]["document"]["version"], v + 1);
+  // A page that read an older version is told, and changes nothing.
+  auto [stale, why] = post("/api/text", json{{"text", "task x { neutral }\n"}, {"version", v}}.dump());
+  EXPECT_EQ(stale, 409);
+  EXPECT_NE(why["error"].get<std::string>().find("has changed"), std::string::npos);
+  EXPECT_EQ(read(file), broken);
+  // No temporary file is left beside it.
+  size_t files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(folder)) ++files;
+  EXPECT_EQ(files, 1u);
+}
+
+TEST_F(StudioTest, MalformedRequestsAreRefusedWithAClearErrorAndChangeNothing) {
+  for (const auto& [path, body] : std::vector<std::pair<std::string, std::string>>{
+           {"/api/text", "{\"text\": "},
+           {"/api/text", "[1, 2]"},
+           {"/api/text", "{\"text\": 42}"},
+           {"/api/edit", "{\"op\": \"fly\", \"task\": \"hop\"}"},
+           {"/api/edit", "not json"},
+           {"/api/run", "{}"},
+           {"/api/drive", "{\"command\": \"goto\", \"values\": [1, \"x\"]}"},
+           {"/api/drive", "{\"command\": \"teleport\", \"values\": [1, 2]}"}}) {
+    auto [status, answer] = post(path, body);
+    EXPECT_EQ(status, 400) << path << " " << body;
+    EXPECT_TRUE(answer.contains("error")) << answer;
+  }
+  auto [status, answer] = post("/api/edit", R"j({"op": "choose", "task": "hop", "step": "9", "atom": "clear(front)"})j");
+  EXPECT_EQ(status, 422);
+  EXPECT_NE(answer["error"].get<std::string>().find("there is no step 9"), std::string::npos) << answer;
+  auto [no_task, why] = post("/api/run", R"j({"task": "nowhere"})j");
+  EXPECT_EQ(no_task, 422);
+  EXPECT_NE(why["error"].get<std::string>().find("no task named 'nowhere'"), std::string::npos);
+  EXPECT_EQ(read(file), kTasks);
+  EXPECT_EQ(state()["text"], kTasks);
+}
+
+TEST_F(StudioTest, AnEditIsSavedAndUndoTakesItBack) {
+  auto [status, answer] = post("/api/edit", R"j({"op": "choose", "task": "hop", "step": "1", "atom": "clear(front)"})j");
+  EXPECT_EQ(status, 200) << answer;
+  std::string chosen = read(file);
+  EXPECT_NE(chosen.find("forward until movedBy(0.5) and clear(front) @(0, 0.5, 90)  # a hop\n"), std::string::npos)
+      << chosen;
+  EXPECT_EQ(answer["state"]["text"], chosen);
+  auto [undone, after] = post("/api/undo", "");
+  EXPECT_EQ(undone, 200) << after;
+  EXPECT_EQ(read(file), kTasks);
+  auto [nothing, why] = post("/api/undo", "");
+  EXPECT_EQ(nothing, 409);
+  EXPECT_EQ(why["error"], "nothing to undo");
+}
+
+TEST_F(StudioTest, RequestsFromOtherHostsAndSitesAreRefused) {
+  auto c = client();
+  auto res = c.Get("/api/state", httplib::Headers{{"Host", "evil.example:8080"}});
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 403);
+  EXPECT_NE(res->body.find("--allow-remote"), std::string::npos);
+  res = c.Post("/api/text", httplib::Headers{{"Origin", "http://evil.example"}}, "{\"text\": \"\"}", "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 403);
+  EXPECT_EQ(read(file), kTasks);
+  std::string own = "http://localhost:" + std::to_string(studio->port());
+  res = c.Get("/api/state", httplib::Headers{{"Origin", own}});
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  res = c.Get("/api/state", httplib::Headers{{"Origin", "http://localhost:1"}});
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 403);
+}
+
+TEST_F(StudioTest, ARequestLargerThanTheLimitIsRefused) {
+  std::string big = json{{"text", std::string(100 * 1024, '#')}}.dump();
+  auto res = client().Post("/api/text", big, "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 413);
+  EXPECT_EQ(read(file), kTasks);
+}
+
+TEST_F(StudioTest, FilesOutsideTheFolderCannotBeOpened) {
+  fs::path outside = folder.parent_path() / "outside_the_studio.task";
+  std::ofstream(outside) << "task secret { neutral }\n";
+  fs::create_symlink(outside, folder / "link.task");
+  for (const std::string& p : std::vector<std::string>{"../outside_the_studio.task", outside.string(), "link.task", "sub/../../x.task",
+                               "tasks.txt"}) {
+    auto [status, answer] = post("/api/open", json{{"path", p}}.dump());
+    EXPECT_EQ(status, 403) << p << ": " << answer;
+  }
+  EXPECT_EQ(state()["text"], kTasks);
+  std::ofstream(folder / "other.task") << "task other { neutral }\n";
+  auto [status, answer] = post("/api/open", R"j({"path": "other.task"})j");
+  EXPECT_EQ(status, 200) << answer;
+  EXPECT_EQ(answer["state"]["file"], "other.task");
+  json files = get("/api/files")["files"];
+  EXPECT_EQ(files, json::array({"link.task", "other.task", "tasks.task"}));
+}
+
+TEST_F(StudioTest, RunPauseStepContinueAndStop) {
+  auto [status, answer] = post("/api/run", R"j({"task": "far"})j");
+  ASSERT_EQ(status, 200) << answer;
+  json s = wait_for([](const json& j) { return j["robot"]["pose"]["y"].get<double>() > 0.1; });
+  EXPECT_EQ(s["mode"], "running");
+  EXPECT_EQ(s["robot"]["task"].get<std::string>().rfind("far", 0), 0u) << s["robot"]["task"];
+  EXPECT_EQ(post("/api/pause", "").first, 200);
+  double paused_at = state()["robot"]["time"];
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  s = state();
+  EXPECT_EQ(s["mode"], "paused");
+  EXPECT_EQ(s["robot"]["time"], paused_at);
+  EXPECT_EQ(post("/api/continue", "").first, 200);
+  s = wait_for([&](const json& j) { return j["robot"]["time"].get<double>() > paused_at; });
+  EXPECT_GT(s["robot"]["time"].get<double>(), paused_at);
+  auto [stopped, after] = post("/api/stop", "");
+  EXPECT_EQ(stopped, 200);
+  EXPECT_EQ(after["state"]["mode"], "idle");
+  EXPECT_EQ(after["state"]["outcome"].get<std::string>().rfind("stopped by the user", 0), 0u) << after;
+  EXPECT_EQ(post("/api/step", "").first, 409);  // nothing runs
+  // Step: to the next transition, then paused there.
+  ASSERT_EQ(post("/api/run", R"j({"task": "hop"})j").first, 200);
+  ASSERT_EQ(post("/api/pause", "").first, 200);
+  ASSERT_EQ(post("/api/step", "").first, 200);
+  s = wait_for([](const json& j) { return j["mode"] != "stepping"; });
+  EXPECT_EQ(s["mode"], "paused") << s;
+  EXPECT_EQ(s["robot"]["where"].back().get<std::string>().find("turn_left") != std::string::npos, true) << s["robot"];
+  ASSERT_EQ(post("/api/continue", "").first, 200);
+  s = wait_for([](const json& j) { return j["mode"] == "idle"; });
+  EXPECT_EQ(s["outcome"].get<std::string>().rfind("completed", 0), 0u) << s["outcome"];
+}
+
+TEST_F(StudioTest, DriveTakesTheRobotToATappedPoint) {
+  auto [status, answer] = post("/api/drive", R"j({"command": "goto", "values": [0, 0.6]})j");
+  ASSERT_EQ(status, 200) << answer;
+  json s = wait_for([](const json& j) { return j["mode"] == "idle"; }, 20);
+  EXPECT_NEAR(s["robot"]["pose"]["x"].get<double>(), 0, 0.15);
+  EXPECT_NEAR(s["robot"]["pose"]["y"].get<double>(), 0.6, 0.15);
+  EXPECT_EQ(s["outcome"].get<std::string>().rfind("completed", 0), 0u) << s["outcome"];
+}
+
+TEST_F(StudioTest, TheEventStreamCarriesThePoseAndTheTraceTwentyTimesASecond) {
+  std::string got;
+  auto begun = std::chrono::steady_clock::now();
+  size_t events = 0;
+  bool ran = false;
+  auto res = client().Get("/api/events?laser=1", [&](const char* data, size_t n) {
+    got.append(data, n);
+    events = 0;
+    for (size_t at = got.find("data: "); at != std::string::npos; at = got.find("data: ", at + 1)) ++events;
+    if (!ran) {  // the run's start is streamed
+      ran = true;
+      EXPECT_EQ(post("/api/run", R"j({"task": "hop"})j").first, 200);
+    }
+    return events < 21;
+  });
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begun).count();
+  EXPECT_GE(events, 21u);
+  EXPECT_LT(seconds, 1.6);  // 20 periods of 50 ms, and some slack
+  std::string first = got.substr(6, got.find("\n\n") - 6);
+  json e = json::parse(first, nullptr, false);
+  ASSERT_FALSE(e.is_discarded()) << first;
+  EXPECT_TRUE(e["robot"].contains("pose"));
+  EXPECT_EQ(e["robot"]["laser"].size(), 180u);
+  bool traced = false;
+  for (size_t at = got.find("data: "); at != std::string::npos; at = got.find("data: ", at + 1)) {
+    json ev = json::parse(got.substr(at + 6, got.find("\n\n", at) - at - 6), nullptr, false);
+    if (!ev.is_discarded() && !ev["trace"].empty()) traced = true;
+  }
+  EXPECT_TRUE(traced);
+}
+
+TEST_F(StudioTest, ThePageTheWorldAndThePicture) {
+  auto c = client();
+  auto res = c.Get("/");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_NE(res->body.find("<title>spbd studio</title>"), std::string::npos);
+  res = c.Get("/nothing.js");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 404);
+  res = c.Get("/..%2Fsetup.sh");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 404);
+  json w = get("/api/world");
+  EXPECT_EQ(w["robot"]["name"], "pioneer");
+  EXPECT_GT(w["objects"].size(), 3u);
+  res = c.Get("/api/render");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_EQ(res->get_header_value("Content-Type"), "image/png");
+  EXPECT_EQ(res->body.substr(1, 3), "PNG");
+}
+
+TEST(StudioSafety, LocalHostsAndOrigins) {
+  EXPECT_TRUE(local_host("127.0.0.1:8080"));
+  EXPECT_TRUE(local_host("localhost"));
+  EXPECT_TRUE(local_host("LOCALHOST:1"));
+  EXPECT_TRUE(local_host("[::1]:8080"));
+  EXPECT_FALSE(local_host(""));
+  EXPECT_FALSE(local_host("127.0.0.1.evil.example"));
+  EXPECT_FALSE(local_host("localhost.evil.example:8080"));
+  EXPECT_FALSE(local_host("192.168.1.2:8080"));
+  EXPECT_TRUE(local_origin("http://127.0.0.1:8080", 8080));
+  EXPECT_TRUE(local_origin("http://[::1]:8080", 8080));
+  EXPECT_FALSE(local_origin("http://127.0.0.1:8081", 8080));
+  EXPECT_FALSE(local_origin("null", 8080));
+  EXPECT_FALSE(local_origin("https://localhost:8080", 8080));
+  EXPECT_FALSE(local_origin("http://localhost.evil.example:8080", 8080));
+}
+
+TEST(StudioSafety, PathsStayInsideTheFolder) {
+  fs::path folder = fs::weakly_canonical(fs::path(::testing::TempDir()) / "studio_paths");
+  fs::create_directories(folder / "sub");
+  std::string error;
+  EXPECT_EQ(path_inside(folder.string(), "a.task", error), (folder / "a.task").string()) << error;
+  EXPECT_EQ(path_inside(folder.string(), "sub/b.task", error), (folder / "sub/b.task").string()) << error;
+  for (const char* bad : {"", "/etc/x.task", "../a.task", "sub/../../a.task", "a.txt", "a"}) {
+    error.clear();
+    EXPECT_EQ(path_inside(folder.string(), bad, error), "") << bad;
+    EXPECT_FALSE(error.empty()) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace spbd::studio
