@@ -144,7 +144,7 @@ class DocumentWriter {
 
 Reply Session::replace_text(const std::string& text) {
   if (text == impl_->text) return check();
-  stop();
+  impl_->stop_playback();
   syntax::TextChange change = change_between(impl_->text, text);
   impl_->undos.push_back({change.inverse(), "the text edit at byte " + std::to_string(change.offset)});
   impl_->text = text;
@@ -208,6 +208,8 @@ std::string Session::robot_json(bool laser) const {
   json out = {{"time", std::round(time() * 1000) / 1000}, {"pose", pose_json(p.x, p.y, p.yaw)},
               {"running", running()}, {"task", running_task()}, {"version", s.version}};
   out["where"] = s.playback ? json(s.playback->where()) : json::array();
+  out["demonstrating"] = s.demo != nullptr;
+  if (s.demo) out["waypoints"] = points_json(s.demo->driver->waypoints_ahead());
   json moving = json::array();
   for (size_t i = 0; i < s.sim.world().objects.size(); ++i)
     if (s.sim.world().objects[i].motion) {
