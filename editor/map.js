@@ -130,6 +130,7 @@ export class MapView {
     }
     this.world.objects.forEach((o, i) => this.drawObject(o, this.objects.get(i) || o.pose));
     this.drawTrail();
+    this.drawWaypoints();
     this.drawLaser();
     this.drawDots();
     this.drawTarget();
@@ -176,6 +177,24 @@ export class MapView {
     c.beginPath();
     this.trail.forEach((p, k) => { const s = this.toScreen(p.x, p.y); if (k === 0) c.moveTo(s.x, s.y); else c.lineTo(s.x, s.y); });
     c.stroke();
+  }
+
+  // A demonstration's path ahead: from the robot through the waypoints not yet reached.
+  drawWaypoints() {
+    const ahead = (this.robot && this.robot.waypoints) || [];
+    if (!ahead.length) return;
+    const c = this.ctx, from = this.toScreen(this.robot.pose.x, this.robot.pose.y);
+    c.setLineDash([8, 6]); c.strokeStyle = '#00897b'; c.lineWidth = 2;
+    c.beginPath(); c.moveTo(from.x, from.y);
+    for (const [x, y] of ahead) { const s = this.toScreen(x, y); c.lineTo(s.x, s.y); }
+    c.stroke(); c.setLineDash([]);
+    ahead.forEach(([x, y], k) => {
+      const s = this.toScreen(x, y);
+      c.beginPath(); c.arc(s.x, s.y, 9, 0, 2 * Math.PI); c.fillStyle = '#00897b'; c.fill();
+      c.fillStyle = 'white'; c.font = 'bold 11px system-ui'; c.textAlign = 'center'; c.textBaseline = 'middle';
+      c.fillText(String(k + 1), s.x, s.y);
+      c.textAlign = 'start'; c.textBaseline = 'alphabetic';
+    });
   }
 
   drawLaser() {

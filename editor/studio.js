@@ -247,12 +247,15 @@ function showRobot(robot, mode, outcome) {
   studio.robot = robot;
   studio.mode = mode;
   map.setRobot(robot, $('laser').checked);
-  const running = mode !== 'idle';
+  const running = mode !== 'idle' && mode !== 'demonstrating';
   $('pause').disabled = !(mode === 'running' || mode === 'stepping');
   $('continue').disabled = mode !== 'paused';
   $('step').disabled = !running;
-  $('stop').disabled = !running;
+  $('stop').disabled = !running && mode !== 'demonstrating';
   $('undo').disabled = !(studio.state && studio.state.document.undo);
+  $('demo').textContent = mode === 'demonstrating' ? 'Stop demonstrating' : 'Demonstrate';
+  $('demo').classList.toggle('recording', mode === 'demonstrating');
+  $('run').disabled = mode === 'demonstrating' || !studio.selectedTask;
   const p = robot.pose;
   const where = `t=${robot.time.toFixed(1)} s  (${p.x.toFixed(2)}, ${p.y.toFixed(2)}, ${Math.round(p.a)}°)`;
   const said = running ? `${mode}: ${robot.task || ''}` : (outcome || '').trim();
@@ -288,6 +291,19 @@ function listen() {
   };
   studio.events = source;
 }
+
+// Demonstrate: start recording (taps then make the robot's path); again: stop, compile
+// the recording into a new task of the text, and show its transitions' dots.
+$('demo').addEventListener('click', async () => {
+  if (studio.mode !== 'demonstrating') return api('demo/start', {});
+  const stopped = await api('demo/stop', {});
+  if (stopped.error) return;
+  const before = new Set(studio.good ? studio.good.tasks.map((t) => t.name) : []);
+  const compiled = await api('demo/compile', {});
+  if (compiled.error) return;
+  const added = studio.good.tasks.find((t) => !before.has(t.name));
+  if (added) { studio.selectedTask = added.name; studio.selectedStep = null; showTasks(); }
+});
 
 $('laser').addEventListener('change', () => { studio.events.close(); listen(); });
 $('run').addEventListener('click', () => studio.selectedTask && api('run', { task: studio.selectedTask }));

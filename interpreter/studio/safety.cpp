@@ -42,12 +42,13 @@ bool local_origin(const std::string& origin, int port) {
   return loopback_name(name) && (given == expected || (port == 80 && given == "80"));
 }
 
-std::string path_inside(const std::string& folder, const std::string& relative, std::string& error) {
+std::string path_inside(const std::string& folder, const std::string& relative, std::string& error,
+                        const std::string& extension) {
   fs::path p(relative);
   if (relative.empty() || p.is_absolute()) return error = "a file of the studio's folder, as a relative path: '" + relative + "'", "";
   for (const fs::path& part : p)
     if (part == "..") return error = "'" + relative + "' climbs out of the studio's folder", "";
-  if (p.extension() != ".task") return error = "'" + relative + "' is not a .task file", "";
+  if (p.extension() != extension) return error = "'" + relative + "' is not a " + extension + " file", "";
   std::error_code ec;
   fs::path root = fs::weakly_canonical(folder, ec);
   fs::path resolved = fs::weakly_canonical(root / p, ec);

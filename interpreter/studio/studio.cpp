@@ -29,7 +29,7 @@ constexpr size_t kTraceKept = 500;           // trace lines a late page can stil
 constexpr size_t kMaxPageFileBytes = size_t{4} << 20;
 
 // What the simulation thread does with the session's playback.
-enum class Mode { Idle, Running, Paused, Stepping };
+enum class Mode { Idle, Running, Paused, Stepping, Demonstrating };
 
 const char* mode_name(Mode m) {
   switch (m) {
@@ -37,6 +37,7 @@ const char* mode_name(Mode m) {
     case Mode::Running: return "running";
     case Mode::Paused: return "paused";
     case Mode::Stepping: return "stepping";
+    case Mode::Demonstrating: return "demonstrating";
   }
   return "idle";
 }
@@ -118,6 +119,7 @@ class Studio::Impl {
   void on_drive(const httplib::Request& req, httplib::Response& res);
   void on_control(const std::string& what, httplib::Response& res);
   void on_open(const httplib::Request& req, httplib::Response& res);
+  void on_demo(const std::string& what, const httplib::Request& req, httplib::Response& res);
   void on_events(const httplib::Request& req, httplib::Response& res);
 };
 
@@ -142,9 +144,11 @@ std::string Studio::Impl::event(bool laser, uint64_t& seen) const {
          ",\"trace\":" + lines.dump() + "}";
 }
 
-// A change of the text ends what ran; the mode follows the session.
+// A change of the text ends what ran; the mode follows the session. While a
+// demonstration is recorded, time goes on (the recorder sees the robot stand still too).
 void Studio::Impl::settle() {
-  if (mode != Mode::Idle && !session->running()) mode = Mode::Idle;
+  if (session->demonstrating()) mode = Mode::Demonstrating;
+  else if (mode != Mode::Idle && !session->running()) mode = Mode::Idle;
 }
 
 void Studio::Impl::answer(httplib::Response& res, const session::Reply& r) {
@@ -162,7 +166,7 @@ bool Studio::Impl::saved(httplib::Response& res) {
 }
 
 void Studio::Impl::start(Mode how, const std::string& what) {
-  mode = session->running() ? how : Mode::Idle;
+  mode = session->demonstrating() ? Mode::Demonstrating : session->running() ? how : Mode::Idle;
   outcome = what;
   wake.notify_all();
 }
@@ -176,7 +180,7 @@ void Studio::Impl::simulate() {
   Clock::time_point next = Clock::now();
   while (!quitting) {
     settle();
-    if (mode != Mode::Running && mode != Mode::Stepping) {
+    if (mode != Mode::Running && mode != Mode::Stepping && mode != Mode::Demonstrating) {
       wake.wait(lock);
       next = Clock::now();
       continue;
@@ -184,7 +188,9 @@ void Studio::Impl::simulate() {
     transition = false;
     double before = session->time();
     session::Reply r = session->advance({session::Advance::Until::Ticks, 1});
-    if (!session->running()) mode = Mode::Idle, outcome = r.text;
+    if (mode == Mode::Demonstrating) {
+      if (!r.ok) outcome = r.text;  // a goto that failed: the recording goes on
+    } else if (!session->running()) mode = Mode::Idle, outcome = r.text;
     else if (mode == Mode::Stepping && transition) mode = Mode::Paused, outcome = "paused at " + session->running_task();
     next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(session->time() - before, 0.01)));
     if (next < Clock::now()) next = Clock::now();  // behind: no burst to catch up
@@ -285,7 +291,9 @@ void Studio::Impl::on_drive(const httplib::Request& req, httplib::Response& res)
   std::lock_guard lock(m);
   session::Reply r = session->drive(command, values);
   if (!r.ok) return send_error(res, 422, r.text);
-  start(Mode::Running, session->running() ? "driving: " + command : r.text);
+  start(Mode::Running, session->demonstrating() ? "demonstrating: " + command + " queued"
+                       : session->running()      ? "driving: " + command
+                                                 : r.text);
   answer(res, r);
 }
 
@@ -300,8 +308,9 @@ void Studio::Impl::on_control(const std::string& what, httplib::Response& res) {
     return answer(res, r);
   }
   if (what == "stop") {
-    session::Reply r = session->running() ? session->stop() : session::Reply{true, "nothing is running\n"};
-    if (!r.text.empty() && session->running() == false) outcome = r.text;
+    bool moving = session->running() || session->demonstrating();
+    session::Reply r = moving ? session->stop() : session::Reply{true, "nothing is running\n"};
+    if (moving) outcome = r.text;
     mode = Mode::Idle;
     return answer(res, r);
   }
@@ -310,6 +319,45 @@ void Studio::Impl::on_control(const std::string& what, httplib::Response& res) {
   if (what == "continue") start(Mode::Running, "running " + session->running_task());
   if (what == "step") start(Mode::Stepping, "stepping to the next transition");
   answer(res, {true, outcome + "\n"});
+}
+
+// Demonstration: start (to a .json file of the folder, or the session's choice of
+// demo_N.json beside the document), stop, compile (a new task of the text, saved),
+// repoint (a waypoint dragged).
+void Studio::Impl::on_demo(const std::string& what, const httplib::Request& req, httplib::Response& res) {
+  json body = req.body.empty() ? json::object() : json::parse(req.body, nullptr, false);
+  if (!body.is_object()) return send_error(res, 400, "the request body is not a JSON object");
+  std::lock_guard lock(m);
+  session::Reply r;
+  if (what == "start") {
+    std::string path;
+    if (body.contains("path")) {
+      std::string error;
+      if (!body["path"].is_string()) return send_error(res, 400, "\"path\" is a file name, such as demo_1.json");
+      path = path_inside(folder, body["path"].get<std::string>(), error, ".json");
+      if (path.empty()) return send_error(res, 403, error);
+    }
+    r = session->demo_start(path);
+    if (r.ok) start(Mode::Demonstrating, r.text);
+  } else if (what == "stop") {
+    r = session->demo_stop();
+    if (r.ok) mode = Mode::Idle, outcome = r.text;
+  } else if (what == "compile") {
+    if (body.contains("name") && !body["name"].is_string()) return send_error(res, 400, "\"name\" is a task name");
+    std::string before = session->text();
+    r = session->demo_compile(body.value("name", ""));
+    session::Reply kept = r.ok ? session->save() : session::Reply{};
+    if (!kept.ok) {  // a definition has no undo: the old text is put back
+      session->replace_text(before);
+      return send_error(res, 500, "not saved, so not compiled into the text: " + kept.text);
+    }
+  } else {
+    if (!body["index"].is_number_unsigned() || !body["x"].is_number() || !body["y"].is_number())
+      return send_error(res, 400, "repoint is {\"index\": 0, \"x\": 1.5, \"y\": 2}");
+    r = session->demo_repoint(body["index"].get<size_t>(), body["x"].get<double>(), body["y"].get<double>());
+  }
+  if (!r.ok) return send_error(res, 409, r.text);
+  answer(res, r);
 }
 
 void Studio::Impl::on_open(const httplib::Request& req, httplib::Response& res) {
@@ -395,6 +443,9 @@ void Studio::Impl::routes() {
   server.Post("/api/run", [this](const httplib::Request& req, httplib::Response& res) { on_run(req, res); });
   server.Post("/api/drive", [this](const httplib::Request& req, httplib::Response& res) { on_drive(req, res); });
   server.Post("/api/open", [this](const httplib::Request& req, httplib::Response& res) { on_open(req, res); });
+  for (const char* what : {"start", "stop", "compile", "repoint"})
+    server.Post(std::string("/api/demo/") + what,
+                [this, w = std::string(what)](const httplib::Request& req, httplib::Response& res) { on_demo(w, req, res); });
   for (const char* what : {"undo", "pause", "continue", "step", "stop"})
     server.Post(std::string("/api/") + what,
                 [this, w = std::string(what)](const httplib::Request&, httplib::Response& res) { on_control(w, res); });

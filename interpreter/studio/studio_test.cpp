@@ -313,6 +313,39 @@ TEST_F(StudioTest, ThePageTheWorldAndThePicture) {
   EXPECT_EQ(res->body.substr(1, 3), "PNG");
 }
 
+TEST_F(StudioTest, ADemonstrationByTapsIsRecordedAndCompiledIntoTheText) {
+  auto [outside, why] = post("/api/demo/start", R"j({"path": "../elsewhere.json"})j");
+  EXPECT_EQ(outside, 403) << why;
+  auto [status, answer] = post("/api/demo/start", "");
+  ASSERT_EQ(status, 200) << answer;
+  EXPECT_EQ(answer["state"]["mode"], "demonstrating");
+  EXPECT_EQ(post("/api/run", R"j({"task": "far"})j").first, 422);  // not while recording
+  // Two taps: a path of two waypoints.
+  ASSERT_EQ(post("/api/drive", R"j({"command": "goto", "values": [0, 0.8]})j").first, 200);
+  auto [queued, after] = post("/api/drive", R"j({"command": "goto", "values": [0.6, 0.8]})j");
+  ASSERT_EQ(queued, 200) << after;
+  EXPECT_EQ(after["state"]["robot"]["demonstrating"], true);
+  EXPECT_GE(after["state"]["robot"]["waypoints"].size(), 1u);
+  json s = wait_for([](const json& j) { return j["robot"]["waypoints"].empty() && j["robot"]["time"] > 1; }, 40);
+  EXPECT_NEAR(s["robot"]["pose"]["x"].get<double>(), 0.6, 0.2) << s["robot"];
+  EXPECT_NEAR(s["robot"]["pose"]["y"].get<double>(), 0.8, 0.2) << s["robot"];
+  auto [stopped, said] = post("/api/demo/stop", "");
+  ASSERT_EQ(stopped, 200) << said;
+  EXPECT_EQ(said["state"]["mode"], "idle");
+  EXPECT_TRUE(fs::exists(folder / "demo_1.json"));
+  auto [compiled, text] = post("/api/demo/compile", R"j({"name": "taught"})j");
+  ASSERT_EQ(compiled, 200) << text;
+  std::string saved = read(file);
+  EXPECT_NE(saved.find("task taught from \"demo_1.json\" {"), std::string::npos) << saved;
+  EXPECT_EQ(saved.rfind(kTasks, 0), 0u) << "the tasks before it stay as they were";
+  json taught = text["state"]["document"]["tasks"].back();
+  EXPECT_EQ(taught["name"], "taught");
+  bool posed = false;
+  for (const json& step : taught["steps"]) posed = posed || step.contains("pose");
+  EXPECT_TRUE(posed) << taught;
+  EXPECT_EQ(post("/api/demo/stop", "").first, 409);  // nothing is recorded now
+}
+
 TEST(StudioSafety, LocalHostsAndOrigins) {
   EXPECT_TRUE(local_host("127.0.0.1:8080"));
   EXPECT_TRUE(local_host("localhost"));

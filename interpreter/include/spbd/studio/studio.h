@@ -59,7 +59,8 @@ bool local_origin(const std::string& origin, int port);
 
 // `relative` (as a page sends it) inside `folder` (absolute, resolved): the resolved
 // path; empty, with `error`, when it is absolute, climbs out (.. or a symbolic link) or
-// is not a .task file.
-std::string path_inside(const std::string& folder, const std::string& relative, std::string& error);
+// does not end in `extension`.
+std::string path_inside(const std::string& folder, const std::string& relative, std::string& error,
+                        const std::string& extension = ".task");
 
 }  // namespace spbd::studio
