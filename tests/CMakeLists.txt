@@ -1,5 +1,5 @@
 # Language tests (golden), grammar agreement, fuzz corpus and bad-input tests.
-foreach(dir golden grammar cli fuzz runs repl demo edits)
+foreach(dir golden grammar cli fuzz runs repl demo edits studio)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,0 +1,99 @@
+// What every browser test needs: `spbd studio` on a free port in a folder of its own,
+// and Debian's Chromium, headless, with touch, driven by playwright-core (which never
+// downloads a browser of its own).
+import { spawn } from 'node:child_process';
+import { mkdtempSync, mkdirSync, copyFileSync, writeFileSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, dirname, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const here = dirname(fileURLToPath(import.meta.url));
+export const sourceDir = resolve(here, '../..');
+export const spbd = process.env.SPBD_BINARY || join(sourceDir, 'build/interpreter/spbd');
+export const artefacts = process.env.SPBD_STUDIO_ARTEFACTS || join(sourceDir, 'build/tests/studio');
+const chromiumPath = process.env.SPBD_CHROMIUM || '/usr/bin/chromium';
+
+// Starts the studio on `text` (written to NAME.task in a fresh folder); resolves when it
+// has printed its address.
+export async function startStudio(name, text) {
+  const folder = mkdtempSync(join(tmpdir(), 'spbd-studio-'));
+  const file = join(folder, `${name}.task`);
+  writeFileSync(file, text);
+  const child = spawn(spbd, ['studio', file, '--port', '0', '--world', join(sourceDir, 'examples/worlds/patrol.world'),
+                             '--editor', join(sourceDir, 'editor')], { stdio: ['ignore', 'pipe', 'pipe'] });
+  let errors = '';
+  child.stderr.on('data', (d) => { errors += d; });
+  const address = await new Promise((ok, fail) => {
+    let out = '';
+    const timer = setTimeout(() => fail(new Error(`spbd studio printed no address: ${out} ${errors}`)), 10000);
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = /(http:\/\/127\.0\.0\.1:\d+\/)/.exec(out);
+      if (m) { clearTimeout(timer); ok(m[1]); }
+    });
+    child.on('exit', (code) => fail(new Error(`spbd studio ended (${code}): ${errors}`)));
+  });
+  return {
+    address, folder, file,
+    text: () => readFileSync(file, 'utf8'),
+    async stop() {
+      child.kill('SIGTERM');
+      await new Promise((ok) => { if (child.exitCode !== null) ok(); else child.on('exit', ok); });
+      rmSync(folder, { recursive: true, force: true });
+    },
+  };
+}
+
+// Chromium with a fresh profile; pages are phones-sized touch screens unless told otherwise.
+export async function startBrowser() {
+  const profile = mkdtempSync(join(tmpdir(), 'spbd-chromium-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: chromiumPath,
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+           '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+    hasTouch: true,
+    viewport: { width: 1280, height: 800 },
+  });
+  return {
+    context,
+    async page(address) {
+      const page = await context.newPage();
+      await page.goto(address);
+      await page.waitForSelector('body[data-ready="yes"]', { timeout: 10000 });
+      return page;
+    },
+    async stop() {
+      await context.close();
+      rmSync(profile, { recursive: true, force: true });
+    },
+  };
+}
+
+// A screenshot kept under build/tests/studio/ as the test's artefact.
+export async function keep(page, name) {
+  mkdirSync(artefacts, { recursive: true });
+  await page.screenshot({ path: join(artefacts, `${name}.png`) });
+}
+
+// The page's own idea of where world point (x, y) is on the map, in page pixels.
+export async function onMap(page, x, y) {
+  const box = await page.locator('#map').boundingBox();
+  const s = await page.evaluate(([wx, wy]) => window.studio.map.toScreen(wx, wy), [x, y]);
+  return { x: box.x + s.x, y: box.y + s.y };
+}
+
+// Types into the text: select all, then the new text, as a person would.
+export async function typeText(page, text) {
+  await page.locator('#text').click();
+  await page.keyboard.press('Control+A');
+  await page.keyboard.insertText(text);
+}
+
+// Waits until `predicate(window.studio)` holds in the page.
+export async function until(page, predicate, arg, timeout = 10000) {
+  await page.waitForFunction(predicate, arg, { timeout, polling: 50 });
+}
+
+export { copyFileSync };
