@@ -39,6 +39,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc aruco)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Lua REQUIRED IMPORTED_TARGET lua5.4)
+# cpp-httplib (the studio): Debian's libcpp-httplib-dev is a compiled library with a
+# pkg-config file, whose Cflags name the TLS and compression options it was built with.
+pkg_check_modules(httplib REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 # Debian's libompl-dev ships /usr/share/ompl/cmake/omplConfig.cmake (variables, no targets).
 find_package(ompl CONFIG REQUIRED)
 include(GoogleTest)

@@ -32,3 +32,10 @@ target_link_libraries(spbd_bench_playback PRIVATE benchmark::benchmark spbd_inte
 add_executable(spbd_bench_repl repl_bench.cpp)
 target_compile_definitions(spbd_bench_repl PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(spbd_bench_repl PRIVATE benchmark::benchmark spbd_interpreter spbd_warnings)
+
+# The studio: a tap to the robot's first command, a text edit of 1,000 lines to the new
+# state, over its HTTP API on this machine (targets, issue 8: 50 ms and 100 ms).
+add_executable(spbd_bench_studio studio_bench.cpp)
+target_compile_definitions(spbd_bench_studio PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(spbd_bench_studio PRIVATE benchmark::benchmark spbd_interpreter spbd_warnings PkgConfig::httplib
+                                                nlohmann_json::nlohmann_json)

@@ -38,10 +38,6 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/editor_files.cpp
   DEPENDS ${SPBD_EDITOR_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
   COMMENT "Embedding editor/" VERBATIM)
 
-# cpp-httplib (studio/ only): Debian's libcpp-httplib-dev is a compiled library with a
-# pkg-config file (its Cflags name the TLS and compression options it was built with).
-pkg_check_modules(httplib REQUIRED IMPORTED_TARGET cpp-httplib)
-
 # OMPL (control/ only, never in a public header) as one target. Its include list names
 # /usr/include itself, which as a system directory would break #include_next in the C++
 # library's headers, so that one is left out.

@@ -194,7 +194,7 @@ void Studio::Impl::simulate() {
     else if (mode == Mode::Stepping && transition) mode = Mode::Paused, outcome = "paused at " + session->running_task();
     next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(session->time() - before, 0.01)));
     if (next < Clock::now()) next = Clock::now();  // behind: no burst to catch up
-    wake.wait_until(lock, next);
+    while (!quitting && Clock::now() < next) wake.wait_until(lock, next);  // a request's wake-up is no tick
   }
 }
 

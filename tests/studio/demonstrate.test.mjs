@@ -35,6 +35,8 @@ test('DemonstrateByTapping', { timeout: 90000 }, async () => {
     await keep(page, 'demonstrated');
 
     await page.locator('#run').tap();
+    // The step that plays is highlighted in the list and in the text.
+    await until(page, () => document.querySelector('#steps li.current') && document.querySelector('#backdrop .current'));
     await until(page, () => window.studio.mode === 'idle' && /^completed/.test(window.studio.state.outcome || ''),
                 undefined, 40000);
     await keep(page, 'played_back');

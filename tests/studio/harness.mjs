@@ -2,7 +2,7 @@
 // and Debian's Chromium, headless, with touch, driven by playwright-core (which never
 // downloads a browser of its own).
 import { spawn } from 'node:child_process';
-import { mkdtempSync, mkdirSync, copyFileSync, writeFileSync, readFileSync, rmSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, writeFileSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, dirname, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -95,5 +95,3 @@ export async function typeText(page, text) {
 export async function until(page, predicate, arg, timeout = 10000) {
   await page.waitForFunction(predicate, arg, { timeout, polling: 50 });
 }
-
-export { copyFileSync };
