@@ -66,12 +66,15 @@ void BM_TapToFirstCommand(benchmark::State& state) {
   Served served("task idle { neutral }\n");
   httplib::Client c("127.0.0.1", served.studio->port());
   double worst = 0;
+  int n = 0;
   for (auto _ : state) {
     double before = json::parse(c.Get("/api/state")->body)["robot"]["time"];
+    // Back and forth, so that the goal is never where the robot stands.
+    std::string tap = n++ % 2 ? R"j({"command": "goto", "values": [0, -0.5]})j" : R"j({"command": "goto", "values": [0, 1]})j";
     auto begun = Clock::now();
-    c.Post("/api/drive", R"j({"command": "goto", "values": [0, 1]})j", "application/json");
-    while (json::parse(c.Get("/api/state")->body)["robot"]["time"].get<double>() <= before) {
-    }
+    c.Post("/api/drive", tap, "application/json");
+    while (json::parse(c.Get("/api/state")->body)["robot"]["time"].get<double>() <= before)
+      if (Clock::now() - begun > std::chrono::seconds(2)) return state.SkipWithError("the robot was never commanded");
     double ms = std::chrono::duration<double, std::milli>(Clock::now() - begun).count();
     worst = std::max(worst, ms);
     state.SetIterationTime(ms / 1000);
