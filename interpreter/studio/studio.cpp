@@ -93,6 +93,7 @@ class Studio::Impl {
   uint64_t trace_count = 0;
   bool transition = false;  // a guard held (or a break or branch fired) in the last tick
   bool quitting = false;
+  Clock::time_point next_tick;  // when the simulation thread's next tick is due
   std::condition_variable wake;
 
   httplib::Server server;
@@ -101,6 +102,7 @@ class Studio::Impl {
 
   void routes();
   void simulate();
+  void tick();
   bool allowed(const httplib::Request& req, httplib::Response& res) const;
   void page_file(const std::string& name, httplib::Response& res) const;
 
@@ -165,36 +167,43 @@ bool Studio::Impl::saved(httplib::Response& res) {
   return false;
 }
 
+// What runs now goes on in real time; a task or drive begun takes its first tick at once,
+// so that a tap's command reaches the robot before the tap is answered.
 void Studio::Impl::start(Mode how, const std::string& what) {
   mode = session->demonstrating() ? Mode::Demonstrating : session->running() ? how : Mode::Idle;
   outcome = what;
+  if (mode == Mode::Running || mode == Mode::Demonstrating) next_tick = Clock::now(), tick();
   wake.notify_all();
 }
 
 // --- the simulation thread -----------------------------------------------------------
 
-// While something runs: one control tick, then wait until the wall clock has caught up
-// with the robot's time. The lock is free while it waits.
+// One control tick of what runs (with `m` held), and when the next is due: the robot's
+// time kept to the wall clock's, never catching up in a burst.
+void Studio::Impl::tick() {
+  transition = false;
+  double before = session->time();
+  session::Reply r = session->advance({session::Advance::Until::Ticks, 1});
+  if (mode == Mode::Demonstrating) {
+    if (!r.ok) outcome = r.text;  // a goto that failed: the recording goes on
+  } else if (!session->running()) {
+    mode = Mode::Idle, outcome = r.text;
+  } else if (mode == Mode::Stepping && transition) {
+    mode = Mode::Paused, outcome = "paused at " + session->running_task();
+  }
+  Clock::time_point now = Clock::now();
+  next_tick = std::max(next_tick, now) +
+              std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(session->time() - before, 0.01)));
+}
+
+// While something runs: a tick whenever one is due. The lock is free while it waits.
 void Studio::Impl::simulate() {
   std::unique_lock lock(m);
-  Clock::time_point next = Clock::now();
   while (!quitting) {
     settle();
-    if (mode != Mode::Running && mode != Mode::Stepping && mode != Mode::Demonstrating) {
-      wake.wait(lock);
-      next = Clock::now();
-      continue;
-    }
-    transition = false;
-    double before = session->time();
-    session::Reply r = session->advance({session::Advance::Until::Ticks, 1});
-    if (mode == Mode::Demonstrating) {
-      if (!r.ok) outcome = r.text;  // a goto that failed: the recording goes on
-    } else if (!session->running()) mode = Mode::Idle, outcome = r.text;
-    else if (mode == Mode::Stepping && transition) mode = Mode::Paused, outcome = "paused at " + session->running_task();
-    next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(session->time() - before, 0.01)));
-    if (next < Clock::now()) next = Clock::now();  // behind: no burst to catch up
-    while (!quitting && Clock::now() < next) wake.wait_until(lock, next);  // a request's wake-up is no tick
+    if (mode != Mode::Running && mode != Mode::Stepping && mode != Mode::Demonstrating) wake.wait(lock);
+    else if (Clock::now() < next_tick) wake.wait_until(lock, next_tick);  // woken early: look again
+    else tick();
   }
 }
 
