@@ -39,6 +39,7 @@ class Session::Impl {
     std::string summary;
   };
   std::vector<Undo> undos;                    // the edits made, last last
+  uint64_t version = 0;                       // grows with every recheck (every new text)
 
   // The playback in progress and the program it runs (the document, or a drive).
   std::shared_ptr<const program::CheckResult> playing;
@@ -63,6 +64,8 @@ class Session::Impl {
   Reply drive_demo(const std::string& command, const std::vector<double>& values);
 
   void recheck();
+  // An intention-capture edit applied to the document (edit() and edit_json()).
+  Reply apply(const syntax::Edit& edit);
   Reply begin_program(std::shared_ptr<const program::CheckResult> program, const std::string& task,
                       const std::map<std::string, program::Value>& args, const std::string& file_name);
   Reply end_of(const runtime::Result& result);
