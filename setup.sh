@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # setup.sh: install what spbd needs (Debian 12), build it, and run one of its jobs.
 #
-#   ./setup.sh main   build, then spbd's main job: check and format the examples, and
-#                     play brave patrolling back in the example hall (build/patrol.png)
+#   ./setup.sh main   build, then spbd's main job: check and format the examples, play
+#                     brave patrolling back in the example hall (build/patrol.png), and
+#                     start the studio on it (it prints its address; Ctrl-C ends it)
 #   ./setup.sh test   build with warnings as errors and run every test (the studio's
 #                     browser tests too: Chromium and playwright-core are installed for
 #                     them); then build with AddressSanitizer + UndefinedBehaviorSanitizer
@@ -83,6 +84,11 @@ main_job() {
   log "spbd run examples/t04_brave_patrolling.task --world examples/worlds/patrol.world --render build/patrol.png"
   "$spbd" run examples/t04_brave_patrolling.task --world examples/worlds/patrol.world --render build/patrol.png
   log "brave patrolling played back; the hall and the robot's path are drawn in build/patrol.png"
+  # The studio edits a copy, so that touching the page leaves examples/ as it is.
+  mkdir -p build/studio
+  [ -e build/studio/brave_patrolling.task ] || cp examples/t04_brave_patrolling.task build/studio/brave_patrolling.task
+  log "spbd studio build/studio/brave_patrolling.task --world examples/worlds/patrol.world (Ctrl-C ends it)"
+  exec "$spbd" studio build/studio/brave_patrolling.task --world examples/worlds/patrol.world
 }
 
 test_job() {
