@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "cli/commands.h"
+#include "cli/simulation.h"
 #include "repl/line_editor.h"
 #include "spbd/repl/repl.h"
 #include "spbd/session/session.h"
@@ -55,13 +56,7 @@ std::function<bool()> poll(const session::Session& s, bool realtime, bool termin
 }
 
 int session_loop(const ReplOptions& o) {
-  session::Options so;
-  so.world = o.world;
-  so.model_files = o.models;
-  so.seed = o.seed;
-  session::Reply opened;
-  std::unique_ptr<session::Session> s = session::Session::open(so, opened);
-  std::cerr << opened.text;
+  std::unique_ptr<session::Session> s = open_session(o.world, o.models, o.seed);
   if (!s) return kExitDiagnostics;
   bool terminal = o.script.empty() && isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
   repl::Terminal t;

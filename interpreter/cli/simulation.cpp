@@ -1,4 +1,5 @@
-// Loading the models, the world and the simulator for run and demo record.
+// Loading the models, the world and the simulator for run and demo record, and a
+// session for the REPL and the studio.
 #include "cli/simulation.h"
 
 #include <iostream>
@@ -30,6 +31,18 @@ std::optional<Simulation> load_simulation(const std::string& command, const std:
   s.sim = std::make_unique<world::Simulator>(std::move(*w), seed);
   s.map = world::map_of(s.sim->world());
   s.objects = perception::objects_of(s.sim->world());
+  return s;
+}
+
+std::unique_ptr<session::Session> open_session(const std::string& world, const std::vector<std::string>& model_files,
+                                               uint64_t seed) {
+  session::Options so;
+  so.world = world;
+  so.model_files = model_files;
+  so.seed = seed;
+  session::Reply opened;
+  std::unique_ptr<session::Session> s = session::Session::open(so, opened);
+  std::cerr << opened.text;
   return s;
 }
 

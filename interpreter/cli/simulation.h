@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "spbd/perception/perception.h"
+#include "spbd/session/session.h"
 #include "spbd/world/occupancy_grid.h"
 #include "spbd/world/simulator.h"
 
@@ -27,5 +28,10 @@ struct Simulation {
 // simulator with `seed`; nullopt (diagnostics printed) if it cannot be loaded or has no robot.
 std::optional<Simulation> load_simulation(const std::string& command, const std::string& path,
                                           const std::vector<double>& start, uint64_t seed);
+
+// A session on `world` with the models and the seed (the REPL's and the studio's); null
+// (the diagnostics printed) if the world or a model cannot be read.
+std::unique_ptr<session::Session> open_session(const std::string& world, const std::vector<std::string>& model_files,
+                                               uint64_t seed);
 
 }  // namespace spbd::cli

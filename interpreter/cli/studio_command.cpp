@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "cli/commands.h"
+#include "cli/simulation.h"
 #include "spbd/session/session.h"
 #include "spbd/studio/studio.h"
 
@@ -25,13 +26,7 @@ std::atomic<bool> stopping{false};
 extern "C" void on_stop_signal(int) { stopping = true; }
 
 int serve(const StudioOptions& o) {
-  session::Options so;
-  so.world = o.world;
-  so.model_files = o.models;
-  so.seed = o.seed;
-  session::Reply opened;
-  std::unique_ptr<session::Session> s = session::Session::open(so, opened);
-  std::cerr << opened.text;
+  std::unique_ptr<session::Session> s = open_session(o.world, o.models, o.seed);
   if (!s) return kExitDiagnostics;
   studio::Options to;
   to.file = o.file;

@@ -21,14 +21,6 @@ using namespace spbd::tests;
 
 fs::path here() { return fs::path(SPBD_SOURCE_DIR) / "tests" / "edits"; }
 
-std::vector<std::string> lines_of(const std::string& s) {
-  std::vector<std::string> out;
-  std::string line;
-  std::istringstream in(s);
-  while (std::getline(in, line)) out.push_back(line);
-  return out;
-}
-
 // "unchanged", or the lines removed and added (a longest-common-subsequence diff, each
 // line with its number in the old or the new file).
 std::string on_disk(const std::string& before, const std::string& after) {

@@ -1,5 +1,6 @@
-// What the golden tests under tests/ share: reading and writing whole files, running a
-// shell command for its exit status, the files of a folder with one extension, and
+// What the golden tests under tests/ share: reading and writing whole files (and their
+// lines), running a shell command for its exit status, the files of a folder with one
+// extension, and
 // comparing an output with its golden file (or rewriting it, with SPBD_UPDATE_GOLDENS=1).
 #pragma once
 
@@ -26,6 +27,15 @@ inline std::string slurp(const fs::path& p) {
 }
 
 inline void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+// The lines of `s`, without their line ends.
+inline std::vector<std::string> lines_of(const std::string& s) {
+  std::vector<std::string> out;
+  std::string line;
+  std::istringstream in(s);
+  while (std::getline(in, line)) out.push_back(line);
+  return out;
+}
 
 // The exit status of a shell command (-1 if it did not exit).
 inline int run_shell(const std::string& command) {

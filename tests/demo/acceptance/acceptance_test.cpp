@@ -27,20 +27,13 @@ namespace spbd {
 namespace {
 
 namespace fs = std::filesystem;
+using tests::lines_of;
 using tests::run_shell;
 using tests::slurp;
 using tests::spit;
 
 fs::path root() { return fs::path(SPBD_SOURCE_DIR); }
 fs::path here() { return root() / "tests" / "demo" / "acceptance"; }
-
-std::vector<std::string> lines_of(const std::string& s) {
-  std::vector<std::string> out;
-  std::string line;
-  std::istringstream in(s);
-  while (std::getline(in, line)) out.push_back(line);
-  return out;
-}
 
 bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
 bool ends_with(const std::string& s, const std::string& suffix) {
