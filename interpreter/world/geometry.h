@@ -62,15 +62,29 @@ inline bool polygons_overlap(const std::vector<Point2D>& p, const std::vector<Po
   return inside(p, q[0]) || inside(q, p[0]);
 }
 
-// Distance along the ray from `o` in direction (dx, dy) (a unit vector) to segment ab.
-// Segments the ray surely misses are told by the signs and sizes of the numerators,
-// before dividing; the quotients are as they always were for the rest, so that a hit
-// is the same to the last bit.
-inline std::optional<double> ray_hits_segment(Point2D o, double dx, double dy, Point2D a, Point2D b) {
-  double ex = b.x - a.x, ey = b.y - a.y;
-  double den = dx * ey - dy * ex;
+// A segment ab as a ray from `o` sees it, whatever the ray's direction: all that the
+// ray-segment test below computes from o, a and b alone. The beams of a scan share their
+// origin, so this is worked out once per segment and scan instead of once per beam; the
+// test then does the same operations on the same operands, so gives the same bits.
+struct SegmentSeen {
+  double ax, ay;  // a - o
+  double ex, ey;  // b - a
+  double t_num;   // the distance along the ray, times the ray's `den` with the segment
+};
+
+inline SegmentSeen segment_seen(Point2D o, Point2D a, Point2D b) {
+  double ex = b.x - a.x, ey = b.y - a.y, ax = a.x - o.x, ay = a.y - o.y;
+  return {ax, ay, ex, ey, ax * ey - ay * ex};
+}
+
+// Distance along the ray from the segment's `o` in direction (dx, dy) (a unit vector)
+// to the segment. Segments the ray surely misses are told by the signs and sizes of the
+// numerators, before dividing; the quotients are as they always were for the rest, so
+// that a hit is the same to the last bit.
+inline std::optional<double> ray_hits(const SegmentSeen& s, double dx, double dy) {
+  double den = dx * s.ey - dy * s.ex;
   if (std::abs(den) < 1e-15) return std::nullopt;
-  double t_num = (a.x - o.x) * ey - (a.y - o.y) * ex, u_num = (a.x - o.x) * dy - (a.y - o.y) * dx;
+  double t_num = s.t_num, u_num = s.ax * dy - s.ay * dx;
   // Surely negative (far from underflowing to -0), or surely above 1 once divided.
   auto below_0 = [den](double num) { return (num < 0) != (den < 0) && std::abs(num) > 1e-280; };
   if (below_0(t_num) || below_0(u_num) || ((u_num < 0) == (den < 0) && std::abs(u_num) > std::abs(den) * (1 + 1e-12)))
@@ -81,10 +95,30 @@ inline std::optional<double> ray_hits_segment(Point2D o, double dx, double dy, P
   return t;
 }
 
+// Distance along the ray from `o` in direction (dx, dy) (a unit vector) to segment ab.
+inline std::optional<double> ray_hits_segment(Point2D o, double dx, double dy, Point2D a, Point2D b) {
+  return ray_hits(segment_seen(o, a, b), dx, dy);
+}
+
+// The nearest hit of a ray on segments, the first of equal ones (as ray_hits_polygon).
+inline std::optional<double> ray_hits_segments(const SegmentSeen* segments, size_t count, double dx, double dy) {
+  std::optional<double> best;
+  for (size_t i = 0; i < count; ++i)
+    if (auto t = ray_hits(segments[i], dx, dy); t && (!best || *t < *best)) best = t;
+  return best;
+}
+
+// Its edges in order (from each vertex to the next, the last to the first), as seen from o.
+inline size_t polygon_seen(Point2D o, const std::vector<Point2D>& poly, SegmentSeen* out) {
+  for (size_t i = 0; i < poly.size(); ++i) out[i] = segment_seen(o, poly[i], poly[i + 1 == poly.size() ? 0 : i + 1]);
+  return poly.size();
+}
+
 inline std::optional<double> ray_hits_polygon(Point2D o, double dx, double dy, const std::vector<Point2D>& poly) {
   std::optional<double> best;
   for (size_t i = 0; i < poly.size(); ++i)
-    if (auto t = ray_hits_segment(o, dx, dy, poly[i], poly[(i + 1) % poly.size()]); t && (!best || *t < *best)) best = t;
+    if (auto t = ray_hits_segment(o, dx, dy, poly[i], poly[i + 1 == poly.size() ? 0 : i + 1]); t && (!best || *t < *best))
+      best = t;
   return best;
 }
 

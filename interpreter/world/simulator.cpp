@@ -450,6 +450,9 @@ namespace {
 // stays one while robots in front of the walls shorten the ranges.
 constexpr size_t kBeamBlock = 8;
 
+// Footprints of up to this many vertices are seen once per scan (robots' are boxes).
+constexpr size_t kSeenEdges = 8;
+
 void block_maxima(const double* ranges, size_t n, std::vector<double>& maxima) {
   maxima.assign((n + kBeamBlock - 1) / kBeamBlock, 0.0);
   for (size_t b = 0; b < n; ++b) maxima[b / kBeamBlock] = std::max(maxima[b / kBeamBlock], ranges[b]);
@@ -490,13 +493,20 @@ void Simulator::add_robots(const RangerBeams& beams, Pose2D at, double angle_min
       count = beams_within(centre, half, angle_min, increment, n, runs);
     }
     double nearest = std::sqrt(d2) - r;  // of the robot's circle from the sensor
+    // Its edges as seen from the sensor, the origin of all these beams: found once, at
+    // the first beam that may hit it (ray_hits_polygon for a shape of many vertices).
+    const std::vector<Point2D>& shape = robot_shapes_[j];
+    SegmentSeen seen[kSeenEdges];
+    size_t edges = 0;
     for (int run = 0; run < count; ++run) {
       if (nearest > longest(range_maxima_, runs[run][0], runs[run][1])) continue;
       for (size_t b = runs[run][0]; b <= runs[run][1]; ++b) {
         const RayQuery& ray = beams.rays[first + b];
         double& best = ranges[b];
         if (nearest > best + 1e-9 || !ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, r)) continue;
-        if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, robot_shapes_[j]); t && *t < best) best = *t;
+        if (edges == 0 && shape.size() <= kSeenEdges) edges = polygon_seen({at.x, at.y}, shape, seen);
+        auto t = edges > 0 ? ray_hits_segments(seen, edges, ray.dx, ray.dy) : ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape);
+        if (t && *t < best) best = *t;
       }
     }
   }
