@@ -56,7 +56,8 @@ struct RayCaster::Walk {
   size_t index;           // of the ray
 };
 
-RayCaster::RayCaster(const OccupancyGrid& grid) : grid_(&grid), width_(grid.width()), height_(grid.height()) {
+RayCaster::RayCaster(const OccupancyGrid& grid)
+    : grid_(&grid), width_(grid.width()), height_(grid.height()), inv_resolution_(1.0 / grid.resolution()) {
   if (width_ == 0 || height_ == 0) return;
   cv::Mat distance = distance_to_walls(grid);
   field_.resize(static_cast<size_t>(width_) * static_cast<size_t>(height_));
@@ -88,8 +89,9 @@ double RayCaster::cast(double x, double y, double dx, double dy, double max_rang
 
 // Sets up the walk of a ray; false if it misses the grid (or the grid is empty).
 // Outside the grid all is free: a ray from outside starts where it enters the grid.
-bool RayCaster::start(const RayQuery& ray, Walk& w) const {
-  const double inv = 1.0 / grid_->resolution();
+// Inlined into cast(), as advance() is: a call costs a sixth of a move.
+[[gnu::always_inline]] inline bool RayCaster::start(const RayQuery& ray, Walk& w) const {
+  const double inv = inv_resolution_;
   w.gx = (ray.x - grid_->origin_x()) * inv, w.gy = (ray.y - grid_->origin_y()) * inv;
   w.dx = ray.dx, w.dy = ray.dy, w.t_max = ray.max_range * inv;
   w.inv_dx = ray.dx != 0 ? 1 / ray.dx : kInfinity, w.inv_dy = ray.dy != 0 ? 1 / ray.dy : kInfinity;
@@ -122,7 +124,7 @@ bool RayCaster::start(const RayQuery& ray, Walk& w) const {
 // origin (no sum of steps to drift). False when the walk is over: w.t is then where
 // the ray enters a wall, or infinite. Written without branches but the last, so that
 // several walks interleave well.
-bool RayCaster::advance(Walk& w) const {
+[[gnu::always_inline]] inline bool RayCaster::advance(Walk& w) const {
   uint8_t c = cell(w.cx, w.cy);
   if (c == 0) {
     // The exact crossing into the wall: one division from the origin.

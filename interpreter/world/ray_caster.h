@@ -37,6 +37,7 @@ class RayCaster {
 
   const OccupancyGrid* grid_ = nullptr;
   int width_ = 0, height_ = 0;
+  double inv_resolution_ = 0;  // 1 / the grid's resolution, divided once
   // Per cell: 0 in a wall, else 1 + the whole cells a ray may leap from anywhere in the
   // cell without entering a wall (at most 254): one byte a cell, to stay in cache.
   std::vector<uint8_t> field_;

@@ -27,6 +27,8 @@ struct Simulator::RangerBeams {
   Pose2D pose;                   // where the robot was when they were cast
   std::vector<Pose2D> sensor_at; // each ranger's pose in the world
   std::vector<size_t> first;     // each ranger's first beam
+  std::vector<size_t> lone;      // the beams of the rangers of one beam each (sonars) ...
+  std::vector<double> lone_offset;  // ... and a bound on their sensors' distance from the robot's origin
   std::vector<RayQuery> rays;    // in the world
   std::vector<double> walls;     // range to the walls along each (cut short: at least the near hit)
   size_t near = 0;               // the first `near` of the nearby robots are in near_hits
@@ -316,7 +318,7 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i) const {
   // directions: the same angles, so the same cosines and sines.
   bool had_beams = b.cast;
   std::vector<Pose2D> was_at = std::move(b.sensor_at);
-  b.first.clear(), b.sensor_at.clear();
+  b.first.clear(), b.sensor_at.clear(), b.lone.clear(), b.lone_offset.clear();
   b.jittered = false;
   size_t beam = 0;
   for (const auto& s : world_.robots[i].description.sensors) {
@@ -328,6 +330,7 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i) const {
     size_t ranger = b.first.size();
     bool same_heading = had_beams && s.noise.angular == 0 && was_at[ranger].yaw == at.yaw;
     b.first.push_back(beam), b.sensor_at.push_back(at);
+    if (n == 1) b.lone.push_back(beam), b.lone_offset.push_back(std::hypot(at.x - pose.x, at.y - pose.y) + 1e-9);
     if (b.rays.size() < beam + static_cast<size_t>(n)) b.rays.resize(beam + static_cast<size_t>(n));
     for (int k = 0; k < n; ++k, ++beam) {
       RayQuery& ray = b.rays[beam];
@@ -365,10 +368,10 @@ void Simulator::cut_at_near_robots(RangerBeams& b) const {
     if (!is_ranger(s)) continue;
     int n = std::max(1, s.samples);
     double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
-    size_t first = b.first[ranger];
-    add_robots(b, b.sensor_at[ranger], angle_min, increment, &b.near_hits[first], static_cast<size_t>(n), first, 0, b.near);
-    ++ranger;
+    size_t first = b.first[ranger++];
+    if (n > 1) add_robots(b, b.sensor_at[ranger - 1], angle_min, increment, &b.near_hits[first], static_cast<size_t>(n), first, 0, b.near);
   }
+  add_robots_to_lone_beams(b, b.near_hits.data(), 0, b.near);
   b.cut = b.rays;
   for (size_t k = 0; k < b.rays.size(); ++k) {
     double hit = b.near_hits[k];
@@ -396,13 +399,13 @@ void Simulator::find_nearby(size_t i) const {
   }
 }
 
-// Objects in front of the walls along the beams [first, first + n) (ranges_ from 0).
+// Objects in front of the walls along the beams [first, first + n) (in ranges_).
 void Simulator::add_objects(const RangerBeams& beams, size_t first, size_t n) const {
   for (uint32_t k : nearby_objects_) {
     Point2D c{object_poses_[k].x, object_poses_[k].y};
     for (size_t b = 0; b < n; ++b) {
       const RayQuery& ray = beams.rays[first + b];
-      double& best = ranges_[b];
+      double& best = ranges_[first + b];
       if (!ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, object_radius_[k])) continue;
       for (const auto& shape : object_shapes_[k])
         if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape); t && *t < best) best = *t;
@@ -512,6 +515,29 @@ void Simulator::add_robots(const RangerBeams& beams, Pose2D at, double angle_min
   }
 }
 
+// Other robots along the beams of the rangers that cast one beam each (sonars, their
+// ranges in ranges[beam]), all in one pass over the nearby robots [begin, end), nearest
+// first. Each beam meets the robots in the order add_robots would give them, and the
+// same tests decide (ray_near_circle, then the polygon); what add_robots skips sooner
+// (robots past the beam's reach, or whose circle is beyond it) could not shorten it.
+void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, double* ranges, size_t begin, size_t end) const {
+  if (beams.lone.empty()) return;
+  // From the robot's origin to anything these beams reach (as add_robots bounds it).
+  double reach = 0;
+  for (size_t m = 0; m < beams.lone.size(); ++m) reach = std::max(reach, ranges[beams.lone[m]] + beams.lone_offset[m]);
+  reach += largest_robot_radius_;
+  for (size_t k = begin; k < end && nearby_robots_[k].distance <= reach; ++k) {
+    size_t j = nearby_robots_[k].index;
+    Point2D c{bodies_[j].pose.x, bodies_[j].pose.y};
+    for (size_t beam : beams.lone) {
+      const RayQuery& ray = beams.rays[beam];
+      double& best = ranges[beam];
+      if (!ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, robot_radius_[j])) continue;
+      if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, robot_shapes_[j]); t && *t < best) best = *t;
+    }
+  }
+}
+
 // A uniform draw in [0, 1) that depends only on the seed, the step, the robot, its beam
 // and which draw it is (SplitMix64's mixing): a frame is the same however often and in
 // whatever order the robots sense, and no other draw of the simulator moves.
@@ -533,7 +559,7 @@ void Simulator::add_noise(size_t i, const robot::SensorDescription& s, size_t fi
   const auto& noise = s.noise;
   if (noise.constant == 0 && noise.proportional == 0) return;
   for (size_t b = 0; b < n; ++b) {
-    double& r = ranges_[b];
+    double& r = ranges_[first + b];
     if (r >= s.range_max) continue;
     double error = r * noise.proportional * (2 * noise_uniform(i, first + b, 1) - 1);
     if (noise.constant != 0) {
@@ -544,8 +570,29 @@ void Simulator::add_noise(size_t i, const robot::SensorDescription& s, size_t fi
   }
 }
 
+// What robot i's rangers see before noise, every beam of them in ranges_: the walls,
+// the robots near and far, the objects. Each beam meets them in the same order as it
+// always has (walls, near robots, objects, the other robots nearest first).
+void Simulator::see(size_t i) const {
+  const RangerBeams& beams = ranger_beams_[i];
+  ranges_.assign(beams.walls.begin(), beams.walls.end());
+  if (beams.near > 0)
+    for (size_t k = 0; k < ranges_.size(); ++k) ranges_[k] = std::min(ranges_[k], beams.near_hits[k]);
+  size_t ranger = 0;
+  for (const auto& s : world_.robots[i].description.sensors) {
+    if (!is_ranger(s)) continue;
+    int n = std::max(1, s.samples);
+    size_t first = beams.first[ranger++], count = static_cast<size_t>(n);
+    add_objects(beams, first, count);
+    if (n > 1)
+      add_robots(beams, beams.sensor_at[ranger - 1], -s.fov / 2, s.fov / (n - 1), &ranges_[first], count, first, beams.near,
+                 nearby_robots_.size());
+  }
+  add_robots_to_lone_beams(beams, ranges_.data(), beams.near, nearby_robots_.size());
+}
+
 // Ranger `ranger` (the how-manyth of robot i's lasers and sonars) of robot i, whose
-// beams and nearby things sense() has found.
+// beams see() has followed.
 robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s, size_t ranger) const {
   robot::RangeScan out;
   out.sensor = s.name;
@@ -555,17 +602,10 @@ robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s, si
   int n = std::max(1, s.samples);
   out.angle_min = n > 1 ? -s.fov / 2 : 0;
   out.angle_increment = n > 1 ? s.fov / (n - 1) : 0;
-  const RangerBeams& beams = ranger_beams_[i];
-  size_t first = beams.first[ranger], count = static_cast<size_t>(n);
-  ranges_.assign(beams.walls.begin() + static_cast<ptrdiff_t>(first), beams.walls.begin() + static_cast<ptrdiff_t>(first + count));
-  if (beams.near > 0)
-    for (size_t b = 0; b < count; ++b) ranges_[b] = std::min(ranges_[b], beams.near_hits[first + b]);
-  add_objects(beams, first, count);
-  add_robots(beams, beams.sensor_at[ranger], out.angle_min, out.angle_increment, ranges_.data(), count, first, beams.near,
-             nearby_robots_.size());
+  size_t first = ranger_beams_[i].first[ranger], count = static_cast<size_t>(n);
   add_noise(i, s, first, count);
   out.ranges.resize(count);
-  for (size_t b = 0; b < count; ++b) out.ranges[b] = static_cast<float>(std::max(ranges_[b], s.range_min));
+  for (size_t b = 0; b < count; ++b) out.ranges[b] = static_cast<float>(std::max(ranges_[first + b], s.range_min));
   return out;
 }
 
@@ -606,7 +646,7 @@ robot::SensorFrame Simulator::sense(size_t i) const {
   const auto& sensors = world_.robots[i].description.sensors;
   size_t rangers = 0;
   for (const auto& s : sensors) rangers += is_ranger(s);
-  if (rangers > 0) find_nearby(i), ranger_beams(i);
+  if (rangers > 0) find_nearby(i), ranger_beams(i), see(i);
   f.scans.reserve(rangers);
   size_t ranger = 0;
   for (const auto& s : sensors) {

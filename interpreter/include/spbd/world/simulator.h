@@ -58,11 +58,13 @@ class Simulator {
   robot::SensorFrame sense(size_t robot_index) const;
   const RangerBeams& ranger_beams(size_t robot_index) const;
   void find_nearby(size_t robot_index) const;
+  void see(size_t robot_index) const;
   robot::RangeScan scan(size_t robot_index, const robot::SensorDescription& sensor, size_t ranger) const;
   void add_objects(const RangerBeams& beams, size_t first_beam, size_t count) const;
   void cut_at_near_robots(RangerBeams& beams) const;
   void add_robots(const RangerBeams& beams, Pose2D sensor_at, double angle_min, double increment, double* ranges,
                   size_t count, size_t first_beam, size_t begin, size_t end) const;
+  void add_robots_to_lone_beams(const RangerBeams& beams, double* ranges, size_t begin, size_t end) const;
   void add_noise(size_t robot_index, const robot::SensorDescription& sensor, size_t first_beam, size_t count) const;
   std::vector<robot::FiducialDetection> fiducials(size_t robot_index, const robot::SensorDescription& s) const;
   // The nearest hit along a ray: walls, objects (but `skip_object`) and other robots.
@@ -87,7 +89,7 @@ class Simulator {
   uint64_t steps_ = 0;
   // What sensing keeps between calls (so a Simulator is not for use from two threads):
   // each robot's ranger beams and their ranges to the walls, reused while it has not
-  // moved; the robots and objects near the one sensing; a scan's ranges as worked on.
+  // moved; the robots and objects near the one sensing; its beams' ranges as worked on.
   mutable std::vector<RangerBeams> ranger_beams_;
   mutable std::vector<Nearby> nearby_robots_;
   mutable std::vector<uint32_t> nearby_objects_;
