@@ -30,6 +30,17 @@ inline Pose2D compose(const Pose2D& a, const Pose2D& b) {
   return {p.x, p.y, normalize_angle(a.yaw + b.yaw)};
 }
 
+// A pose and its heading's cosine and sine, for composing many poses onto it (a robot's
+// sensors): compose()'s arithmetic, in the same order, without a cosine and sine each.
+struct Frame {
+  Pose2D pose;
+  double c, s;
+  explicit Frame(const Pose2D& p) : pose(p), c(std::cos(p.yaw)), s(std::sin(p.yaw)) {}
+  Pose2D compose(const Pose2D& b) const {
+    return {pose.x + c * b.x - s * b.y, pose.y + s * b.x + c * b.y, normalize_angle(pose.yaw + b.yaw)};
+  }
+};
+
 inline std::vector<Point2D> transform(const Pose2D& pose, const std::vector<Point2D>& shape) {
   std::vector<Point2D> out;
   out.reserve(shape.size());
@@ -85,10 +96,12 @@ inline std::optional<double> ray_hits(const SegmentSeen& s, double dx, double dy
   double den = dx * s.ey - dy * s.ex;
   if (std::abs(den) < 1e-15) return std::nullopt;
   double t_num = s.t_num, u_num = s.ax * dy - s.ay * dx;
-  // Surely negative (far from underflowing to -0), or surely above 1 once divided.
-  auto below_0 = [den](double num) { return (num < 0) != (den < 0) && std::abs(num) > 1e-280; };
-  if (below_0(t_num) || below_0(u_num) || ((u_num < 0) == (den < 0) && std::abs(u_num) > std::abs(den) * (1 + 1e-12)))
-    return std::nullopt;
+  // Surely negative once divided (far from underflowing to -0), or surely above 1: the
+  // numerators' signs and sizes against den's, told with den's sign taken off them (a
+  // product by +-1, exact): `t_num * sign < -1e-280` is "t_num's sign is not den's and
+  // |t_num| > 1e-280", and so on, the same decisions as comparing signs one by one.
+  double sign = den < 0 ? -1.0 : 1.0;
+  if (t_num * sign < -1e-280 || u_num * sign < -1e-280 || u_num * sign > std::abs(den) * (1 + 1e-12)) return std::nullopt;
   double t = t_num / den;  // along the ray
   double u = u_num / den;  // along the segment
   if (t < 0 || u < 0 || u > 1) return std::nullopt;

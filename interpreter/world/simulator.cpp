@@ -321,9 +321,10 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i) const {
   b.first.clear(), b.sensor_at.clear(), b.lone.clear(), b.lone_offset.clear();
   b.jittered = false;
   size_t beam = 0;
+  const Frame robot_frame(pose);
   for (const auto& s : world_.robots[i].description.sensors) {
     if (!is_ranger(s)) continue;
-    Pose2D at = compose(pose, s.mount);
+    Pose2D at = robot_frame.compose(s.mount);
     int n = std::max(1, s.samples);
     double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
     double spacing = s.fov / std::max(n - 1, 1);  // Stage's, for bearing noise
@@ -529,9 +530,12 @@ void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, double* range
   for (size_t k = begin; k < end && nearby_robots_[k].distance <= reach; ++k) {
     size_t j = nearby_robots_[k].index;
     Point2D c{bodies_[j].pose.x, bodies_[j].pose.y};
-    for (size_t beam : beams.lone) {
+    for (size_t m = 0; m < beams.lone.size(); ++m) {
+      size_t beam = beams.lone[m];
       const RayQuery& ray = beams.rays[beam];
       double& best = ranges[beam];
+      // Beyond this beam's reach (add_robots' bound, for this beam alone)?
+      if (nearby_robots_[k].distance > best + beams.lone_offset[m] + largest_robot_radius_) continue;
       if (!ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, robot_radius_[j])) continue;
       if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, robot_shapes_[j]); t && *t < best) best = *t;
     }

@@ -4,8 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <random>
+
+#include "world/geometry.h"
 
 namespace spbd::world {
 namespace {
@@ -291,6 +296,88 @@ TEST(Simulator, ALaserAllAroundSeesARobotBehindAtBothEndsOfItsScan) {
   EXPECT_NEAR(s.ranges[360], front_of_r1, 1e-6);
   EXPECT_NEAR(s.ranges[1], front_of_r1 / std::cos(1 * kDeg), 1e-6);
   EXPECT_NEAR(s.ranges[359], front_of_r1 / std::cos(1 * kDeg), 1e-6);
+}
+
+// Sonars (rangers of one beam each) meet other robots in one pass over them; each beam
+// must still read the nearest of wall and robots, for robots near (walls cast up to
+// them) and far, and the laser must read as it does without the sonars.
+TEST(Simulator, SonarsSeeRobotsNearAndFarWhereTheGeometrySays) {
+  World w = room();
+  w.robots.push_back(instant(pioneer_at({0, 0, 0})));
+  RobotSpec near = pioneer_at({1.2, 0, 90 * kDeg}), far = pioneer_at({0, 3.5, 0});
+  near.description.name = "near", far.description.name = "far";
+  w.robots.push_back(near), w.robots.push_back(far);
+  World without_sonars = w;
+  using K = robot::SensorDescription::Kind;
+  auto sonar = [](const char* name, Pose2D mount) { return robot::SensorDescription{K::Sonar, name, mount, 0.0, 5.0, 15 * kDeg, 1}; };
+  auto& sensors = w.robots[0].description.sensors;
+  sensors.push_back(sonar("ahead", {0.17, 0, 0}));
+  sensors.push_back(sonar("left", {0.075, 0.13, 90 * kDeg}));
+  sensors.push_back(sonar("behind", {-0.25, 0, 180 * kDeg}));
+  sensors.push_back(sonar("right", {0.075, -0.13, -90 * kDeg}));
+  Simulator sim(w, 1), plain(without_sonars, 1);
+  for (int step = 0; step < 3; ++step) {  // moving, then standing still
+    double x = sim.true_pose(0).x;
+    robot::SensorFrame f = sim.robot(0).sense();
+    ASSERT_EQ(f.scans.size(), 5u);
+    EXPECT_NEAR(f.scans[1].ranges[0], 1.2 - 0.1905 - (x + 0.17), 1e-6);  // near's flank, 1.2 m ahead
+    EXPECT_NEAR(f.scans[2].ranges[0], 3.5 - 0.1905 - 0.13, 1e-6);       // far's flank, 3.5 m to the left
+    EXPECT_EQ(f.scans[3].ranges[0], 5.0f);                               // the walls are 9.7 m off
+    EXPECT_EQ(f.scans[4].ranges[0], 5.0f);
+    EXPECT_EQ(f.scans[0].ranges, plain.robot(0).sense().scans[0].ranges);
+    float speed = step == 0 ? 0.1f : 0.0f;
+    sim.robot(0).act({speed, 0}), plain.robot(0).act({speed, 0});
+    sim.step(), plain.step();
+  }
+}
+
+// The ray-segment test as it was before its rejections were rewritten (signs compared
+// one by one), to check that the rewriting decides alike.
+std::optional<double> ray_hits_segment_as_before(Point2D o, double dx, double dy, Point2D a, Point2D b) {
+  double ex = b.x - a.x, ey = b.y - a.y;
+  double den = dx * ey - dy * ex;
+  if (std::abs(den) < 1e-15) return std::nullopt;
+  double t_num = (a.x - o.x) * ey - (a.y - o.y) * ex, u_num = (a.x - o.x) * dy - (a.y - o.y) * dx;
+  auto below_0 = [den](double num) { return (num < 0) != (den < 0) && std::abs(num) > 1e-280; };
+  if (below_0(t_num) || below_0(u_num) || ((u_num < 0) == (den < 0) && std::abs(u_num) > std::abs(den) * (1 + 1e-12)))
+    return std::nullopt;
+  double t = t_num / den, u = u_num / den;
+  if (t < 0 || u < 0 || u > 1) return std::nullopt;
+  return t;
+}
+
+std::optional<uint64_t> bits(std::optional<double> t) {
+  return t ? std::optional<uint64_t>(std::bit_cast<uint64_t>(*t)) : std::nullopt;
+}
+
+// A polygon's edges seen once from a scan's origin give every beam the hit it gets
+// alone, to the bit, and that is the hit the test gave before its rewriting; rays
+// through vertices and along edges included.
+TEST(Simulator, EdgesSeenOnceFromTheSensorGiveEachBeamItsOwnHitToTheBit) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> coord(-3, 3), angle(-std::numbers::pi, std::numbers::pi);
+  int hits = 0;
+  for (int shape = 0; shape < 200; ++shape) {
+    std::vector<Point2D> poly;
+    for (int k = 0; k < 3 + shape % 4; ++k) poly.push_back({coord(rng), coord(rng)});
+    Point2D o = shape % 5 == 0 ? poly[0] : Point2D{coord(rng), coord(rng)};
+    SegmentSeen seen[8];
+    size_t edges = polygon_seen(o, poly, seen);
+    for (int beam = 0; beam < 200; ++beam) {
+      double a = beam < 100 ? angle(rng) : std::atan2(poly[beam % poly.size()].y - o.y, poly[beam % poly.size()].x - o.x);
+      double dx = std::cos(a), dy = std::sin(a);
+      auto alone = ray_hits_polygon(o, dx, dy, poly);
+      ASSERT_EQ(bits(ray_hits_segments(seen, edges, dx, dy)), bits(alone));
+      std::optional<double> before;
+      for (size_t i = 0; i < poly.size(); ++i)
+        if (auto t = ray_hits_segment_as_before(o, dx, dy, poly[i], poly[(i + 1) % poly.size()]); t && (!before || *t < *before))
+          before = t;
+      ASSERT_EQ(bits(alone), bits(before));
+      hits += alone.has_value();
+    }
+  }
+  EXPECT_GT(hits, 5000);  // many rays hit, many miss
+  EXPECT_LT(hits, 35000);
 }
 
 // A robot at the centre of the room, its laser's ranges against the wall ahead: over
