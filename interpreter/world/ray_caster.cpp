@@ -89,8 +89,9 @@ double RayCaster::cast(double x, double y, double dx, double dy, double max_rang
 
 // Sets up the walk of a ray; false if it misses the grid (or the grid is empty).
 // Outside the grid all is free: a ray from outside starts where it enters the grid.
-// Inlined into cast(), as advance() is: a call costs a sixth of a move.
-[[gnu::always_inline]] inline bool RayCaster::start(const RayQuery& ray, Walk& w) const {
+// (Not forced inline into cast(), nor advance(): that took a sixth of the instructions
+// of a move away but made the walk slower by CPU time, Dec 15 2026.)
+bool RayCaster::start(const RayQuery& ray, Walk& w) const {
   const double inv = inv_resolution_;
   w.gx = (ray.x - grid_->origin_x()) * inv, w.gy = (ray.y - grid_->origin_y()) * inv;
   w.dx = ray.dx, w.dy = ray.dy, w.t_max = ray.max_range * inv;
@@ -124,7 +125,7 @@ double RayCaster::cast(double x, double y, double dx, double dy, double max_rang
 // origin (no sum of steps to drift). False when the walk is over: w.t is then where
 // the ray enters a wall, or infinite. Written without branches but the last, so that
 // several walks interleave well.
-[[gnu::always_inline]] inline bool RayCaster::advance(Walk& w) const {
+bool RayCaster::advance(Walk& w) const {
   uint8_t c = cell(w.cx, w.cy);
   if (c == 0) {
     // The exact crossing into the wall: one division from the origin.
