@@ -159,11 +159,14 @@ std::optional<std::string> LiveDriver::take_failure() {
   return f;
 }
 
-std::vector<robot::Point2D> LiveDriver::waypoints_ahead() const {
-  std::vector<robot::Point2D> ahead;
-  if (state_->current && state_->current->waypoint) ahead.push_back(state_->waypoints[*state_->current->waypoint]);
-  for (const Order& o : state_->queue)
-    if (o.waypoint) ahead.push_back(state_->waypoints[*o.waypoint]);
+std::vector<WaypointAhead> LiveDriver::waypoints_ahead() const {
+  const State& s = *state_;
+  std::vector<WaypointAhead> ahead;
+  auto add = [&](const Order& o) {
+    if (o.waypoint) ahead.push_back({*o.waypoint, s.waypoints[*o.waypoint]});
+  };
+  if (s.current) add(*s.current);
+  for (const Order& o : s.queue) add(o);
   return ahead;
 }
 

@@ -80,7 +80,13 @@ TEST(LiveDriver, AGotoIsAWaypointPointedAtAndCompilesToAchieveAt) {
   Live live;
   ASSERT_FALSE(live.driver.give("goto", {1, 0}));
   ASSERT_FALSE(live.driver.give("goto", {1, 1}));
-  EXPECT_EQ(live.driver.waypoints_ahead().size(), 2u);
+  std::vector<WaypointAhead> ahead = live.driver.waypoints_ahead();
+  ASSERT_EQ(ahead.size(), 2u);
+  EXPECT_EQ(ahead[0].index, 0u);
+  EXPECT_EQ(ahead[0].point.x, 1);
+  EXPECT_EQ(ahead[0].point.y, 0);
+  EXPECT_EQ(ahead[1].index, 1u);
+  EXPECT_EQ(ahead[1].point.y, 1);
   live.until_idle();
   EXPECT_TRUE(live.driver.waypoints_ahead().empty());
   const Recording& r = live.recorder.finish();
@@ -110,6 +116,30 @@ TEST(LiveDriver, AWaypointMovedOnTheWayIsWhereTheRobotGoesAndWhatItRecords) {
   EXPECT_NE(compile(r, "moved", "m.json").find("achieve at(1.00, 1.00)"), std::string::npos);
   EXPECT_EQ(*live.driver.repoint(0, {0, 0}), "waypoint 0 was reached already");
   EXPECT_EQ(*live.driver.repoint(5, {0, 0}), "there is no waypoint 5");
+}
+
+// The page drags a drawn waypoint by the number it is given: the gotos' own count (other
+// commands between them take no number), still right once the first has been reached.
+TEST(LiveDriver, TheWaypointsAheadKeepTheNumbersRepointKnowsThemBy) {
+  Live live;
+  ASSERT_FALSE(live.driver.give("goto", {1, 0}));
+  ASSERT_FALSE(live.driver.give("turn_by", {std::numbers::pi / 2}));
+  ASSERT_FALSE(live.driver.give("goto", {1, 1.5}));
+  int ticks = 0;
+  while (live.driver.waypoints_ahead().size() == 2 && ++ticks < 500) live.recorder.tick();
+  std::vector<WaypointAhead> ahead = live.driver.waypoints_ahead();
+  ASSERT_EQ(ahead.size(), 1u);
+  EXPECT_EQ(ahead[0].index, 1u);
+  EXPECT_EQ(ahead[0].point.y, 1.5);
+  ASSERT_FALSE(live.driver.repoint(ahead[0].index, {0.5, 1}));
+  ahead = live.driver.waypoints_ahead();
+  ASSERT_EQ(ahead.size(), 1u);
+  EXPECT_EQ(ahead[0].index, 1u);
+  EXPECT_EQ(ahead[0].point.x, 0.5);
+  EXPECT_EQ(ahead[0].point.y, 1);
+  live.until_idle();
+  robot::Pose2D p = live.robot.pose();
+  EXPECT_LT(std::hypot(p.x - 0.5, p.y - 1), 0.1);
 }
 
 TEST(LiveDriver, CancellingDropsWhatWasQueuedAndStopsTheRobot) {

@@ -102,8 +102,9 @@ Reply Session::show() const {
     const demo::Recording& r = impl_->demo->recorder->recording();
     out += "demonstrating: recording to " + impl_->demo->path + " (" + std::to_string(r.transitions.size()) +
            " transitions, " + std::to_string(r.commands.size()) + " commands so far)\n";
-    std::vector<robot::Point2D> ahead = impl_->demo->driver->waypoints_ahead();
-    for (const robot::Point2D& p : ahead) out += "  heading for (" + number_text(p.x) + ", " + number_text(p.y) + ")\n";
+    for (const demo::WaypointAhead& w : impl_->demo->driver->waypoints_ahead())
+      out += "  heading for waypoint " + std::to_string(w.index) + " at (" + number_text(w.point.x) + ", " +
+             number_text(w.point.y) + ")\n";
   }
   if (impl_->playback) {
     out += "running:\n";

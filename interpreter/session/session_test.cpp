@@ -178,6 +178,10 @@ TEST(Session, ADemonstrationDrivenLiveIsRecordedSavedAndCompiledIntoATask) {
   EXPECT_EQ(s->demo_path(), (folder / "demo_1.json").string());
   EXPECT_EQ(s->running_task(), "demo");
   ASSERT_TRUE(s->drive("goto", {2, 0}).ok);
+  // The page is told each waypoint ahead with the number it repoints it by.
+  auto robot = nlohmann::json::parse(s->robot_json(false));
+  EXPECT_EQ(robot["waypoints"], nlohmann::json::parse(R"([{"index": 0, "x": 2.0, "y": 0.0}])")) << robot.dump();
+  EXPECT_NE(s->show().text.find("  heading for waypoint 0 at (2, 0)\n"), std::string::npos) << s->show().text;
   r = s->advance({});
   EXPECT_TRUE(r.ok) << r.text;
   EXPECT_NEAR(s->pose().x, 2, 0.1);

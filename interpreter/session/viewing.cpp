@@ -35,6 +35,14 @@ json points_json(const std::vector<robot::Point2D>& points) {
   return out;
 }
 
+// The waypoints ahead as {"index", "x", "y"}: the index is what /api/demo/repoint takes.
+json waypoints_json(const std::vector<demo::WaypointAhead>& ahead) {
+  json out = json::array();
+  for (const demo::WaypointAhead& w : ahead)
+    out.push_back({{"index", w.index}, {"x", std::round(w.point.x * 1000) / 1000}, {"y", std::round(w.point.y * 1000) / 1000}});
+  return out;
+}
+
 // The smallest change that turns `before` into `after`: their common ends left alone.
 syntax::TextChange change_between(const std::string& before, const std::string& after) {
   size_t head = 0;
@@ -209,7 +217,7 @@ std::string Session::robot_json(bool laser) const {
               {"running", running()}, {"task", running_task()}, {"version", s.version}};
   out["where"] = s.playback ? json(s.playback->where()) : json::array();
   out["demonstrating"] = s.demo != nullptr;
-  if (s.demo) out["waypoints"] = points_json(s.demo->driver->waypoints_ahead());
+  if (s.demo) out["waypoints"] = waypoints_json(s.demo->driver->waypoints_ahead());
   json moving = json::array();
   for (size_t i = 0; i < s.sim.world().objects.size(); ++i)
     if (s.sim.world().objects[i].motion) {

@@ -132,6 +132,13 @@ std::unique_ptr<Driver> drive_to_waypoints(std::vector<robot::Point2D> waypoints
 std::unique_ptr<Driver> drive_by_script(DriveScript script, MotorSpeeds speeds = {});
 std::unique_ptr<Driver> drive_by_log(VelocityLog log);
 
+// A waypoint given and not yet reached, with the number repoint() knows it by (0 for the
+// first goto given, in the order given), so that a page can tell which one a finger drags.
+struct WaypointAhead {
+  size_t index = 0;
+  robot::Point2D point;
+};
+
 // Driven live, by commands given while the recording runs: the REPL's goto, forward and
 // turn, the studio's taps and drags. Each command is carried out in turn (goto through a
 // planned path, as a waypoint; move_by, turn_by and turn_to through their controllers;
@@ -156,7 +163,7 @@ class LiveDriver : public Driver {
   // The reason the last command failed (a goto that found no way), once.
   std::optional<std::string> take_failure();
   // Where the robot is headed: the waypoints given and not yet reached, in order.
-  std::vector<robot::Point2D> waypoints_ahead() const;
+  std::vector<WaypointAhead> waypoints_ahead() const;
 
   DriveCommand next(const robot::SensorFrame& frame, double now) override;
   void describe(RecordingHeader& header) const override;
