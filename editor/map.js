@@ -1,10 +1,12 @@
 // The overhead view: the world drawn on a canvas (grid, walls, objects with names, the
 // robot with its heading and trail, the laser, transition dots), panned and zoomed with
 // two fingers or the wheel. A tap (a touch that hardly moved) is reported in world
-// coordinates, or as the dot it hit.
+// coordinates, or as the dot it hit; a finger put on a demonstration's waypoint ahead
+// drags it, and where it is let go is reported with the waypoint's index.
 
 const DOT_RADIUS = 11;       // px drawn; the touch target is twice as wide (44 px)
 const TAP_SLOP = 10;         // px a finger may move and still tap
+const WAYPOINT_RADIUS = 9;   // px drawn; the touch target is 44 px wide, as a dot's
 
 // Stage's X11 colour names that CSS lacks (gray30 ...); the rest CSS knows.
 function cssColour(name) {
@@ -14,11 +16,12 @@ function cssColour(name) {
 }
 
 export class MapView {
-  constructor(canvas, { onTap, onDot }) {
+  constructor(canvas, { onTap, onDot, onDrag }) {
     this.canvas = canvas;
     this.ctx = canvas.getContext('2d');
     this.onTap = onTap;
     this.onDot = onDot;
+    this.onDrag = onDrag;                    // ({index, x, y}) once a dragged waypoint is let go
     this.view = { x: 0, y: 0, scale: 50 };   // world point at the canvas centre, px per metre
     this.world = null;
     this.walls = null;                       // the grid's occupied cells, drawn once
@@ -29,6 +32,7 @@ export class MapView {
     this.dots = [];                          // {x, y, a, colour, label, key}
     this.selectedDot = null;
     this.target = null;                      // the last tapped point
+    this.moved = null;                       // {index, x, y}: a waypoint dragged, shown there until the server has it
     this.pointers = new Map();
     this.gesture = null;
     this.listen();
@@ -179,18 +183,28 @@ export class MapView {
     c.stroke();
   }
 
+  // The waypoints not yet reached ({index, x, y}), the one dragged where the finger has it.
+  waypointsAhead() {
+    const ahead = (this.robot && this.robot.waypoints) || [];
+    const held = (this.gesture && this.gesture.kind === 'drag') ? this.gesture : this.moved;
+    return ahead.map((w) => (held && held.index === w.index ? { index: w.index, x: held.x, y: held.y } : w));
+  }
+
   // A demonstration's path ahead: from the robot through the waypoints not yet reached.
   drawWaypoints() {
-    const ahead = (this.robot && this.robot.waypoints) || [];
+    const ahead = this.waypointsAhead();
     if (!ahead.length) return;
     const c = this.ctx, from = this.toScreen(this.robot.pose.x, this.robot.pose.y);
+    const dragging = this.gesture && this.gesture.kind === 'drag' ? this.gesture.index : null;
     c.setLineDash([8, 6]); c.strokeStyle = '#00897b'; c.lineWidth = 2;
     c.beginPath(); c.moveTo(from.x, from.y);
-    for (const [x, y] of ahead) { const s = this.toScreen(x, y); c.lineTo(s.x, s.y); }
+    for (const w of ahead) { const s = this.toScreen(w.x, w.y); c.lineTo(s.x, s.y); }
     c.stroke(); c.setLineDash([]);
-    ahead.forEach(([x, y], k) => {
-      const s = this.toScreen(x, y);
-      c.beginPath(); c.arc(s.x, s.y, 9, 0, 2 * Math.PI); c.fillStyle = '#00897b'; c.fill();
+    ahead.forEach((w, k) => {
+      const s = this.toScreen(w.x, w.y), held = w.index === dragging;
+      c.beginPath(); c.arc(s.x, s.y, held ? WAYPOINT_RADIUS + 5 : WAYPOINT_RADIUS, 0, 2 * Math.PI);
+      c.fillStyle = '#00897b'; c.fill();
+      if (held) { c.lineWidth = 3; c.strokeStyle = '#000'; c.stroke(); }
       c.fillStyle = 'white'; c.font = 'bold 11px system-ui'; c.textAlign = 'center'; c.textBaseline = 'middle';
       c.fillText(String(k + 1), s.x, s.y);
       c.textAlign = 'start'; c.textBaseline = 'alphabetic';
@@ -247,13 +261,21 @@ export class MapView {
     c.closePath(); c.fillStyle = '#000'; c.fill();
   }
 
-  // --- pointers: one finger taps or pans, two pinch; the wheel zooms -----------------
+  // --- pointers: one finger taps, drags a waypoint or pans, two pinch; the wheel zooms -
   listen() {
     const el = this.canvas;
     el.addEventListener('pointerdown', (e) => {
       el.setPointerCapture(e.pointerId);
       this.pointers.set(e.pointerId, { x: e.offsetX, y: e.offsetY, x0: e.offsetX, y0: e.offsetY });
-      this.gesture = this.pointers.size === 1 ? { kind: 'tap' } : { kind: 'pinch', ...this.pinch() };
+      const grabbed = this.pointers.size === 1 && this.waypointAt(e.offsetX, e.offsetY);
+      if (grabbed) {
+        // Held where it was grabbed: the waypoint keeps its offset from the finger.
+        const f = this.toWorld(e.offsetX, e.offsetY);
+        this.gesture = { kind: 'drag', index: grabbed.index, x: grabbed.x, y: grabbed.y, dx: grabbed.x - f.x,
+                         dy: grabbed.y - f.y, moved: false };
+      }
+      else this.gesture = this.pointers.size === 1 ? { kind: 'tap' } : { kind: 'pinch', ...this.pinch() };
+      this.scheduleDraw();
     });
     el.addEventListener('pointermove', (e) => {
       const p = this.pointers.get(e.pointerId);
@@ -261,8 +283,13 @@ export class MapView {
       const dx = e.offsetX - p.x, dy = e.offsetY - p.y;
       p.x = e.offsetX; p.y = e.offsetY;
       if (!this.gesture) return;
-      if (this.gesture.kind === 'tap' && Math.hypot(p.x - p.x0, p.y - p.y0) > TAP_SLOP) this.gesture.kind = 'pan';
-      if (this.gesture.kind === 'pan') {
+      const far = Math.hypot(p.x - p.x0, p.y - p.y0) > TAP_SLOP;
+      if (this.gesture.kind === 'tap' && far) this.gesture.kind = 'pan';
+      if (this.gesture.kind === 'drag') {
+        if (far) this.gesture.moved = true;
+        if (this.gesture.moved) Object.assign(this.gesture, this.held(p));
+        this.scheduleDraw();
+      } else if (this.gesture.kind === 'pan') {
         this.view.x -= dx / this.view.scale; this.view.y += dy / this.view.scale; this.scheduleDraw();
       } else if (this.gesture.kind === 'pinch' && this.pointers.size === 2) {
         const now = this.pinch(), before = this.gesture;
@@ -277,8 +304,12 @@ export class MapView {
     const end = (e) => {
       const p = this.pointers.get(e.pointerId);
       this.pointers.delete(e.pointerId);
-      if (p && this.gesture && this.gesture.kind === 'tap' && e.type === 'pointerup') this.tap(p.x0, p.y0);
+      const g = this.gesture, up = p && g && e.type === 'pointerup';
+      // A waypoint touched but not moved was a tap, as anywhere else.
+      if (up && (g.kind === 'tap' || (g.kind === 'drag' && !g.moved))) this.tap(p.x0, p.y0);
+      if (up && g.kind === 'drag' && g.moved) this.drop({ index: g.index, ...this.held(p) });
       this.gesture = this.pointers.size ? { kind: 'none' } : null;
+      this.scheduleDraw();
     };
     el.addEventListener('pointerup', end);
     el.addEventListener('pointercancel', end);
@@ -295,6 +326,32 @@ export class MapView {
   pinch() {
     const [a, b] = [...this.pointers.values()];
     return { d: Math.max(1, Math.hypot(a.x - b.x, a.y - b.y)), cx: (a.x + b.x) / 2, cy: (a.y + b.y) / 2 };
+  }
+
+  // The waypoint ahead under (px, py) within 22 px (a 44 px target), the nearest; else null.
+  waypointAt(px, py) {
+    let best = null, bestDistance = 22;
+    for (const w of this.waypointsAhead()) {
+      const s = this.toScreen(w.x, w.y), dist = Math.hypot(s.x - px, s.y - py);
+      if (dist <= bestDistance) { best = w; bestDistance = dist; }
+    }
+    return best;
+  }
+
+  // Where the waypoint dragged is with the finger at `p` (canvas px).
+  held(p) {
+    const f = this.toWorld(p.x, p.y);
+    return { x: f.x + this.gesture.dx, y: f.y + this.gesture.dy };
+  }
+
+  // A waypoint let go at `w`: it stays drawn there while the server is told (its next
+  // state has it there, or says why not).
+  async drop(w) {
+    this.moved = w;
+    try { await this.onDrag(w); } finally {
+      if (this.moved === w) this.moved = null;
+      this.scheduleDraw();
+    }
   }
 
   // The dot under (px, py) within 22 px (a 44 px target), else the floor.

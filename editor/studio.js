@@ -22,6 +22,7 @@ window.studio = studio;  // for the browser tests and the curious
 const map = new MapView($('map'), {
   onTap: (p) => drive(p),
   onDot: (d) => selectStep(d.task, d.path),
+  onDrag: (w) => api('demo/repoint', { index: w.index, x: round2(w.x), y: round2(w.y) }),
 });
 studio.map = map;
 

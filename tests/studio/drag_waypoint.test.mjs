@@ -1,0 +1,84 @@
+// Dragging a demonstration's waypoint: Demonstrate, tap two far points, and while the
+// robot is on its way drag the second with a finger; the waypoint follows the finger, the
+// robot goes where it was let go, and the compiled task's second `achieve at` is there,
+// not where it was tapped. Then the mouse drags the first, the one the robot is driving
+// to: it turns for the new place.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { startStudio, startBrowser, keep, onMap, until } from './harness.mjs';
+
+const TAPPED = [[0, 2], [1.8, 1.2]];
+const DROPPED = [1.2, 0.3];
+const FIRST_DROPPED = [-0.6, 1.6];
+
+// A finger put down at `from`, moved to `to` in `steps`, and lifted: real touch events
+// (Chromium makes the pointer events of them), which playwright's touchscreen lacks.
+async function dragByTouch(page, cdp, from, to, steps, beforeLifting) {
+  const at = (k) => [{ x: from.x + (to.x - from.x) * k / steps, y: from.y + (to.y - from.y) * k / steps }];
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: at(0) });
+  for (let k = 1; k <= steps; ++k) {
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: at(k) });
+    await page.waitForTimeout(20);
+  }
+  await beforeLifting();
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+}
+
+test('DragAWaypoint', { timeout: 60000 }, async () => {
+  const studio = await startStudio('dragged', '# taught by pointing, then dragging\n');
+  const browser = await startBrowser();
+  try {
+    const page = await browser.page(studio.address);
+    const cdp = await browser.context.newCDPSession(page);
+    await page.locator('#demo').tap();
+    await until(page, () => window.studio.mode === 'demonstrating');
+    for (const [x, y] of TAPPED) {
+      const at = await onMap(page, x, y);
+      await page.touchscreen.tap(at.x, at.y);
+    }
+    // On its way to the first, with the second still ahead.
+    await until(page, () => (window.studio.robot.waypoints || []).length === 2 && window.studio.robot.pose.y > 0.2);
+    const second = await page.evaluate(() => window.studio.robot.waypoints[1]);
+    assert.equal(second.index, 1, JSON.stringify(second));
+    assert.deepEqual([second.x, second.y], TAPPED[1]);
+
+    const from = await onMap(page, ...TAPPED[1]), to = await onMap(page, ...DROPPED);
+    await dragByTouch(page, cdp, from, to, 10, async () => {
+      // Under the finger before it is lifted, and the server not yet told.
+      const held = await page.evaluate(() => window.studio.map.waypointsAhead().find((w) => w.index === 1));
+      assert.ok(held && Math.hypot(held.x - DROPPED[0], held.y - DROPPED[1]) < 0.05, JSON.stringify(held));
+      const told = await page.evaluate(() => window.studio.robot.waypoints.find((w) => w.index === 1));
+      assert.deepEqual([told.x, told.y], TAPPED[1]);
+      await keep(page, 'dragging_a_waypoint');
+    });
+    const there = ([index, x, y]) => (window.studio.robot.waypoints || []).some(
+      (w) => w.index === index && Math.hypot(w.x - x, w.y - y) < 0.05);
+    await until(page, there, [1, ...DROPPED]);
+    assert.equal(await page.evaluate(() => window.studio.robot.waypoints.length), 2, 'the drag added no waypoint');
+
+    // The mouse drags the first, under way.
+    const first = await onMap(page, ...TAPPED[0]), firstTo = await onMap(page, ...FIRST_DROPPED);
+    assert.equal(await page.evaluate(() => window.studio.robot.waypoints[0].index), 0);
+    await page.mouse.move(first.x, first.y);
+    await page.mouse.down();
+    await page.mouse.move(firstTo.x, firstTo.y, { steps: 8 });
+    await page.mouse.up();
+    await until(page, there, [0, ...FIRST_DROPPED]);
+
+    await until(page, () => window.studio.robot.waypoints.length === 0, undefined, 30000);
+    const pose = await page.evaluate(() => window.studio.robot.pose);
+    assert.ok(Math.hypot(pose.x - DROPPED[0], pose.y - DROPPED[1]) < 0.2, JSON.stringify(pose));
+    await keep(page, 'dragged_a_waypoint');
+
+    await page.locator('#demo').tap();
+    await until(page, () => window.studio.mode === 'idle' && window.studio.good && window.studio.good.tasks.length === 1);
+    const text = studio.text();
+    const places = [...text.matchAll(/achieve at\((-?[\d.]+), (-?[\d.]+)\)/g)].map((m) => [Number(m[1]), Number(m[2])]);
+    assert.equal(places.length, 2, text);
+    assert.ok(Math.hypot(places[0][0] - FIRST_DROPPED[0], places[0][1] - FIRST_DROPPED[1]) < 0.05, text);
+    assert.ok(Math.hypot(places[1][0] - DROPPED[0], places[1][1] - DROPPED[1]) < 0.05, text);
+  } finally {
+    await browser.stop();
+    await studio.stop();
+  }
+});
