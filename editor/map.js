@@ -271,6 +271,8 @@ export class MapView {
       if (grabbed) {
         // Held where it was grabbed: the waypoint keeps its offset from the finger.
         const f = this.toWorld(e.offsetX, e.offsetY);
+        const t = this.target;  // the tap's mark stays behind no more when its waypoint moves
+        if (t && Math.hypot(t.x - grabbed.x, t.y - grabbed.y) < 0.02) this.target = null;
         this.gesture = { kind: 'drag', index: grabbed.index, x: grabbed.x, y: grabbed.y, dx: grabbed.x - f.x,
                          dy: grabbed.y - f.y, moved: false };
       }

@@ -68,10 +68,14 @@ test('DragAWaypoint', { timeout: 60000 }, async () => {
     await until(page, () => window.studio.robot.waypoints.length === 0, undefined, 30000);
     const pose = await page.evaluate(() => window.studio.robot.pose);
     assert.ok(Math.hypot(pose.x - DROPPED[0], pose.y - DROPPED[1]) < 0.2, JSON.stringify(pose));
+    const nearest = await page.evaluate(([x, y]) => Math.min(...window.studio.map.trail.map(
+      (p) => Math.hypot(p.x - x, p.y - y))), FIRST_DROPPED);
+    assert.ok(nearest < 0.2, `the robot passed ${nearest} m from where the first was let go`);
     await keep(page, 'dragged_a_waypoint');
 
     await page.locator('#demo').tap();
-    await until(page, () => window.studio.mode === 'idle' && window.studio.good && window.studio.good.tasks.length === 1);
+    await until(page, () => window.studio.mode === 'idle' && window.studio.good &&
+                            window.studio.good.tasks.length === 1);
     const text = studio.text();
     const places = [...text.matchAll(/achieve at\((-?[\d.]+), (-?[\d.]+)\)/g)].map((m) => [Number(m[1]), Number(m[2])]);
     assert.equal(places.length, 2, text);
