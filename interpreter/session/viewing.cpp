@@ -38,8 +38,9 @@ json points_json(const std::vector<robot::Point2D>& points) {
 // The waypoints ahead as {"index", "x", "y"}: the index is what /api/demo/repoint takes.
 json waypoints_json(const std::vector<demo::WaypointAhead>& ahead) {
   json out = json::array();
+  auto mm = [](double v) { return std::round(v * 1000) / 1000; };
   for (const demo::WaypointAhead& w : ahead)
-    out.push_back({{"index", w.index}, {"x", std::round(w.point.x * 1000) / 1000}, {"y", std::round(w.point.y * 1000) / 1000}});
+    out.push_back({{"index", w.index}, {"x", mm(w.point.x)}, {"y", mm(w.point.y)}});
   return out;
 }
 
