@@ -236,6 +236,15 @@ TEST(Session, ADiscardedTransitionIsRestoredWhereItBelongsFromTheRecording) {
   EXPECT_EQ(steps, (std::vector<std::optional<size_t>>{std::nullopt, 1, std::nullopt, 2, std::nullopt, 3}));
   EXPECT_EQ(ts.list[3].from, "turn_right");
   EXPECT_EQ(ts.list[3].step_text.rfind("turn_right until turnedBy(90) @(", 0), 0u) << ts.list[3].step_text;
+  auto js = nlohmann::json::parse(s->transitions_json("zig"));
+  ASSERT_EQ(js["transitions"].size(), 6u);
+  EXPECT_TRUE(js["ok"].get<bool>());
+  EXPECT_TRUE(js["transitions"][0]["step"].is_null());
+  EXPECT_EQ(js["transitions"][3]["step"], 2);
+  EXPECT_EQ(js["transitions"][3]["from"], "turn_right");
+  EXPECT_EQ(js["transitions"][3]["step_text"], ts.list[3].step_text);
+  EXPECT_TRUE(js["transitions"][3]["pose"].contains("a"));
+  EXPECT_FALSE(nlohmann::json::parse(s->transitions_json("nothing"))["ok"].get<bool>());
   ASSERT_TRUE(s->edit({"discard", "zig", "2"}).ok);
   EXPECT_FALSE(s->transitions("zig").list[3].step);
   Reply r = s->restore("zig", 3);

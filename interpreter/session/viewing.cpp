@@ -242,6 +242,16 @@ std::string Session::robot_json(bool laser) const {
   return out.dump();
 }
 
+std::string Session::transitions_json(const std::string& task) const {
+  Transitions found = transitions(task);
+  json list = json::array();
+  for (const TransitionView& t : found.list)
+    list.push_back({{"index", t.index}, {"pose", pose_json(t.pose.x, t.pose.y, t.pose.yaw)},
+                    {"from", t.from}, {"to", t.to}, {"step", t.step ? json(*t.step) : json(nullptr)},
+                    {"step_text", t.step_text}, {"why", t.why}, {"observed", t.observed}});
+  return json{{"ok", found.reply.ok}, {"message", found.reply.text}, {"transitions", list}}.dump();
+}
+
 std::string Session::overhead_png(std::string& error) const {
   world::ViewOptions view;
   view.trails = {impl_->trail};

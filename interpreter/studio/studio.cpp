@@ -123,6 +123,8 @@ class Studio::Impl {
   void on_open(const httplib::Request& req, httplib::Response& res);
   void on_demo(const std::string& what, const httplib::Request& req, httplib::Response& res);
   void on_events(const httplib::Request& req, httplib::Response& res);
+  void on_transitions(const httplib::Request& req, httplib::Response& res);
+  void on_restore(const httplib::Request& req, httplib::Response& res);
 };
 
 // --- state ---------------------------------------------------------------------------
@@ -384,6 +386,27 @@ void Studio::Impl::on_open(const httplib::Request& req, httplib::Response& res) 
   answer(res, r);
 }
 
+// The transitions of the recording a task came from, for restoring one by touch.
+void Studio::Impl::on_transitions(const httplib::Request& req, httplib::Response& res) {
+  if (!req.has_param("task")) return send_error(res, 400, "transitions is /api/transitions?task=NAME");
+  std::lock_guard lock(m);
+  json found = json::parse(session->transitions_json(req.get_param_value("task")));
+  if (!found["ok"].get<bool>()) return send_error(res, 422, found["message"].get<std::string>());
+  res.set_content(found.dump(), "application/json");
+}
+
+void Studio::Impl::on_restore(const httplib::Request& req, httplib::Response& res) {
+  auto body = body_object(req, res);
+  if (!body) return;
+  if (!body->contains("task") || !(*body)["task"].is_string() || !(*body)["transition"].is_number_unsigned())
+    return send_error(res, 400, "restore is {\"task\": \"demo_1\", \"transition\": 3}");
+  std::lock_guard lock(m);
+  session::Reply r = session->restore((*body)["task"].get<std::string>(), (*body)["transition"].get<size_t>());
+  if (!r.ok) return send_error(res, 422, r.text);
+  if (!saved(res)) return;
+  answer(res, r);
+}
+
 void Studio::Impl::on_events(const httplib::Request& req, httplib::Response& res) {
   bool laser = req.has_param("laser") && req.get_param_value("laser") == "1";
   auto seen = std::make_shared<uint64_t>(0);
@@ -452,6 +475,8 @@ void Studio::Impl::routes() {
   server.Post("/api/run", [this](const httplib::Request& req, httplib::Response& res) { on_run(req, res); });
   server.Post("/api/drive", [this](const httplib::Request& req, httplib::Response& res) { on_drive(req, res); });
   server.Post("/api/open", [this](const httplib::Request& req, httplib::Response& res) { on_open(req, res); });
+  server.Get("/api/transitions", [this](const httplib::Request& req, httplib::Response& res) { on_transitions(req, res); });
+  server.Post("/api/restore", [this](const httplib::Request& req, httplib::Response& res) { on_restore(req, res); });
   for (const char* what : {"start", "stop", "compile", "repoint"})
     server.Post(std::string("/api/demo/") + what,
                 [this, w = std::string(what)](const httplib::Request& req, httplib::Response& res) { on_demo(w, req, res); });

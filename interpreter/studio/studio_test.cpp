@@ -344,6 +344,21 @@ TEST_F(StudioTest, ADemonstrationByTapsIsRecordedAndCompiledIntoTheText) {
   for (const json& step : taught["steps"]) posed = posed || step.contains("pose");
   EXPECT_TRUE(posed) << taught;
   EXPECT_EQ(post("/api/demo/stop", "").first, 409);  // nothing is recorded now
+  // Its transitions, and one left out (the start from rest) restored by touch.
+  json ts = get("/api/transitions?task=taught");
+  ASSERT_GE(ts["transitions"].size(), 2u) << ts;
+  EXPECT_TRUE(ts["transitions"][0]["step"].is_null()) << ts;
+  EXPECT_EQ(client().Get("/api/transitions?task=nothing")->status, 422);
+  EXPECT_EQ(client().Get("/api/transitions")->status, 400);
+  EXPECT_EQ(post("/api/restore", R"j({"task": "taught"})j").first, 400);
+  EXPECT_EQ(post("/api/restore", R"j({"task": "taught", "transition": 99})j").first, 422);
+  EXPECT_EQ(read(file), saved) << "a refused restore changes nothing";
+  auto [restored, put_back] = post("/api/restore", R"j({"task": "taught", "transition": 0})j");
+  ASSERT_EQ(restored, 200) << put_back;
+  EXPECT_EQ(read(file), put_back["state"]["text"].get<std::string>()) << "saved before it is answered";
+  EXPECT_EQ(get("/api/transitions?task=taught")["transitions"][0]["step"], 1);
+  ASSERT_EQ(post("/api/undo", "").first, 200);
+  EXPECT_EQ(read(file), saved);
 }
 
 TEST(StudioSafety, LocalHostsAndOrigins) {

@@ -156,6 +156,9 @@ class Session {
   // being recorded and the waypoints it has yet to reach, the moving objects' poses, and
   // with `laser` the laser's hit points in world coordinates.
   std::string robot_json(bool laser) const;
+  // transitions(task) as JSON: {"ok", "message", "transitions": [{"index", "pose",
+  // "from", "to", "step" (null: not in the task), "step_text", "why", "observed"}]}.
+  std::string transitions_json(const std::string& task) const;
   // The overhead view (render()'s picture) as PNG bytes; empty, with `error`, on failure.
   std::string overhead_png(std::string& error) const;
 
