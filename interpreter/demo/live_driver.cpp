@@ -1,4 +1,5 @@
 // The live driver: commands given while a demonstration runs, carried out in turn.
+#include <algorithm>
 #include <cmath>
 #include <deque>
 
@@ -135,6 +136,29 @@ std::optional<std::string> LiveDriver::repoint(size_t index, robot::Point2D poin
   order->args = {point.x, point.y};
   s.record("goto", order->args, index);
   if (order == &*s.current) s.controller.reset();
+  return std::nullopt;
+}
+
+std::optional<std::string> LiveDriver::insert(size_t before, robot::Point2D point) {
+  State& s = *state_;
+  bool on_its_way = s.current && s.current->waypoint == before;
+  auto queued = std::find_if(s.queue.begin(), s.queue.end(), [&](const Order& o) { return o.waypoint == before; });
+  if (!on_its_way && queued == s.queue.end())
+    return before < s.waypoints.size() ? "waypoint " + std::to_string(before) + " was reached already"
+                                       : "there is no waypoint " + std::to_string(before);
+  if (!std::isfinite(point.x) || !std::isfinite(point.y)) return "a waypoint needs finite numbers";
+  size_t waypoint = s.waypoints.size();
+  s.waypoints.push_back(point);
+  Order order{s.record("goto", {point.x, point.y}, waypoint), "goto", {point.x, point.y}, waypoint};
+  if (!on_its_way) {
+    s.queue.insert(queued, std::move(order));
+    return std::nullopt;
+  }
+  // The goto under way waits behind the new one, and starts again when its turn comes.
+  s.queue.push_front(std::move(*s.current));
+  s.queue.push_front(std::move(order));
+  s.current.reset();
+  s.controller.reset();
   return std::nullopt;
 }
 

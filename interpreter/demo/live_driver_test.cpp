@@ -142,6 +142,41 @@ TEST(LiveDriver, TheWaypointsAheadKeepTheNumbersRepointKnowsThemBy) {
   EXPECT_LT(std::hypot(p.x - 0.5, p.y - 1), 0.1);
 }
 
+// The page bends the path: a new waypoint put in before one ahead, the one the robot is
+// on its way to or one queued. It takes the next number, as a tap's would.
+TEST(LiveDriver, AWaypointInsertedIntoThePathIsVisitedInItsPlace) {
+  Live live;
+  ASSERT_FALSE(live.driver.give("goto", {2, 0}));
+  ASSERT_FALSE(live.driver.give("goto", {2, 2}));
+  for (int i = 0; i < 20; ++i) live.recorder.tick();  // on its way to (2, 0)
+  ASSERT_FALSE(live.driver.insert(0, {1, 1}));
+  ASSERT_FALSE(live.driver.insert(1, {1.5, 1}));
+  std::vector<size_t> order;
+  for (const WaypointAhead& w : live.driver.waypoints_ahead()) order.push_back(w.index);
+  EXPECT_EQ(order, (std::vector<size_t>{2, 0, 3, 1}));
+  EXPECT_EQ(*live.driver.insert(7, {0, 0}), "there is no waypoint 7");
+  EXPECT_EQ(*live.driver.insert(0, {NAN, 0}), "a waypoint needs finite numbers");
+  live.until_idle(4000);
+  robot::Pose2D p = live.robot.pose();
+  EXPECT_LT(std::hypot(p.x - 2, p.y - 2), 0.1);
+  EXPECT_EQ(*live.driver.insert(1, {0, 0}), "waypoint 1 was reached already");
+  const Recording& r = live.recorder.finish();
+  std::vector<size_t> reached;
+  for (const Transition& t : r.transitions)
+    if (t.waypoint) reached.push_back(*t.waypoint);
+  EXPECT_EQ(reached, (std::vector<size_t>{2, 0, 3, 1}));
+  std::string text = compile(r, "bent", "b.json");
+  size_t first = text.find("achieve at(1.00, 1.00)"), second = text.find("achieve at(2.00, 0.00)"),
+         third = text.find("achieve at(1.50, 1.00)"), last = text.find("achieve at(2.00, 2.00)");
+  ASSERT_NE(last, std::string::npos) << text;
+  EXPECT_TRUE(first < second && second < third && third < last) << text;
+  std::string written;
+  for (const std::string& line : live.lines) written += line + "\n";
+  ReadRecording read = read_recording(written);
+  ASSERT_TRUE(read.recording) << (read.diagnostics.empty() ? "" : read.diagnostics[0].message);
+  EXPECT_EQ(compile(*read.recording, "bent", "b.json"), text);
+}
+
 TEST(LiveDriver, CancellingDropsWhatWasQueuedAndStopsTheRobot) {
   Live live;
   ASSERT_FALSE(live.driver.give("forward", {5}));

@@ -93,6 +93,13 @@ Reply Session::demo_repoint(size_t index, double x, double y) {
   return {true, "waypoint " + std::to_string(index) + " moved to (" + number_text(x) + ", " + number_text(y) + ")\n"};
 }
 
+Reply Session::demo_insert(size_t before, double x, double y) {
+  if (!impl_->demo) return failure("no demonstration is being recorded: demo start first");
+  if (auto why = impl_->demo->driver->insert(before, {x, y})) return failure(*why);
+  return {true, "a waypoint at (" + number_text(x) + ", " + number_text(y) + ") put in before waypoint " +
+                    std::to_string(before) + "\n"};
+}
+
 bool Session::demonstrating() const { return impl_->demo != nullptr; }
 
 std::string Session::demo_path() const { return impl_->demo ? impl_->demo->path : impl_->recorded_path; }

@@ -182,6 +182,10 @@ TEST(Session, ADemonstrationDrivenLiveIsRecordedSavedAndCompiledIntoATask) {
   auto robot = nlohmann::json::parse(s->robot_json(false));
   EXPECT_EQ(robot["waypoints"], nlohmann::json::parse(R"([{"index": 0, "x": 2.0, "y": 0.0}])")) << robot.dump();
   EXPECT_NE(s->show().text.find("  heading for waypoint 0 at (2, 0)\n"), std::string::npos) << s->show().text;
+  // The path bent before it: the robot goes by (1, 0.5) first.
+  EXPECT_EQ(s->demo_insert(0, 1, 0.5).text, "a waypoint at (1, 0.5) put in before waypoint 0\n");
+  EXPECT_EQ(nlohmann::json::parse(s->robot_json(false))["waypoints"][0]["index"], 1);
+  EXPECT_EQ(s->demo_insert(4, 1, 0.5).text, "there is no waypoint 4\n");
   r = s->advance({});
   EXPECT_TRUE(r.ok) << r.text;
   EXPECT_NEAR(s->pose().x, 2, 0.1);
@@ -202,6 +206,7 @@ TEST(Session, ADemonstrationDrivenLiveIsRecordedSavedAndCompiledIntoATask) {
   ASSERT_TRUE(r.ok) << r.text;
   EXPECT_EQ(s->text().rfind("# my tasks\ntask a { forward until movedBy(1) }\n\ntask hop from \"demo_1.json\" {\n", 0), 0u)
       << s->text();
+  EXPECT_NE(s->text().find("  achieve at(1.00, 0.50) @("), std::string::npos) << s->text();
   EXPECT_NE(s->text().find("  achieve at(2.00, 0.00) @("), std::string::npos) << s->text();
   EXPECT_NE(s->text().find("  turn_left until turnedBy(90) @("), std::string::npos) << s->text();
   EXPECT_NE(s->text().find("  forward until movedBy(1.00) @("), std::string::npos) << s->text();
@@ -293,6 +298,7 @@ TEST(Session, ADemonstrationRefusesWhatWouldLoseOrMixThings) {
   EXPECT_TRUE(s->demo_compile("forward_far").ok);
   EXPECT_NE(s->text(), text);
   EXPECT_EQ(s->demo_repoint(0, 1, 1).text, "no demonstration is being recorded: demo start first\n");
+  EXPECT_EQ(s->demo_insert(0, 1, 1).text, "no demonstration is being recorded: demo start first\n");
 }
 
 }  // namespace

@@ -334,7 +334,7 @@ void Studio::Impl::on_control(const std::string& what, httplib::Response& res) {
 
 // Demonstration: start (to a .json file of the folder, or the session's choice of
 // demo_N.json beside the document), stop, compile (a new task of the text, saved),
-// repoint (a waypoint dragged).
+// repoint (a waypoint dragged), insert (the path between two waypoints bent).
 void Studio::Impl::on_demo(const std::string& what, const httplib::Request& req, httplib::Response& res) {
   json body = req.body.empty() ? json::object() : json::parse(req.body, nullptr, false);
   if (!body.is_object()) return send_error(res, 400, "the request body is not a JSON object");
@@ -362,10 +362,14 @@ void Studio::Impl::on_demo(const std::string& what, const httplib::Request& req,
       session->replace_text(before);
       return send_error(res, 500, "not saved, so not compiled into the text: " + kept.text);
     }
-  } else {
+  } else if (what == "repoint") {
     if (!body["index"].is_number_unsigned() || !body["x"].is_number() || !body["y"].is_number())
       return send_error(res, 400, "repoint is {\"index\": 0, \"x\": 1.5, \"y\": 2}");
     r = session->demo_repoint(body["index"].get<size_t>(), body["x"].get<double>(), body["y"].get<double>());
+  } else {
+    if (!body["before"].is_number_unsigned() || !body["x"].is_number() || !body["y"].is_number())
+      return send_error(res, 400, "insert is {\"before\": 0, \"x\": 1.5, \"y\": 2}");
+    r = session->demo_insert(body["before"].get<size_t>(), body["x"].get<double>(), body["y"].get<double>());
   }
   if (!r.ok) return send_error(res, 409, r.text);
   answer(res, r);
@@ -477,7 +481,7 @@ void Studio::Impl::routes() {
   server.Post("/api/open", [this](const httplib::Request& req, httplib::Response& res) { on_open(req, res); });
   server.Get("/api/transitions", [this](const httplib::Request& req, httplib::Response& res) { on_transitions(req, res); });
   server.Post("/api/restore", [this](const httplib::Request& req, httplib::Response& res) { on_restore(req, res); });
-  for (const char* what : {"start", "stop", "compile", "repoint"})
+  for (const char* what : {"start", "stop", "compile", "repoint", "insert"})
     server.Post(std::string("/api/demo/") + what,
                 [this, w = std::string(what)](const httplib::Request& req, httplib::Response& res) { on_demo(w, req, res); });
   for (const char* what : {"undo", "pause", "continue", "step", "stop"})

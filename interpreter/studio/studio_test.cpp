@@ -361,6 +361,31 @@ TEST_F(StudioTest, ADemonstrationByTapsIsRecordedAndCompiledIntoTheText) {
   EXPECT_EQ(read(file), saved);
 }
 
+// The page's drags: a waypoint ahead moved, and the path bent by a new one put in before.
+TEST_F(StudioTest, ADemonstrationsPathIsDraggedAndBent) {
+  ASSERT_EQ(post("/api/demo/insert", R"j({"before": 0, "x": 1, "y": 1})j").first, 409);  // not recording
+  ASSERT_EQ(post("/api/demo/start", "").first, 200);
+  ASSERT_EQ(post("/api/drive", R"j({"command": "goto", "values": [1.5, 0]})j").first, 200);
+  EXPECT_EQ(post("/api/demo/insert", R"j({"before": "0", "x": 1, "y": 1})j").first, 400);
+  EXPECT_EQ(post("/api/demo/insert", R"j({"before": 3, "x": 1, "y": 1})j").first, 409);
+  auto [bent, answer] = post("/api/demo/insert", R"j({"before": 0, "x": 0.5, "y": 0.5})j");
+  ASSERT_EQ(bent, 200) << answer;
+  EXPECT_EQ(answer["state"]["robot"]["waypoints"],
+            json::parse(R"([{"index": 1, "x": 0.5, "y": 0.5}, {"index": 0, "x": 1.5, "y": 0.0}])"));
+  auto [moved, after] = post("/api/demo/repoint", R"j({"index": 1, "x": 0.6, "y": 0.4})j");
+  ASSERT_EQ(moved, 200) << after;
+  EXPECT_EQ(after["state"]["robot"]["waypoints"][0], json::parse(R"({"index": 1, "x": 0.6, "y": 0.4})"));
+  EXPECT_EQ(post("/api/demo/repoint", R"j({"index": 1, "x": "far"})j").first, 400);
+  json s = wait_for([](const json& j) { return j["robot"]["waypoints"].empty() && j["robot"]["time"] > 1; }, 40);
+  EXPECT_NEAR(s["robot"]["pose"]["x"].get<double>(), 1.5, 0.2) << s["robot"];
+  ASSERT_EQ(post("/api/demo/stop", "").first, 200);
+  auto [compiled, text] = post("/api/demo/compile", R"j({"name": "bent"})j");
+  ASSERT_EQ(compiled, 200) << text;
+  std::string saved = read(file);
+  size_t first = saved.find("achieve at(0.60, 0.40)"), second = saved.find("achieve at(1.50, 0.00)");
+  EXPECT_TRUE(first != std::string::npos && second != std::string::npos && first < second) << saved;
+}
+
 TEST(StudioSafety, LocalHostsAndOrigins) {
   EXPECT_TRUE(local_host("127.0.0.1:8080"));
   EXPECT_TRUE(local_host("localhost"));

@@ -156,6 +156,11 @@ class LiveDriver : public Driver {
   // Moves waypoint `index` (a goto given before and not yet reached) to `point`: the robot
   // heads for the new place at once if it was on its way there.
   std::optional<std::string> repoint(size_t index, robot::Point2D point);
+  // Puts a new waypoint at `point` into the path, just before waypoint `before` (one not
+  // yet reached): the user bent the path between two waypoints. If the robot was on its
+  // way to `before`, it heads for the new one first. The new waypoint's index is the next
+  // one, as a tap's would be; why not, when `before` is not ahead.
+  std::optional<std::string> insert(size_t before, robot::Point2D point);
   // Drops the command under way and those queued: the robot stops.
   void cancel();
   // Nothing under way or queued, and the pause after the last command is over.

@@ -118,6 +118,9 @@ class Session {
   // Moves waypoint `index` of the demonstration (given and not yet reached) to (x, y):
   // the studio's drag of a waypoint, even while the robot heads there.
   Reply demo_repoint(size_t index, double x, double y);
+  // Puts a new waypoint at (x, y) into the demonstration's path just before waypoint
+  // `before` (not yet reached): the studio's drag of the path between two waypoints.
+  Reply demo_insert(size_t before, double x, double y);
   bool demonstrating() const;
   // The transitions of the recording task `task` names (`from "..."`, relative to the
   // document's folder), each with the step it became.
