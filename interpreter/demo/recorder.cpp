@@ -74,9 +74,7 @@ void Recorder::sample_path(const robot::SensorFrame& frame) {
 void Recorder::take_given(std::vector<GivenCommand>& given) {
   for (GivenCommand& g : given) {
     emit(command_line(g, recording_.commands.size()));
-    std::vector<robot::Point2D>& ws = recording_.header.waypoints;
-    if (g.waypoint && *g.waypoint == ws.size()) ws.push_back({g.args[0], g.args[1]});
-    else if (g.waypoint && *g.waypoint < ws.size()) ws[*g.waypoint] = {g.args[0], g.args[1]};
+    if (g.waypoint) place_waypoint(recording_.header, *g.waypoint, {g.args[0], g.args[1]});
     recording_.commands.push_back(std::move(g));
   }
 }

@@ -59,6 +59,14 @@ std::string_view driven_by_name(DrivenBy d) {
   return "waypoints";
 }
 
+bool place_waypoint(RecordingHeader& header, size_t index, robot::Point2D point) {
+  std::vector<robot::Point2D>& ws = header.waypoints;
+  if (index > ws.size()) return false;
+  if (index == ws.size()) ws.push_back(point);
+  else ws[index] = point;
+  return true;
+}
+
 std::string header_line(const RecordingHeader& h) {
   json waypoints = json::array();
   for (const robot::Point2D& p : h.waypoints) waypoints.push_back(json::array({tidy(p.x), tidy(p.y)}));
@@ -336,13 +344,10 @@ bool Reader::read_command(const Line& line, const json& j, Recording& r) {
     if (!w) return false;
     if (c.name != "goto" || c.args.size() != 2)
       return error_at_field(line, "waypoint", "only a goto with its x and y has a 'waypoint'"), false;
-    if (*w > r.header.waypoints.size())
+    if (!place_waypoint(r.header, *w, {c.args[0], c.args[1]}))
       return error_at_field(line, "waypoint", "waypoint " + std::to_string(*w) + " is not the next one (" +
                                                   std::to_string(r.header.waypoints.size()) + ") nor one given before"),
              false;
-    robot::Point2D p{c.args[0], c.args[1]};
-    if (*w == r.header.waypoints.size()) r.header.waypoints.push_back(p);
-    else r.header.waypoints[*w] = p;
     c.waypoint = w;
   }
   r.commands.push_back(std::move(c));

@@ -51,6 +51,10 @@ struct GivenCommand {
   std::optional<size_t> waypoint;   // a goto's waypoint: a new one, or one it moves (a drag)
 };
 
+// A live goto's waypoint into the header: the next one is added, one given before is
+// moved there (a drag). False, and nothing changed, for an index beyond the next.
+bool place_waypoint(RecordingHeader& header, size_t index, robot::Point2D point);
+
 // An observed atom: the measured values (SI units) and the text in the .task's units.
 struct ObservedAtom {
   perception::Atom atom;
