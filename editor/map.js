@@ -2,7 +2,9 @@
 // robot with its heading and trail, the laser, transition dots), panned and zoomed with
 // two fingers or the wheel. A tap (a touch that hardly moved) is reported in world
 // coordinates, or as the dot it hit; a finger put on a demonstration's waypoint ahead
-// drags it, and where it is let go is reported with the waypoint's index.
+// drags it, and where it is let go is reported with the waypoint's index; a finger put
+// on the path between two waypoints bends it through a new one, reported with the
+// index of the waypoint it goes before.
 
 const DOT_RADIUS = 11;       // px drawn; the touch target is twice as wide (44 px)
 const TAP_SLOP = 10;         // px a finger may move and still tap
@@ -15,13 +17,21 @@ function cssColour(name) {
   return name || 'grey';
 }
 
+// The distance in px from (px, py) to the segment from a to b.
+function distanceToSegment(px, py, a, b) {
+  const dx = b.x - a.x, dy = b.y - a.y, length2 = dx * dx + dy * dy;
+  const t = length2 ? Math.max(0, Math.min(1, ((px - a.x) * dx + (py - a.y) * dy) / length2)) : 0;
+  return Math.hypot(px - (a.x + t * dx), py - (a.y + t * dy));
+}
+
 export class MapView {
-  constructor(canvas, { onTap, onDot, onDrag }) {
+  constructor(canvas, { onTap, onDot, onDrag, onBend }) {
     this.canvas = canvas;
     this.ctx = canvas.getContext('2d');
     this.onTap = onTap;
     this.onDot = onDot;
     this.onDrag = onDrag;                    // ({index, x, y}) once a dragged waypoint is let go
+    this.onBend = onBend;                    // ({before, x, y}) once the path bent is let go
     this.view = { x: 0, y: 0, scale: 50 };   // world point at the canvas centre, px per metre
     this.world = null;
     this.walls = null;                       // the grid's occupied cells, drawn once
@@ -33,6 +43,7 @@ export class MapView {
     this.selectedDot = null;
     this.target = null;                      // the last tapped point
     this.moved = null;                       // {index, x, y}: a waypoint dragged, shown there until the server has it
+    this.bent = null;                        // {before, x, y}: a waypoint put into the path, likewise
     this.pointers = new Map();
     this.gesture = null;
     this.listen();
@@ -190,16 +201,32 @@ export class MapView {
     return ahead.map((w) => (held && held.index === w.index ? { index: w.index, x: held.x, y: held.y } : w));
   }
 
-  // A demonstration's path ahead: from the robot through the waypoints not yet reached.
+  // The new waypoint of the path being bent (or just let go), {before, x, y}; else null.
+  bending() {
+    const g = this.gesture;
+    return g && g.kind === 'bend' && g.moved ? g : this.bent;
+  }
+
+  // A demonstration's path ahead: from the robot through the waypoints not yet reached
+  // (and the new one of a bend, hollow, before the waypoint it goes before).
   drawWaypoints() {
     const ahead = this.waypointsAhead();
     if (!ahead.length) return;
     const c = this.ctx, from = this.toScreen(this.robot.pose.x, this.robot.pose.y);
     const dragging = this.gesture && this.gesture.kind === 'drag' ? this.gesture.index : null;
+    const bend = this.bending();
     c.setLineDash([8, 6]); c.strokeStyle = '#00897b'; c.lineWidth = 2;
     c.beginPath(); c.moveTo(from.x, from.y);
-    for (const w of ahead) { const s = this.toScreen(w.x, w.y); c.lineTo(s.x, s.y); }
+    for (const w of ahead) {
+      if (bend && bend.before === w.index) { const b = this.toScreen(bend.x, bend.y); c.lineTo(b.x, b.y); }
+      const s = this.toScreen(w.x, w.y); c.lineTo(s.x, s.y);
+    }
     c.stroke(); c.setLineDash([]);
+    if (bend) {
+      const b = this.toScreen(bend.x, bend.y);
+      c.beginPath(); c.arc(b.x, b.y, WAYPOINT_RADIUS + 5, 0, 2 * Math.PI);
+      c.fillStyle = 'white'; c.fill(); c.lineWidth = 3; c.strokeStyle = '#00897b'; c.stroke();
+    }
     ahead.forEach((w, k) => {
       const s = this.toScreen(w.x, w.y), held = w.index === dragging;
       c.beginPath(); c.arc(s.x, s.y, held ? WAYPOINT_RADIUS + 5 : WAYPOINT_RADIUS, 0, 2 * Math.PI);
@@ -261,7 +288,8 @@ export class MapView {
     c.closePath(); c.fillStyle = '#000'; c.fill();
   }
 
-  // --- pointers: one finger taps, drags a waypoint or pans, two pinch; the wheel zooms -
+  // --- pointers: one finger taps, drags a waypoint, bends the path or pans, two pinch;
+  // the wheel zooms -----------------------------------------------------------------
   listen() {
     const el = this.canvas;
     el.addEventListener('pointerdown', (e) => {
@@ -276,7 +304,11 @@ export class MapView {
         this.gesture = { kind: 'drag', index: grabbed.index, x: grabbed.x, y: grabbed.y, dx: grabbed.x - f.x,
                          dy: grabbed.y - f.y, moved: false };
       }
-      else this.gesture = this.pointers.size === 1 ? { kind: 'tap' } : { kind: 'pinch', ...this.pinch() };
+      else if (this.pointers.size === 1) {
+        const before = this.segmentAt(e.offsetX, e.offsetY);
+        this.gesture = before === null ? { kind: 'tap' } : { kind: 'bend', before, moved: false };
+      }
+      else this.gesture = { kind: 'pinch', ...this.pinch() };
       this.scheduleDraw();
     });
     el.addEventListener('pointermove', (e) => {
@@ -290,6 +322,10 @@ export class MapView {
       if (this.gesture.kind === 'drag') {
         if (far) this.gesture.moved = true;
         if (this.gesture.moved) Object.assign(this.gesture, this.held(p));
+        this.scheduleDraw();
+      } else if (this.gesture.kind === 'bend') {
+        if (far) this.gesture.moved = true;
+        if (this.gesture.moved) Object.assign(this.gesture, this.toWorld(p.x, p.y));
         this.scheduleDraw();
       } else if (this.gesture.kind === 'pan') {
         this.view.x -= dx / this.view.scale; this.view.y += dy / this.view.scale; this.scheduleDraw();
@@ -307,9 +343,10 @@ export class MapView {
       const p = this.pointers.get(e.pointerId);
       this.pointers.delete(e.pointerId);
       const g = this.gesture, up = p && g && e.type === 'pointerup';
-      // A waypoint touched but not moved was a tap, as anywhere else.
-      if (up && (g.kind === 'tap' || (g.kind === 'drag' && !g.moved))) this.tap(p.x0, p.y0);
+      // A waypoint or the path touched but not moved was a tap, as anywhere else.
+      if (up && (g.kind === 'tap' || ((g.kind === 'drag' || g.kind === 'bend') && !g.moved))) this.tap(p.x0, p.y0);
       if (up && g.kind === 'drag' && g.moved) this.drop({ index: g.index, ...this.held(p) });
+      if (up && g.kind === 'bend' && g.moved) this.putIn({ before: g.before, ...this.toWorld(p.x, p.y) });
       this.gesture = this.pointers.size ? { kind: 'none' } : null;
       this.scheduleDraw();
     };
@@ -340,6 +377,20 @@ export class MapView {
     return best;
   }
 
+  // The index of the waypoint ahead whose leg of the path (from the robot or the waypoint
+  // before it) passes within 22 px of (px, py), the nearest; else null.
+  segmentAt(px, py) {
+    const ahead = this.waypointsAhead();
+    if (!ahead.length || !this.robot) return null;
+    let from = this.toScreen(this.robot.pose.x, this.robot.pose.y), best = null, bestDistance = 22;
+    for (const w of ahead) {
+      const to = this.toScreen(w.x, w.y), dist = distanceToSegment(px, py, from, to);
+      if (dist <= bestDistance) { best = w.index; bestDistance = dist; }
+      from = to;
+    }
+    return best;
+  }
+
   // Where the waypoint dragged is with the finger at `p` (canvas px).
   held(p) {
     const f = this.toWorld(p.x, p.y);
@@ -352,6 +403,15 @@ export class MapView {
     this.moved = w;
     try { await this.onDrag(w); } finally {
       if (this.moved === w) this.moved = null;
+      this.scheduleDraw();
+    }
+  }
+
+  // The path let go bent through `w`: drawn so while the server is told.
+  async putIn(w) {
+    this.bent = w;
+    try { await this.onBend(w); } finally {
+      if (this.bent === w) this.bent = null;
       this.scheduleDraw();
     }
   }

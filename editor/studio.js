@@ -23,6 +23,7 @@ const map = new MapView($('map'), {
   onTap: (p) => drive(p),
   onDot: (d) => selectStep(d.task, d.path),
   onDrag: (w) => api('demo/repoint', { index: w.index, x: round2(w.x), y: round2(w.y) }),
+  onBend: (w) => api('demo/insert', { before: w.before, x: round2(w.x), y: round2(w.y) }),
 });
 studio.map = map;
 

@@ -656,7 +656,7 @@ CheckResult check_text(std::string text, const Catalog& catalog) {
   }
   CheckResult r = check(parsed.tree, catalog);
   if (r.program.tasks.empty())
-    r.diagnostics.push_back({Severity::Error, 0, 0, "this file has no tasks; write one as: task NAME { ... }", {}});
+    r.diagnostics.push_back({Severity::Warning, 0, 0, "this file has no tasks yet; write one as: task NAME { ... }", {}});
   return r;
 }
 

@@ -138,9 +138,12 @@ TEST(Check, AGuessWithoutAGuardIsAnError) {
   EXPECT_EQ(command.diagnostics[0].message, "'guessed' marks a guessed guard, but a command has no guard to guess: remove 'guessed'");
 }
 
-TEST(Check, AFileWithoutTasksIsAnError) {
-  EXPECT_EQ(messages(checked("")), std::vector<std::string>{"this file has no tasks; write one as: task NAME { ... }"});
-  EXPECT_FALSE(checked("# only a comment\n").ok());
+// A new file, before its first task is taught, is not wrong: it is warned about, so that
+// the studio does not mark a fresh file in red (`spbd run` still refuses it).
+TEST(Check, AFileWithoutTasksIsWarnedAboutNotRefused) {
+  EXPECT_EQ(messages(checked("")), std::vector<std::string>{"this file has no tasks yet; write one as: task NAME { ... }"});
+  EXPECT_TRUE(checked("# only a comment\n").ok());
+  EXPECT_EQ(checked("# only a comment\n").diagnostics.at(0).severity, syntax::Severity::Warning);
 }
 
 TEST(Check, MeaningIsCheckedOnlyOnceTheTextParses) {
