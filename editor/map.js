@@ -145,6 +145,7 @@ export class MapView {
     }
     this.world.objects.forEach((o, i) => this.drawObject(o, this.objects.get(i) || o.pose));
     this.drawTrail();
+    this.drawPlan();
     this.drawWaypoints();
     this.drawLaser();
     this.drawDots();
@@ -191,6 +192,17 @@ export class MapView {
     c.strokeStyle = '#1e88e5'; c.lineWidth = 2;
     c.beginPath();
     this.trail.forEach((p, k) => { const s = this.toScreen(p.x, p.y); if (k === 0) c.moveTo(s.x, s.y); else c.lineTo(s.x, s.y); });
+    c.stroke();
+  }
+
+  // The planned trajectory: from the robot through the corners its goto has still to go.
+  drawPlan() {
+    const plan = (this.robot && this.robot.plan) || [];
+    if (!plan.length) return;
+    const c = this.ctx, from = this.toScreen(this.robot.pose.x, this.robot.pose.y);
+    c.strokeStyle = 'rgba(142, 36, 170, 0.8)'; c.lineWidth = 3;
+    c.beginPath(); c.moveTo(from.x, from.y);
+    for (const [x, y] of plan) { const s = this.toScreen(x, y); c.lineTo(s.x, s.y); }
     c.stroke();
   }
 

@@ -12,6 +12,11 @@ GotoController::GotoController(Planner planner, Point2D goal, const robot::Motio
                                const GotoOptions& options)
     : Controller(limits, options.common), planner_(std::move(planner)), goal_(goal), options_(options) {}
 
+std::vector<Point2D> GotoController::path_ahead() const {
+  if (path_.size() < 2) return {};
+  return {path_.begin() + static_cast<std::ptrdiff_t>(segment_ + 1), path_.end()};
+}
+
 std::string GotoController::describe() const {
   return "goto(" + format_number(goal_.x) + ", " + format_number(goal_.y) + ")";
 }

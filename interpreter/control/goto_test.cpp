@@ -43,6 +43,27 @@ TEST(Goto, ThePathGoesAroundThePillar) {
   EXPECT_LT(plan.length(), 4.8);
 }
 
+// What the studio draws as the planned trajectory: the corners still to go, ending at the
+// goal, fewer as the robot passes them.
+TEST(Goto, ThePathAheadShrinksAsTheRobotGoesAndEndsAtTheGoal) {
+  Hall hall;
+  world::Simulator sim(hall.world, 1);
+  sim.robot(0).wait(0.1);  // somewhere to start from
+  GotoController go(hall.planner, {7, 2}, limits_of(hall.world));  // round the pillar at (5, 2)
+  EXPECT_TRUE(go.path_ahead().empty()) << "not planned before it starts";
+  size_t first = 0, least = 100;
+  testing::Run run = drive(sim, go, 60, [&](const TickResult&) {
+    std::vector<Point2D> ahead = go.path_ahead();
+    if (ahead.empty()) return;
+    if (!first) first = ahead.size();
+    least = std::min(least, ahead.size());
+    EXPECT_LT(distance(ahead.back(), {7, 2}), 1e-9);
+  });
+  ASSERT_EQ(run.status, Status::Done) << run.reason;
+  EXPECT_GT(first, 1u) << "corners round the pillar";
+  EXPECT_EQ(least, 1u) << "the last leg has the goal alone ahead";
+}
+
 // The hall with a box on the way from the start to (8, 0.5) that the planner's map lacks.
 struct HallWithABox {
   world::World world = [] {

@@ -194,6 +194,11 @@ std::vector<WaypointAhead> LiveDriver::waypoints_ahead() const {
   return ahead;
 }
 
+std::vector<robot::Point2D> LiveDriver::path_ahead() const {
+  auto go = dynamic_cast<const control::GotoController*>(state_->controller.get());
+  return go ? go->path_ahead() : std::vector<robot::Point2D>{};
+}
+
 DriveCommand LiveDriver::next(const robot::SensorFrame& frame, double now) {
   State& s = *state_;
   s.now = now;

@@ -18,6 +18,11 @@ constexpr int kInstantStepsPerTick = 1000;  // steps that pass at once, before a
 
 }  // namespace
 
+std::vector<robot::Point2D> Playback::Impl::path_ahead() const {
+  auto go = dynamic_cast<const control::GotoController*>(controller_.get());
+  return go ? go->path_ahead() : std::vector<robot::Point2D>{};
+}
+
 Playback::Impl::Impl(const program::Program& program, perception::Perception& perception, robot::Robot& robot,
                      PlaybackOptions options)
     : program_(program),

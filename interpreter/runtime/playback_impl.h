@@ -51,6 +51,7 @@ class Playback::Impl {
   Outcome outcome() const { return outcome_; }
   Result result() const { return {outcome_, reason_, now_}; }
   std::vector<std::string> where() const;
+  std::vector<robot::Point2D> path_ahead() const;
 
  private:
   // playback.cpp: the order of things

@@ -108,5 +108,6 @@ void Playback::stop(const std::string& why) { impl_->finish(Outcome::Stopped, wh
 Outcome Playback::outcome() const { return impl_->outcome(); }
 Result Playback::result() const { return impl_->result(); }
 std::vector<std::string> Playback::where() const { return impl_->where(); }
+std::vector<robot::Point2D> Playback::path_ahead() const { return impl_->path_ahead(); }
 
 }  // namespace spbd::runtime

@@ -267,6 +267,29 @@ TEST(Session, ADiscardedTransitionIsRestoredWhereItBelongsFromTheRecording) {
   EXPECT_FALSE(s->restore("zig", 2).ok);
 }
 
+// The studio draws the planned trajectory: the corners still to go of the goto under way,
+// in a playback and in a demonstration; none once the robot is there.
+TEST(Session, TheRobotsPlanIsThePathStillToGoOfItsGoto) {
+  auto s = open_hall();
+  scratch("plan");
+  ASSERT_TRUE(s->load(write("plan/round.task", "task round { goto(7, 2) }\n").string()).ok);
+  auto plan = [&] { return nlohmann::json::parse(s->robot_json(false))["plan"]; };
+  EXPECT_TRUE(plan().empty());
+  ASSERT_TRUE(s->begin("round", {}).ok);
+  ASSERT_TRUE(s->advance({Advance::Until::Ticks, 5}).ok);
+  nlohmann::json ahead = plan();
+  ASSERT_GE(ahead.size(), 2u) << "round the pillar at (5, 2): " << ahead;
+  EXPECT_EQ(ahead.back(), nlohmann::json::parse("[7.0, 2.0]"));
+  ASSERT_TRUE(s->advance({}).ok);
+  EXPECT_TRUE(plan().empty());
+  ASSERT_TRUE(s->demo_start().ok);
+  ASSERT_TRUE(s->drive("goto", {0, 0}).ok);
+  ASSERT_TRUE(s->advance({Advance::Until::Ticks, 5}).ok);
+  ASSERT_FALSE(plan().empty());
+  EXPECT_EQ(plan().back(), nlohmann::json::parse("[0.0, 0.0]"));
+  ASSERT_TRUE(s->demo_stop().ok);
+}
+
 TEST(Session, ADemonstrationRefusesWhatWouldLoseOrMixThings) {
   auto s = open_hall();
   fs::path folder = scratch("refusals");

@@ -219,6 +219,9 @@ std::string Session::robot_json(bool laser) const {
   out["where"] = s.playback ? json(s.playback->where()) : json::array();
   out["demonstrating"] = s.demo != nullptr;
   if (s.demo) out["waypoints"] = waypoints_json(s.demo->driver->waypoints_ahead());
+  // The planned trajectory: the corners still to go of the goto under way.
+  out["plan"] = points_json(s.demo ? s.demo->driver->path_ahead()
+                            : s.playback ? s.playback->path_ahead() : std::vector<robot::Point2D>{});
   json moving = json::array();
   for (size_t i = 0; i < s.sim.world().objects.size(); ++i)
     if (s.sim.world().objects[i].motion) {

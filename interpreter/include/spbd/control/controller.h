@@ -168,6 +168,9 @@ class GotoController : public Controller {
   std::string describe() const override;
 
   const std::vector<Point2D>& path() const { return path_; }  // the path being followed
+  // The corners of the path still to go (after the segment the robot is on), to the goal;
+  // empty before the first tick planned it.
+  std::vector<Point2D> path_ahead() const;
   int replans() const { return replans_; }
   const Planner& planner() const { return planner_; }
 

@@ -169,6 +169,9 @@ class LiveDriver : public Driver {
   std::optional<std::string> take_failure();
   // Where the robot is headed: the waypoints given and not yet reached, in order.
   std::vector<WaypointAhead> waypoints_ahead() const;
+  // The planned path still to go of the goto under way (its corners to the waypoint);
+  // empty when no goto runs.
+  std::vector<robot::Point2D> path_ahead() const;
 
   DriveCommand next(const robot::SensorFrame& frame, double now) override;
   void describe(RecordingHeader& header) const override;

@@ -94,6 +94,9 @@ class Playback {
   Result result() const;
   // The tasks running, outermost first, and the step each is at, as text.
   std::vector<std::string> where() const;
+  // The planned path still to go of the goto (or `achieve at`) under way, its corners to
+  // the goal; empty when no goto runs.
+  std::vector<robot::Point2D> path_ahead() const;
 
   class Impl;
 

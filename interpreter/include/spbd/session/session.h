@@ -155,7 +155,8 @@ class Session {
   // The world to draw: the floorplan grid as runs of occupied cells, the objects as
   // polygons in world coordinates, the robot's footprint.
   std::string world_json() const;
-  // The robot now: time, pose (degrees), what runs and where, whether a demonstration is
+  // The robot now: time, pose (degrees), what runs and where, the planned path still to
+  // go of its goto ("plan"), whether a demonstration is
   // being recorded and the waypoints it has yet to reach, the moving objects' poses, and
   // with `laser` the laser's hit points in world coordinates.
   std::string robot_json(bool laser) const;
