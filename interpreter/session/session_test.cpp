@@ -6,7 +6,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 namespace spbd::session {
 namespace {
@@ -139,6 +141,47 @@ TEST(Session, TheDocumentInJsonHasEachStepWithItsPoseAndWhatWasSeen) {
   EXPECT_EQ(steps[1]["text"], "loop 2 { turn_left until turnedBy(90) }");
   EXPECT_EQ(steps[2]["path"], "2.1");
   EXPECT_EQ(steps[2]["guard"], nlohmann::json::array({"turnedBy(90)"}));
+}
+
+TEST(Session, ABlockInTheDocumentInJsonHasItsBreaks) {
+  auto s = open_hall();
+  ASSERT_TRUE(s->define("task a {\n  loop 2 {\n    forward until movedBy(1)\n    break when adjacent(front)\n  }\n"
+                        "  break when not clear(left)\n}", {}).ok);
+  auto doc = nlohmann::json::parse(s->document_json());
+  const auto& task = doc["tasks"][0];
+  EXPECT_EQ(task["breaks"], nlohmann::json::array({"not clear(left)"}));
+  EXPECT_EQ(task["steps"][0]["breaks"], nlohmann::json::array({"adjacent(front)"}));
+  EXPECT_FALSE(task["steps"][1].contains("breaks"));  // not a block
+}
+
+TEST(Session, ThePredicatesInJsonHaveTheirArgumentsAndTheirModelsParametersAsTuned) {
+  fs::path tuned = write("tuned_at.lua", "tune(\"at\", { tolerance = 0.25 })\n");
+  Options o;
+  o.world = SPBD_SOURCE_DIR "/examples/worlds/patrol.world";
+  o.model_files = {tuned.string()};
+  Reply r;
+  auto s = Session::open(o, r);
+  ASSERT_TRUE(s) << r.text;
+  auto j = nlohmann::json::parse(s->predicates_json());
+  std::map<std::string, nlohmann::json> by_name;
+  for (const auto& p : j["predicates"]) by_name[p["name"]] = p;
+  ASSERT_EQ(by_name.size(), 9u);
+  const auto& at = by_name["at"];
+  EXPECT_EQ(at["achieve"], "goto");
+  ASSERT_EQ(at["args"].size(), 2u);
+  EXPECT_EQ(at["args"][0]["name"], "x");
+  EXPECT_EQ(at["args"][0]["kind"], "coordinate");
+  EXPECT_EQ(at["args"][0]["numeric"], true);
+  EXPECT_DOUBLE_EQ(at["params"]["tolerance"].get<double>(), 0.25);
+  const auto& obstacle = by_name["obstacle"];
+  EXPECT_EQ(obstacle["args"][0]["symbols"], nlohmann::json::array({"front", "back", "left", "right"}));
+  EXPECT_EQ(obstacle["args"][1]["symbols"], nlohmann::json::array({"near", "far"}));
+  EXPECT_EQ(obstacle["args"][1]["numeric"], false);
+  EXPECT_DOUBLE_EQ(obstacle["params"]["far"].get<double>(), 2.0);
+  EXPECT_NEAR(obstacle["params"]["sector"].get<double>(), std::numbers::pi / 4, 1e-12);  // radians
+  EXPECT_NEAR(j["robot"]["reach"]["front"].get<double>(), 0.2275, 0.05);  // the Pioneer's half length
+  EXPECT_DOUBLE_EQ(j["robot"]["fiducial"]["range"].get<double>(), 8);
+  EXPECT_NEAR(j["robot"]["fiducial"]["fov"].get<double>(), std::numbers::pi, 1e-9);
 }
 
 TEST(Session, TheWorldAndTheRobotInJsonAreWhatTheSimulatorHas) {

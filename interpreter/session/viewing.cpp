@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "session/session_impl.h"
+#include "spbd/program/catalog.h"
 #include "spbd/program/edit_json.h"
 #include "spbd/world/overhead_view.h"
 #include "world/png.h"
@@ -140,6 +141,10 @@ class DocumentWriter {
         step["seen"] = json::array();
         for (const program::Guard& g : p.seen) step["seen"].push_back(written(g.where));
       }
+      if (s.block) {
+        step["breaks"] = json::array();  // what `unbreak` on this block's path removes
+        for (const program::Guard& g : s.block->breaks) step["breaks"].push_back(written(g.where));
+      }
       out.push_back(step);
       if (s.block) block(*s.block, path + ".", out);
     }
@@ -178,6 +183,51 @@ std::string Session::document_json() const {
   for (const syntax::Diagnostic& d : s.checked->diagnostics) out["diagnostics"].push_back(w.diagnostic(d));
   out["tasks"] = json::array();
   for (const program::Task& t : s.checked->program.tasks) out["tasks"].push_back(w.task(t));
+  return out.dump();
+}
+
+namespace {
+
+// How far the footprint reaches from the robot's centre on each side: where the side
+// predicates (clear, adjacent, obstacle) start measuring, as the models' ctx.robot.reach.
+json reach_json(const robot::RobotDescription& r) {
+  double front = 0, back = 0, left = 0, right = 0;
+  for (robot::Point2D p : r.footprint) {
+    front = std::max(front, p.x), back = std::max(back, -p.x);
+    left = std::max(left, p.y), right = std::max(right, -p.y);
+  }
+  auto mm = [](double v) { return std::round(v * 1000) / 1000; };
+  return {{"front", mm(front)}, {"back", mm(back)}, {"left", mm(left)}, {"right", mm(right)}};
+}
+
+json predicate_json(const program::PredicateSignature& p, const perception::ModelInfo* model) {
+  json args = json::array();
+  for (const program::ArgSpec& a : p.args) {
+    json symbols = json::array();
+    for (std::string_view s : program::symbols_of(a.kind)) symbols.push_back(std::string(s));
+    args.push_back({{"name", a.name}, {"kind", std::string(program::arg_kind_name(a.kind))},
+                    {"numeric", program::is_numeric(a.kind)}, {"symbols", symbols}});
+  }
+  json params = json::object();
+  if (model)
+    for (const auto& [name, value] : model->params) params[name] = value;
+  return {{"name", p.name}, {"args", args}, {"achieve", p.achieve}, {"summary", p.summary}, {"params", params}};
+}
+
+}  // namespace
+
+std::string Session::predicates_json() const {
+  const Impl& s = *impl_;
+  json out = {{"predicates", json::array()}};
+  for (const program::PredicateSignature& p : s.catalog.all())
+    out["predicates"].push_back(predicate_json(p, s.perception.find(p.name)));
+  const robot::RobotDescription& r = *s.context.robot;
+  out["robot"] = {{"reach", reach_json(r)}};
+  for (const robot::SensorDescription& d : r.sensors)
+    if (d.kind == robot::SensorDescription::Kind::Fiducial) {
+      out["robot"]["fiducial"] = {{"range", d.range_max}, {"fov", d.fov}};
+      break;
+    }
   return out.dump();
 }
 

@@ -313,6 +313,18 @@ TEST_F(StudioTest, ThePageTheWorldAndThePicture) {
   EXPECT_EQ(res->body.substr(1, 3), "PNG");
 }
 
+TEST_F(StudioTest, ThePredicatesForThePicker) {
+  json p = get("/api/predicates");
+  ASSERT_TRUE(p["predicates"].is_array());
+  std::vector<std::string> names;
+  for (const json& x : p["predicates"]) names.push_back(x["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"at", "orientation", "movedBy", "turnedBy", "objectSpotted", "adjacent",
+                                             "near", "clear", "obstacle"}));
+  EXPECT_EQ(p["predicates"][0]["args"][1]["name"], "y");
+  EXPECT_DOUBLE_EQ(p["predicates"][0]["params"]["tolerance"].get<double>(), 0.1);
+  EXPECT_GT(p["robot"]["reach"]["left"].get<double>(), 0.1);
+}
+
 TEST_F(StudioTest, ADemonstrationByTapsIsRecordedAndCompiledIntoTheText) {
   auto [outside, why] = post("/api/demo/start", R"j({"path": "../elsewhere.json"})j");
   EXPECT_EQ(outside, 403) << why;

@@ -159,6 +159,12 @@ class Session {
   // transitions(task) as JSON: {"ok", "message", "transitions": [{"index", "pose",
   // "from", "to", "step" (null: not in the task), "step_text", "why", "observed"}]}.
   std::string transitions_json(const std::string& task) const;
+  // The predicates a guard may use, for the editor's picker and its shapes: each with its
+  // arguments (name, kind, whether a number, the words a symbolic kind takes), the command
+  // that achieves it, its one-line summary and its model's parameters as tuned (metres,
+  // radians); and the robot's reach from its centre on each side and its fiducial
+  // finder's range and field of view (what the side and spotting predicates measure).
+  std::string predicates_json() const;
   // The overhead view (render()'s picture) as PNG bytes; empty, with `error`, on failure.
   std::string overhead_png(std::string& error) const;
 
