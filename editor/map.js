@@ -22,6 +22,7 @@ export class MapView {
     this.onTap = onTap;
     this.onDot = onDot;
     this.onDrag = onDrag;                    // ({index, x, y}) once a dragged waypoint is let go
+    this.onView = null;                      // () after every draw
     this.view = { x: 0, y: 0, scale: 50 };   // world point at the canvas centre, px per metre
     this.world = null;
     this.walls = null;                       // the grid's occupied cells, drawn once
@@ -139,6 +140,7 @@ export class MapView {
     this.drawDots();
     this.drawTarget();
     this.drawRobot();
+    if (this.onView) this.onView();  // a layer over the map follows its pan and zoom
   }
 
   drawGrid() {

@@ -2,6 +2,7 @@
 // playback and driving. All state lives in the server's session; this page shows it
 // and sends what the user touches or types (/api/...), and follows /api/events.
 import { MapView } from './map.js';
+import { Capture } from './capture.js';
 
 const $ = (id) => document.getElementById(id);
 const TEXT_DELAY_MS = 150;           // typing pauses this long before the text is sent
@@ -25,6 +26,9 @@ const map = new MapView($('map'), {
   onDrag: (w) => api('demo/repoint', { index: w.index, x: round2(w.x), y: round2(w.y) }),
 });
 studio.map = map;
+const capture = new Capture({ api, map, studio, $ });  // the touched step's predicates: shapes and tools
+studio.capture = capture;
+map.onView = () => capture.paint();
 
 // --- talking to the server -----------------------------------------------------------
 
@@ -158,6 +162,7 @@ function showTasks() {
     return li;
   }));
   const task = tasks.find((t) => t.name === studio.selectedTask);
+  capture.showLeftOut(task, doc ? doc.version : 0);
   $('steps-title').textContent = task ? `Steps of ${task.name}` : 'Steps';
   const current = studio.currentStep;
   $('steps').replaceChildren(...(task ? task.steps : []).map((s) => {
@@ -218,19 +223,18 @@ function showTransition() {
   const sel = studio.selectedStep;
   const step = sel && findStep(sel.task, sel.path);
   $('transition').hidden = !step;
+  const task = step && studio.good.tasks.find((t) => t.name === sel.task);
+  capture.show(task, step);
   if (!step) return;
   $('transition-title').textContent = `Step ${step.path} of ${sel.task}`;
   $('transition-pose').textContent = step.pose ? `@(${step.pose.x}, ${step.pose.y}, ${step.pose.a})` : 'no pose recorded';
-  const edit = (op, atom) => api('edit', { op, task: sel.task, step: step.path, atom });
-  $('chosen').replaceChildren(...step.guard.map((a) => button(a, () => edit('unchoose', a))));
-  $('seen').replaceChildren(...(step.seen || []).map((a) => button(a, () => edit('choose', a))));
 }
 
 $('discard').addEventListener('click', async () => {
   const sel = studio.selectedStep;
   if (!sel) return;
   const answer = await api('edit', { op: 'discard', task: sel.task, step: sel.path });
-  if (!answer.error) { studio.selectedStep = null; showTasks(); }
+  if (!answer.error) { studio.selectedStep = null; showTasks(); } else capture.error(answer.error);
 });
 $('close-transition').addEventListener('click', () => { studio.selectedStep = null; showTasks(); });
 
@@ -314,6 +318,7 @@ $('fit').addEventListener('click', () => map.fit());
 async function start() {
   const world = await (await fetch('/api/world')).json();
   map.setWorld(world);
+  await capture.start();
   await refresh();
   map.fit();
   listen();

@@ -95,3 +95,16 @@ export async function typeText(page, text) {
 export async function until(page, predicate, arg, timeout = 10000) {
   await page.waitForFunction(predicate, arg, { timeout, polling: 50 });
 }
+
+// Compares `actual` with the golden file tests/studio/NAME; SPBD_UPDATE_GOLDENS=1 writes
+// it instead (review the diff).
+export function expectGolden(name, actual, assertEqual) {
+  const golden = join(here, name);
+  const update = process.env.SPBD_UPDATE_GOLDENS;
+  if (update && update !== '0') { writeFileSync(golden, actual); return; }
+  let expected;
+  try { expected = readFileSync(golden, 'utf8'); } catch {
+    throw new Error(`${golden} is missing; run with SPBD_UPDATE_GOLDENS=1 to create it`);
+  }
+  assertEqual(actual, expected, `${name} differs (SPBD_UPDATE_GOLDENS=1 rewrites it)`);
+}

@@ -40,7 +40,7 @@ test('TextToGraphicsToText', { timeout: 60000 }, async () => {
     const chosen = '  forward until movedBy(0.5) and clear(front) @(3, 0.5, 180)  # the hop\n';
     await until(page, (line) => document.querySelector('#text').value.includes(line), chosen);
     assert.ok(studio.text().includes(chosen), studio.text());
-    assert.equal(await page.locator('#chosen button').count(), 2);
+    assert.equal(await page.locator('#chosen button.atom-name').count(), 2);
     await keep(page, 'transition_chosen');
   } finally {
     await browser.stop();
