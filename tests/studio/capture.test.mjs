@@ -98,12 +98,20 @@ test('CaptureIntentions', { timeout: 90000 }, async () => {
     assert.equal(await page.locator('#add-name').inputValue(), 'adjacent', 'what was picked stays');
     assert.equal(await page.locator('#add-arg-0').inputValue(), 'back');
 
-    // Break when not clear(front): on the task's body, after its last step.
+    // Break when clear(back): on the task's body, after its last step; Unbreak takes it away.
+    await page.locator('#seen .atom[data-atom="clear(back)"] button.atom-tools').tap();
+    await page.locator('#break-this').tap();
+    text = await textWhen(page, (t) => /\n  break when clear\(back\)\n\}\n$/.test(t));
+    assert.ok(await page.locator('#capture-error').isHidden(), 'the error goes with the next edit');
+    await page.locator('#breaks .break[data-guard="clear(back)"] button').tap();
+    text = await textWhen(page, (t) => !t.includes('break when'));
+    assert.equal(await page.locator('#breaks .break').count(), 0);
+
+    // Break when not clear(front).
     await page.locator('#seen .atom[data-atom="clear(front)"] button.atom-tools').tap();
     await page.locator('#break-not-this').tap();
     text = await textWhen(page, (t) => /\n  break when not clear\(front\)\n\}\n$/.test(t));
     await page.waitForSelector('#breaks .break[data-guard="not clear(front)"]');
-    assert.ok(await page.locator('#capture-error').isHidden(), 'the error goes with the next edit');
 
     // Make the at's x a parameter, named in a text field.
     await page.locator('#chosen .atom[data-atom="at(0.1, 0.9)"] button.atom-tools').tap();
