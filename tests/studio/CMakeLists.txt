@@ -12,7 +12,7 @@ endif()
 # name -> file
 set(SPBD_BROWSER_TESTS TextToGraphicsToText=text_round_trip TwoPagesStayConsistent=two_pages TapToDrive=tap_to_drive
                        DemonstrateByTapping=demonstrate DragAWaypoint=drag_waypoint
-                       CaptureIntentions=capture)
+                       CaptureIntentions=capture BreakOnABlock=capture_block)
 foreach(entry ${SPBD_BROWSER_TESTS})
   string(REPLACE "=" ";" pair ${entry})
   list(GET pair 0 name)
