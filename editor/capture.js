@@ -177,13 +177,14 @@ export class Capture {
     this.$('left-out-title').textContent = `Transitions left out of ${task.name}`;
     const key = `${task.name}@${version}`;
     if (this.transitions.key !== key) {
-      this.transitions = { key, list: null, error: null };
+      // the last list stays until the new one comes, so that no shape blinks meanwhile
+      const last = this.transitions.task === task.name ? this.transitions : { list: null };
+      this.transitions = { key, task: task.name, list: last.list, error: null };
       const res = await fetch('/api/transitions?task=' + encodeURIComponent(task.name));
       const j = await res.json().catch(() => ({ error: `${res.status} ${res.statusText}` }));
       if (this.transitions.key !== key) return;  // another came meanwhile
       if (res.ok) this.transitions.list = j.transitions;
-      else this.transitions.error = j.error || `${res.status}`;
-      this.transitions.task = task.name;
+      else this.transitions = { key, task: task.name, list: null, error: j.error || `${res.status}` };
       if (this.step) this.show(this.task, this.step);  // where its steps began is known now
     }
     this.listLeftOut(task);

@@ -25,8 +25,9 @@ async function textWhen(page, holds) {
 
 // The atoms listed for the open step, and the shapes on the map: one per atom that has one.
 async function shapesMatchAtoms(page) {
-  const listed = await page.evaluate(() => [...document.querySelectorAll('#transition .atom')].map((d) => [d.dataset.atom, d.dataset.shape]));
-  const drawn = await page.evaluate(() => [...document.querySelectorAll('#shapes g[data-atom]')].map((g) => g.dataset.atom));
+  const [listed, drawn] = await page.evaluate(() => [
+    [...document.querySelectorAll('#transition .atom')].map((d) => [d.dataset.atom, d.dataset.shape]),
+    [...document.querySelectorAll('#shapes g[data-atom]')].map((g) => g.dataset.atom)]);
   const withShape = listed.filter(([, s]) => s === 'yes').map(([a]) => a);
   assert.deepEqual([...drawn].sort(), [...withShape].sort(), JSON.stringify(listed));
   return { listed, drawn };
