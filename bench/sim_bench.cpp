@@ -3,6 +3,7 @@
 // faster than real time. `--memory=N` instead runs N robots for a simulated minute and
 // prints the process's peak memory (max RSS); `--digest=N STEPS` prints a digest of every
 // frame of N robots wandering for STEPS steps (to compare versions bit for bit).
+// `--threads=T` (before the others) senses on T threads (the world's `threads`; 1 by default).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -22,6 +23,8 @@ namespace fs = std::filesystem;
 using namespace spbd;
 
 namespace {
+
+unsigned g_threads = 1;  // --threads=T
 
 // Is there room for a robot at (x, y): no wall within `radius`?
 bool room_at(const world::OccupancyGrid& g, double x, double y, double radius) {
@@ -54,6 +57,7 @@ world::World cave(int robots) {
       w->robots.push_back(r);
     }
   if (static_cast<int>(w->robots.size()) < robots) std::abort();
+  w->threads = g_threads;
   return *w;
 }
 
@@ -118,11 +122,13 @@ void BM_CaveHundredRobots(benchmark::State& state) { run_steps(state, 100, Drivi
 void BM_CaveOneRobotOnArcs(benchmark::State& state) { run_steps(state, 1, Driving::Arcs); }
 void BM_CaveHundredRobotsOnArcs(benchmark::State& state) { run_steps(state, 100, Driving::Arcs); }
 
-// CPU time (the rates too): the machine is shared, and wall time rises with other jobs.
-BENCHMARK(BM_CaveOneRobot)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_CaveHundredRobots)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_CaveOneRobotOnArcs)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_CaveHundredRobotsOnArcs)->Repetitions(5)->ReportAggregatesOnly(true);
+// Wall time (the rates too), since sensing may run on several threads; the CPU column is
+// the whole process's, every thread's. On a shared machine wall time rises with other
+// jobs: read the load beside it (x_real_time * Time / CPU is the rate per CPU second).
+BENCHMARK(BM_CaveOneRobot)->Repetitions(5)->ReportAggregatesOnly(true)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_CaveHundredRobots)->Repetitions(5)->ReportAggregatesOnly(true)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_CaveOneRobotOnArcs)->Repetitions(5)->ReportAggregatesOnly(true)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_CaveHundredRobotsOnArcs)->Repetitions(5)->ReportAggregatesOnly(true)->MeasureProcessCPUTime()->UseRealTime();
 
 // The cave with `robots` robots driving for a simulated minute; the peak memory of the
 // whole process (loading the world included), from getrusage.
@@ -155,14 +161,18 @@ int report_digest(int robots, int steps) {
     }
   for (size_t i = 0; i < sim.robot_count(); ++i)
     mix_double(sim.true_pose(i).x), mix_double(sim.true_pose(i).y), mix_double(sim.true_pose(i).yaw);
-  std::printf("cave, %d robot(s), %d steps: digest %016llx, %zu collisions\n", robots, steps,
-              static_cast<unsigned long long>(h), sim.collisions().size());
+  std::printf("cave, %d robot(s), %d steps, %u thread(s): digest %016llx, %zu collisions\n", robots, steps,
+              sim.threads(), static_cast<unsigned long long>(h), sim.collisions().size());
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strncmp(argv[1], "--threads=", 10) == 0) {
+    g_threads = static_cast<unsigned>(std::max(1, std::atoi(argv[1] + 10)));
+    argv[1] = argv[0], ++argv, --argc;  // the rest as if it had not been given
+  }
   if (argc == 2 && std::strncmp(argv[1], "--memory=", 9) == 0) return report_peak_memory(std::atoi(argv[1] + 9));
   if (argc == 3 && std::strncmp(argv[1], "--digest=", 9) == 0)
     return report_digest(std::atoi(argv[1] + 9), std::atoi(argv[2]));

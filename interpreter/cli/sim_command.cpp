@@ -23,6 +23,7 @@ struct SimOptions {
   std::string render;
   bool laser = false;
   bool realtime = false;
+  unsigned threads = 0;  // 0: the world's (its `threads`, else 1)
 };
 
 // The overhead view at the end, with each robot's trail.
@@ -44,6 +45,7 @@ int run_sim(const SimOptions& o) {
   std::cerr << ds.render();
   if (!w) return kExitDiagnostics;
   if (w->robots.empty()) std::cerr << "spbd sim: " << o.world << ": the world has no robots\n";
+  if (o.threads > 0) w->threads = o.threads;
   std::ofstream file;
   if (!o.trace_file.empty()) {
     file.open(o.trace_file);
@@ -89,6 +91,8 @@ Run add_sim(CLI::App& app) {
   cmd->add_option("--render", o->render, "write the overhead view at the end to this PNG file");
   cmd->add_flag("--laser", o->laser, "draw the laser rays in the rendered view");
   cmd->add_flag("--realtime", o->realtime, "pace the simulation to the wall clock");
+  cmd->add_option("--threads", o->threads, "threads that sense (default: the worldfile's 'threads', else 1)")
+      ->check(CLI::Range(1u, 64u));
   cmd->footer("Reports each collision, and at the end where each robot is.\n"
               "Exit status: 0 done, 1 the world has errors, 2 bad usage or unwritable trace file.");
   return [o] { return run_sim(*o); };

@@ -54,6 +54,7 @@ class Builder {
     read_units();
     if (auto* r = global("resolution")) resolution_ = positive(*r, resolution_);
     if (auto* t = global("interval_sim")) world_.step = positive(*t, 100) / 1000.0;
+    if (auto* t = global("threads")) world_.threads = threads(*t);
     for (const WfProperty& g : file_.globals) note_global(g);
     for (const WfEntity& e : file_.models) add_top_level(e);
     build_grid();
@@ -70,6 +71,27 @@ class Builder {
       return fallback;
     }
     return p.values[0].number;
+  }
+
+  // Stage's `threads`: how many threads sense; below 1 is 1, with a warning, as in Stage.
+  // More than kMaxThreads is surely a mistake (each is a thread started): that many.
+  unsigned threads(const WfProperty& p) {
+    constexpr unsigned kMaxThreads = 64;
+    const WfValue* v = p.values.empty() ? nullptr : &p.values[0];
+    if (!v || v->kind != WfValue::Kind::Number || v->number != std::floor(v->number)) {
+      ds_.error(v ? v->file : p.file, v ? v->offset : p.offset, "'threads' must be a whole number");
+      return 1;
+    }
+    if (v->number < 1) {
+      ds_.warning(v->file, v->offset, "'threads' below 1 is 1, as in Stage");
+      return 1;
+    }
+    if (v->number > kMaxThreads) {
+      ds_.warning(v->file, v->offset, "'threads' is at most " + std::to_string(kMaxThreads) + "; " +
+                                          std::to_string(kMaxThreads) + " are used");
+      return kMaxThreads;
+    }
+    return static_cast<unsigned>(v->number);
   }
 
   void note_global(const WfProperty& g) {

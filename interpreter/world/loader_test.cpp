@@ -544,6 +544,29 @@ TEST(LoaderRosFloorplan, ASizeOtherThanTheMapsIsIgnoredWithAWarning) {
   EXPECT_EQ(other->grid.width(), same->grid.width());
 }
 
+TEST(Loader, ThreadsIsStagesOneByDefaultBelowOneIsOneAndNotANumberAnError) {
+  WorldDiagnostics none;
+  EXPECT_EQ(built("resolution 0.05\n", none).threads, 1u);
+  WorldDiagnostics two;
+  EXPECT_EQ(built("threads 2\n", two).threads, 2u);
+  EXPECT_TRUE(two.all().empty()) << two.render();  // known: no warning
+  WorldDiagnostics zero;
+  EXPECT_EQ(built("threads 0\n", zero).threads, 1u);
+  EXPECT_EQ(zero.render(), "test.world:1:9: warning: 'threads' below 1 is 1, as in Stage\n"
+                           "  threads 0\n"
+                           "          ^\n");
+  WorldDiagnostics many;
+  EXPECT_EQ(built("threads 1000\n", many).threads, 64u);
+  EXPECT_FALSE(many.has_errors());
+  EXPECT_EQ(many.all().size(), 1u) << many.render();
+  WorldDiagnostics half;
+  EXPECT_EQ(built("threads 1.5\n", half).threads, 1u);
+  EXPECT_TRUE(half.has_errors());
+  WorldDiagnostics text;
+  built("threads \"two\"\n", text);
+  EXPECT_NE(text.render().find("test.world:1:9: error: 'threads' must be a whole number"), std::string::npos) << text.render();
+}
+
 TEST(LoaderMotion, StartAfterIsReadInSecondsAndMustNotBeNegative) {
   WorldDiagnostics ds;
   World w = built("model ( name \"intruder\" waypoints [0 0 1 0] start_after 12.5 )\n", ds);

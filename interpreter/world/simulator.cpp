@@ -7,6 +7,7 @@
 
 #include "world/geometry.h"
 #include "world/ray_caster.h"
+#include "world/worker_pool.h"
 
 namespace spbd::world {
 
@@ -34,12 +35,23 @@ struct Simulator::RangerBeams {
   size_t near = 0;               // the first `near` of the nearby robots are in near_hits
   std::vector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max)
   std::vector<RayQuery> cut;     // the rays as cast, cut short
+  size_t rangers = 0;            // how many lasers and sonars the robot has
+  std::vector<double> seen;      // every beam's range, before noise, at step seen_at
+  uint64_t seen_at = UINT64_MAX; // none yet
 };
 
 // Another robot within reach of the one sensing, and its distance from that robot.
 struct Simulator::Nearby {
   uint32_t index;
   double distance;
+};
+
+// What one thread needs while it senses a robot, overwritten for each robot it senses:
+// the other robots and the objects near that robot, and the longest ranges by blocks.
+struct Simulator::Scratch {
+  std::vector<Nearby> nearby_robots;
+  std::vector<uint32_t> nearby_objects;
+  std::vector<double> range_maxima;
 };
 
 namespace {
@@ -106,6 +118,7 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
     ranger_beams_.push_back(RangerBeams{});
     ranger_beams_.back().robot = i;
     ranger_beams_.back().reach = ranger_reach(spec.description);
+    for (const auto& s : spec.description.sensors) ranger_beams_.back().rangers += is_ranger(s);
     largest_robot_radius_ = std::max(largest_robot_radius_, radius);
   }
   for (const WorldObject& o : world_.objects) {
@@ -119,9 +132,14 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
   }
   for (size_t i = 0; i < world_.objects.size(); ++i)
     for (const auto& s : world_.objects[i].shapes) object_shapes_[i].push_back(transform(object_poses_[i], s));
+  unsigned threads = std::max(1u, world_.threads);
+  scratch_.resize(threads);
+  if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
 }
 
 Simulator::~Simulator() = default;
+
+unsigned Simulator::threads() const { return pool_ ? pool_->threads() : 1; }
 
 size_t Simulator::robot_count() const { return robots_.size(); }
 robot::Robot& Simulator::robot(size_t index) { return *robots_.at(index); }
@@ -306,7 +324,7 @@ double Simulator::cast(size_t self, Point2D o, double dx, double dy, double max_
 // Robot i's ranger beams with their ranges to the walls: cast again only if it has
 // moved since they were last cast (or its bearings are noisy, or they were cut short).
 // find_nearby(i) has been called.
-const Simulator::RangerBeams& Simulator::ranger_beams(size_t i) const {
+const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch) const {
   RangerBeams& b = ranger_beams_[i];
   const Pose2D& pose = bodies_[i].pose;
   bool still = b.cast && pose.x == b.pose.x && pose.y == b.pose.y && pose.yaw == b.pose.yaw;
@@ -347,7 +365,7 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i) const {
   // Standing still, the walls are cast in full once and kept; on the move, only as far as
   // the nearest robots let each beam see.
   b.near = 0, b.cut_short = false;
-  if (!still || b.jittered) cut_at_near_robots(b);
+  if (!still || b.jittered) cut_at_near_robots(b, scratch);
   rays_->caster.cast(b.cut_short ? b.cut : b.rays, b.walls);
   b.pose = pose, b.cast = true;
   return b;
@@ -358,9 +376,10 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i) const {
 // its range need not be found: the scan is min(walls, hits) whether the walk stops at the
 // hit or goes on to the wall, as long as the walk stops a margin past the hit (the margin
 // keeps a wall just before the hit from being taken for the hit by rounding).
-void Simulator::cut_at_near_robots(RangerBeams& b) const {
+void Simulator::cut_at_near_robots(RangerBeams& b, Scratch& scratch) const {
   constexpr double kNear = 2.5;  // metres from the robot's origin to another's
-  while (b.near < nearby_robots_.size() && nearby_robots_[b.near].distance <= kNear) ++b.near;
+  const std::vector<Nearby>& nearby = scratch.nearby_robots;
+  while (b.near < nearby.size() && nearby[b.near].distance <= kNear) ++b.near;
   if (b.near == 0) return;
   b.near_hits.resize(b.rays.size());
   for (size_t k = 0; k < b.rays.size(); ++k) b.near_hits[k] = b.rays[k].max_range;
@@ -370,9 +389,11 @@ void Simulator::cut_at_near_robots(RangerBeams& b) const {
     int n = std::max(1, s.samples);
     double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
     size_t first = b.first[ranger++];
-    if (n > 1) add_robots(b, b.sensor_at[ranger - 1], angle_min, increment, &b.near_hits[first], static_cast<size_t>(n), first, 0, b.near);
+    if (n > 1)
+      add_robots(b, scratch, b.sensor_at[ranger - 1], angle_min, increment, &b.near_hits[first], static_cast<size_t>(n),
+                 first, 0, b.near);
   }
-  add_robots_to_lone_beams(b, b.near_hits.data(), 0, b.near);
+  add_robots_to_lone_beams(b, scratch, b.near_hits.data(), 0, b.near);
   b.cut = b.rays;
   for (size_t k = 0; k < b.rays.size(); ++k) {
     double hit = b.near_hits[k];
@@ -384,29 +405,31 @@ void Simulator::cut_at_near_robots(RangerBeams& b) const {
 
 // The other robots and the objects that robot i's rangers may see: those within reach,
 // robots nearest first (so that a near one shortens the beams before far ones are tried).
-void Simulator::find_nearby(size_t i) const {
+void Simulator::find_nearby(size_t i, Scratch& scratch) const {
   const Pose2D& at = bodies_[i].pose;
   double reach = ranger_beams_[i].reach;
-  nearby_robots_.clear();
+  std::vector<Nearby>& nearby = scratch.nearby_robots;
+  std::vector<uint32_t>& objects_near = scratch.nearby_objects;
+  nearby.clear();
   for (size_t j = 0; j < bodies_.size(); ++j) {
     double dx = bodies_[j].pose.x - at.x, dy = bodies_[j].pose.y - at.y, limit = reach + robot_radius_[j];
-    if (j != i && dx * dx + dy * dy <= limit * limit) nearby_robots_.push_back({static_cast<uint32_t>(j), std::sqrt(dx * dx + dy * dy)});
+    if (j != i && dx * dx + dy * dy <= limit * limit) nearby.push_back({static_cast<uint32_t>(j), std::sqrt(dx * dx + dy * dy)});
   }
-  std::sort(nearby_robots_.begin(), nearby_robots_.end(), [](const Nearby& a, const Nearby& b) { return a.distance < b.distance; });
-  nearby_objects_.clear();
+  std::sort(nearby.begin(), nearby.end(), [](const Nearby& a, const Nearby& b) { return a.distance < b.distance; });
+  objects_near.clear();
   for (size_t k = 0; k < world_.objects.size(); ++k) {
     double dx = object_poses_[k].x - at.x, dy = object_poses_[k].y - at.y, limit = reach + object_radius_[k];
-    if (world_.objects[k].ranger_return && dx * dx + dy * dy <= limit * limit) nearby_objects_.push_back(static_cast<uint32_t>(k));
+    if (world_.objects[k].ranger_return && dx * dx + dy * dy <= limit * limit) objects_near.push_back(static_cast<uint32_t>(k));
   }
 }
 
-// Objects in front of the walls along the beams [first, first + n) (in ranges_).
-void Simulator::add_objects(const RangerBeams& beams, size_t first, size_t n) const {
-  for (uint32_t k : nearby_objects_) {
+// Objects in front of the walls along the beams [first, first + n) (in beams.seen).
+void Simulator::add_objects(RangerBeams& beams, const Scratch& scratch, size_t first, size_t n) const {
+  for (uint32_t k : scratch.nearby_objects) {
     Point2D c{object_poses_[k].x, object_poses_[k].y};
     for (size_t b = 0; b < n; ++b) {
       const RayQuery& ray = beams.rays[first + b];
-      double& best = ranges_[first + b];
+      double& best = beams.seen[first + b];
       if (!ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, object_radius_[k])) continue;
       for (const auto& shape : object_shapes_[k])
         if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape); t && *t < best) best = *t;
@@ -474,16 +497,18 @@ double longest(const std::vector<double>& maxima, size_t first, size_t last) {
 // `first` of beams.rays, their ranges so far in `ranges`): for each of the nearby robots
 // [begin, end), nearest first, only the beams that its bounding circle covers, seen from
 // the sensor, and none once robots are farther than any of those beams reaches.
-void Simulator::add_robots(const RangerBeams& beams, Pose2D at, double angle_min, double increment, double* ranges,
-                           size_t n, size_t first, size_t begin, size_t end) const {
+void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at, double angle_min, double increment,
+                           double* ranges, size_t n, size_t first, size_t begin, size_t end) const {
   constexpr double kMargin = 1e-3;  // radians, against the approximate bearings
-  block_maxima(ranges, n, range_maxima_);
+  std::vector<double>& maxima = scratch.range_maxima;
+  const std::vector<Nearby>& nearby = scratch.nearby_robots;
+  block_maxima(ranges, n, maxima);
   // From the robot's origin to the sensor, and on to anything its beams reach.
   double ox = at.x - bodies_[beams.robot].pose.x, oy = at.y - bodies_[beams.robot].pose.y;
   double offset = std::sqrt(ox * ox + oy * oy) + 1e-9;  // a bound is all it needs to be
-  double reach = longest(range_maxima_, 0, n - 1) + offset + largest_robot_radius_;
+  double reach = longest(maxima, 0, n - 1) + offset + largest_robot_radius_;
   for (size_t k = begin; k < end; ++k) {
-    const Nearby& near = nearby_robots_[k];
+    const Nearby& near = nearby[k];
     if (near.distance > reach) break;
     size_t j = near.index;
     double r = robot_radius_[j];
@@ -503,7 +528,7 @@ void Simulator::add_robots(const RangerBeams& beams, Pose2D at, double angle_min
     SegmentSeen seen[kSeenEdges];
     size_t edges = 0;
     for (int run = 0; run < count; ++run) {
-      if (nearest > longest(range_maxima_, runs[run][0], runs[run][1])) continue;
+      if (nearest > longest(maxima, runs[run][0], runs[run][1])) continue;
       for (size_t b = runs[run][0]; b <= runs[run][1]; ++b) {
         const RayQuery& ray = beams.rays[first + b];
         double& best = ranges[b];
@@ -521,21 +546,23 @@ void Simulator::add_robots(const RangerBeams& beams, Pose2D at, double angle_min
 // first. Each beam meets the robots in the order add_robots would give them, and the
 // same tests decide (ray_near_circle, then the polygon); what add_robots skips sooner
 // (robots past the beam's reach, or whose circle is beyond it) could not shorten it.
-void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, double* ranges, size_t begin, size_t end) const {
+void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges, size_t begin,
+                                         size_t end) const {
   if (beams.lone.empty()) return;
+  const std::vector<Nearby>& nearby = scratch.nearby_robots;
   // From the robot's origin to anything these beams reach (as add_robots bounds it).
   double reach = 0;
   for (size_t m = 0; m < beams.lone.size(); ++m) reach = std::max(reach, ranges[beams.lone[m]] + beams.lone_offset[m]);
   reach += largest_robot_radius_;
-  for (size_t k = begin; k < end && nearby_robots_[k].distance <= reach; ++k) {
-    size_t j = nearby_robots_[k].index;
+  for (size_t k = begin; k < end && nearby[k].distance <= reach; ++k) {
+    size_t j = nearby[k].index;
     Point2D c{bodies_[j].pose.x, bodies_[j].pose.y};
     for (size_t m = 0; m < beams.lone.size(); ++m) {
       size_t beam = beams.lone[m];
       const RayQuery& ray = beams.rays[beam];
       double& best = ranges[beam];
       // Beyond this beam's reach (add_robots' bound, for this beam alone)?
-      if (nearby_robots_[k].distance > best + beams.lone_offset[m] + largest_robot_radius_) continue;
+      if (nearby[k].distance > best + beams.lone_offset[m] + largest_robot_radius_) continue;
       if (!ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, robot_radius_[j])) continue;
       if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, robot_shapes_[j]); t && *t < best) best = *t;
     }
@@ -556,43 +583,70 @@ double Simulator::noise_uniform(size_t robot_index, size_t beam, uint64_t draw) 
   return static_cast<double>(h >> 11) * 0x1.0p-53;
 }
 
-// Stage 4's ranger noise on the readings that hit something (a reading at range_max
+// Stage 4's ranger noise on a reading that hit something (a reading at range_max
 // stays): the range times `proportional` times a uniform draw in [-1, 1), plus a
-// Gaussian of variance `constant`; then kept within [range_min, range_max].
-void Simulator::add_noise(size_t i, const robot::SensorDescription& s, size_t first, size_t n) const {
+// Gaussian of variance `constant`; then kept within [range_min, range_max]. The draws
+// are a hash of (seed, step, robot, beam), so it is the same on whichever thread.
+double Simulator::noisy(size_t i, const robot::SensorDescription& s, size_t beam, double r) const {
   const auto& noise = s.noise;
-  if (noise.constant == 0 && noise.proportional == 0) return;
-  for (size_t b = 0; b < n; ++b) {
-    double& r = ranges_[first + b];
-    if (r >= s.range_max) continue;
-    double error = r * noise.proportional * (2 * noise_uniform(i, first + b, 1) - 1);
-    if (noise.constant != 0) {
-      double u = 1 - noise_uniform(i, first + b, 2), v = noise_uniform(i, first + b, 3);  // Box-Muller, u in (0, 1]
-      error += std::sqrt(noise.constant * -2 * std::log(u)) * std::cos(2 * std::numbers::pi * v);
-    }
-    r = std::clamp(r + error, s.range_min, s.range_max);
+  if ((noise.constant == 0 && noise.proportional == 0) || r >= s.range_max) return r;
+  double error = r * noise.proportional * (2 * noise_uniform(i, beam, 1) - 1);
+  if (noise.constant != 0) {
+    double u = 1 - noise_uniform(i, beam, 2), v = noise_uniform(i, beam, 3);  // Box-Muller, u in (0, 1]
+    error += std::sqrt(noise.constant * -2 * std::log(u)) * std::cos(2 * std::numbers::pi * v);
   }
+  return std::clamp(r + error, s.range_min, s.range_max);
 }
 
-// What robot i's rangers see before noise, every beam of them in ranges_: the walls,
-// the robots near and far, the objects. Each beam meets them in the same order as it
-// always has (walls, near robots, objects, the other robots nearest first).
-void Simulator::see(size_t i) const {
-  const RangerBeams& beams = ranger_beams_[i];
-  ranges_.assign(beams.walls.begin(), beams.walls.end());
+// What robot i's rangers see before noise, every beam of them in its beams' `seen`: the
+// walls, the robots near and far, the objects. Each beam meets them in the same order as
+// it always has (walls, near robots, objects, the other robots nearest first).
+void Simulator::see(size_t i, Scratch& scratch) const {
+  RangerBeams& beams = ranger_beams_[i];
+  std::vector<double>& ranges = beams.seen;
+  ranges.assign(beams.walls.begin(), beams.walls.end());
   if (beams.near > 0)
-    for (size_t k = 0; k < ranges_.size(); ++k) ranges_[k] = std::min(ranges_[k], beams.near_hits[k]);
-  size_t ranger = 0;
+    for (size_t k = 0; k < ranges.size(); ++k) ranges[k] = std::min(ranges[k], beams.near_hits[k]);
+  size_t ranger = 0, nearby = scratch.nearby_robots.size();
   for (const auto& s : world_.robots[i].description.sensors) {
     if (!is_ranger(s)) continue;
     int n = std::max(1, s.samples);
     size_t first = beams.first[ranger++], count = static_cast<size_t>(n);
-    add_objects(beams, first, count);
+    add_objects(beams, scratch, first, count);
     if (n > 1)
-      add_robots(beams, beams.sensor_at[ranger - 1], -s.fov / 2, s.fov / (n - 1), &ranges_[first], count, first, beams.near,
-                 nearby_robots_.size());
+      add_robots(beams, scratch, beams.sensor_at[ranger - 1], -s.fov / 2, s.fov / (n - 1), &ranges[first], count, first,
+                 beams.near, nearby);
   }
-  add_robots_to_lone_beams(beams, ranges_.data(), beams.near, nearby_robots_.size());
+  add_robots_to_lone_beams(beams, scratch, ranges.data(), beams.near, nearby);
+}
+
+// Robot i's ranges of this step, before noise, found with this thread's scratch. It
+// reads the world as the step left it and writes robot i's beams alone (and the
+// scratch): so robots are seen on several threads at once without a race.
+void Simulator::see_one(size_t i, Scratch& scratch) const {
+  find_nearby(i, scratch);
+  ranger_beams(i, scratch);
+  see(i, scratch);
+  ranger_beams_[i].seen_at = steps_;
+}
+
+// Every robot's ranges of this step, on the pool's threads: nothing else runs meanwhile
+// (sense() waits), and nothing a step changes is written, so each robot's are as if it
+// had sensed alone. to_see_ is written before the run and only read during it.
+void Simulator::see_all() const {
+  to_see_.clear();
+  for (size_t i = 0; i < ranger_beams_.size(); ++i)
+    if (ranger_beams_[i].rangers > 0 && ranger_beams_[i].seen_at != steps_) to_see_.push_back(i);
+  if (to_see_.size() == 1) return see_one(to_see_[0], scratch_[0]);  // not worth waking the pool
+  pool_->run(to_see_.size(), [this](size_t item, unsigned worker) { see_one(to_see_[item], scratch_[worker]); });
+}
+
+// Robot i's ranges of this step: found once a step (the world does not change between
+// steps); with several threads, every robot's at its first sense() of the step.
+void Simulator::see_ranges(size_t i) const {
+  if (ranger_beams_[i].seen_at == steps_) return;
+  if (pool_) see_all();
+  else see_one(i, scratch_[0]);
 }
 
 // Ranger `ranger` (the how-manyth of robot i's lasers and sonars) of robot i, whose
@@ -606,10 +660,11 @@ robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s, si
   int n = std::max(1, s.samples);
   out.angle_min = n > 1 ? -s.fov / 2 : 0;
   out.angle_increment = n > 1 ? s.fov / (n - 1) : 0;
-  size_t first = ranger_beams_[i].first[ranger], count = static_cast<size_t>(n);
-  add_noise(i, s, first, count);
+  const RangerBeams& beams = ranger_beams_[i];
+  size_t first = beams.first[ranger], count = static_cast<size_t>(n);
   out.ranges.resize(count);
-  for (size_t b = 0; b < count; ++b) out.ranges[b] = static_cast<float>(std::max(ranges_[first + b], s.range_min));
+  for (size_t b = 0; b < count; ++b)
+    out.ranges[b] = static_cast<float>(std::max(noisy(i, s, first + b, beams.seen[first + b]), s.range_min));
   return out;
 }
 
@@ -648,9 +703,8 @@ robot::SensorFrame Simulator::sense(size_t i) const {
   f.bumpers = b.bumpers;
   f.stalled = b.stalled;
   const auto& sensors = world_.robots[i].description.sensors;
-  size_t rangers = 0;
-  for (const auto& s : sensors) rangers += is_ranger(s);
-  if (rangers > 0) find_nearby(i), ranger_beams(i), see(i);
+  size_t rangers = ranger_beams_[i].rangers;
+  if (rangers > 0) see_ranges(i);
   f.scans.reserve(rangers);
   size_t ranger = 0;
   for (const auto& s : sensors) {

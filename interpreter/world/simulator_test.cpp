@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <numbers>
@@ -517,6 +518,123 @@ TEST(Simulator, BearingNoiseMovesTheBeamsOfARobotStandingStill) {
     double lo = 9.98 / std::cos(std::abs(b) < spread ? 0 : std::abs(b) - spread), hi = 9.98 / std::cos(std::abs(b) + spread);
     EXPECT_TRUE(first.ranges[k] >= lo - 1e-4 && first.ranges[k] <= hi + 1e-4) << k << ": " << first.ranges[k];
   }
+}
+
+// ---- sensing on several threads ----
+
+// A crowd in the room that keeps the threads busy: 30 Pioneers 1 m apart, each with its
+// laser (range and bearing noise), two sonars and its fiducial finder, and a marker on
+// its back; a box walking across them; a pillar.
+World crowd(unsigned threads) {
+  World w = room();
+  w.threads = threads;
+  using K = robot::SensorDescription::Kind;
+  for (int row = 0; row < 5; ++row)
+    for (int col = 0; col < 6; ++col) {
+      RobotSpec r = pioneer_at({-3 + col * 1.0, -2.5 + row * 1.0, (row * 6 + col) * 37 * kDeg}, false);
+      r.description.name = "r" + std::to_string(row * 6 + col);
+      r.description.sensors[0].noise = {0.0001, 0.005, 0.25 * kDeg};
+      r.description.sensors.push_back({K::Sonar, "ahead", {0.17, 0, 0}, 0.0, 5.0, 15 * kDeg, 1});
+      r.description.sensors.push_back({K::Sonar, "behind", {-0.25, 0, 180 * kDeg}, 0.0, 5.0, 15 * kDeg, 1});
+      r.fiducial_return = row * 6 + col + 1;
+      w.robots.push_back(r);
+    }
+  WorldObject box;
+  box.name = "box";
+  box.pose = {-4, 0, 0};
+  box.shapes = {{{-0.2, -0.2}, {0.2, -0.2}, {0.2, 0.2}, {-0.2, 0.2}}};
+  box.fiducial_return = 99;
+  box.motion = Motion{{{-4, 0}, {4, 0.2}}, 0.4, true};
+  w.objects.push_back(box);
+  for (int y = 150; y < 160; ++y)
+    for (int x = 290; x < 300; ++x) w.grid.set_occupied(x, y, true);  // a pillar at (4.5, -2.5)
+  return w;
+}
+
+// Ahead while the laser sees 0.6 m free, else turn to the freer side; backing off after
+// a collision: the paths follow the readings, so any difference shows in every later frame.
+robot::Velocity wander(const robot::SensorFrame& f) {
+  if (f.stalled) return {-0.2, 0.5};
+  const std::vector<float>& r = f.scans.at(0).ranges;
+  float ahead = 8, right = 0, left = 0;
+  for (size_t k = 0; k < r.size(); ++k) {
+    if (k > r.size() / 3 && k < 2 * r.size() / 3) ahead = std::min(ahead, r[k]);
+    (k < r.size() / 2 ? right : left) += r[k];
+  }
+  return ahead < 0.6f ? robot::Velocity{0, left > right ? 0.8 : -0.8} : robot::Velocity{0.4, 0.1};
+}
+
+// Every frame of the crowd wandering for `steps` steps, as bits, and where each robot
+// ended; robots sense in `order` (each once a step, the ones in `twice` again after).
+struct CrowdRun {
+  std::vector<uint64_t> bits;
+  size_t collisions = 0;
+};
+
+CrowdRun run_crowd(unsigned threads, int steps, const std::vector<size_t>& order, const std::vector<size_t>& twice = {}) {
+  Simulator sim(crowd(threads), 11);
+  EXPECT_EQ(sim.threads(), threads);
+  CrowdRun run;
+  auto keep = [&](const robot::SensorFrame& f) {
+    for (const auto& scan : f.scans)
+      for (float range : scan.ranges) run.bits.push_back(std::bit_cast<uint32_t>(range));
+    for (const auto& d : f.fiducials)
+      run.bits.insert(run.bits.end(), {static_cast<uint64_t>(d.id), std::bit_cast<uint64_t>(d.range), std::bit_cast<uint64_t>(d.bearing)});
+    run.bits.insert(run.bits.end(), {std::bit_cast<uint64_t>(f.odometry.x), std::bit_cast<uint64_t>(f.odometry.yaw),
+                                     static_cast<uint64_t>(f.bumpers.front | f.bumpers.back << 1 | f.stalled << 2)});
+  };
+  for (int step = 0; step < steps; ++step) {
+    for (size_t i : order) {
+      robot::SensorFrame f = sim.robot(i).sense();
+      keep(f);
+      sim.robot(i).act(wander(f));
+    }
+    for (size_t i : twice) keep(sim.robot(i).sense());
+    sim.step();
+  }
+  for (size_t i = 0; i < sim.robot_count(); ++i)
+    run.bits.insert(run.bits.end(), {std::bit_cast<uint64_t>(sim.true_pose(i).x), std::bit_cast<uint64_t>(sim.true_pose(i).y)});
+  run.collisions = sim.collisions().size();
+  return run;
+}
+
+std::vector<size_t> all_robots(size_t n) {
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  return order;
+}
+
+TEST(SimulatorThreads, FramesAreTheSameBitForBitOnOneTwoAndFourThreads) {
+  CrowdRun one = run_crowd(1, 80, all_robots(30));
+  EXPECT_GT(one.collisions, 0u);  // a crowd that meets: robots against robots, walls cut short
+  for (unsigned threads : {2u, 4u}) {
+    CrowdRun many = run_crowd(threads, 80, all_robots(30));
+    EXPECT_EQ(many.collisions, one.collisions) << threads;
+    EXPECT_TRUE(many.bits == one.bits) << threads << " threads sensed otherwise";
+  }
+}
+
+// With several threads all robots are seen at the step's first sense(), whoever asks:
+// in another order, some twice, and one robot alone must sense as on one thread.
+TEST(SimulatorThreads, ARobotSensesTheSameWhicheverAsksFirstAndHowOften) {
+  std::vector<size_t> backwards = all_robots(30);
+  std::reverse(backwards.begin(), backwards.end());
+  CrowdRun one = run_crowd(1, 30, backwards, {3, 17}), three = run_crowd(3, 30, backwards, {3, 17});
+  EXPECT_TRUE(one.bits == three.bits);
+  CrowdRun alone = run_crowd(1, 30, {12}), alone_on_two = run_crowd(2, 30, {12});
+  EXPECT_TRUE(alone.bits == alone_on_two.bits);
+}
+
+TEST(SimulatorThreads, OneThreadUnlessTheWorldAsksForMore) {
+  World w = room();
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  EXPECT_EQ(Simulator(w, 1).threads(), 1u);
+  w.threads = 0;  // as 1
+  EXPECT_EQ(Simulator(w, 1).threads(), 1u);
+  w.threads = 3;
+  Simulator sim(w, 1);
+  EXPECT_EQ(sim.threads(), 3u);
+  EXPECT_EQ(sim.robot(0).sense().scans.at(0).ranges.size(), 180u);  // one robot: sensed on the caller's thread
 }
 
 }  // namespace

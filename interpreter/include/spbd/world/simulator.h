@@ -13,6 +13,8 @@
 
 namespace spbd::world {
 
+class WorkerPool;
+
 struct CollisionEvent {
   double time = 0;
   std::string robot;
@@ -20,6 +22,9 @@ struct CollisionEvent {
   Pose2D pose;       // where the robot stopped
 };
 
+// Sensing may run on several threads (world.threads, Stage's `threads`): at a step's
+// first sense() every robot's ranges are found at once, each robot's by one thread; the
+// frames are the same bit for bit whatever the number of threads.
 class Simulator {
  public:
   Simulator(World world, uint64_t seed);
@@ -32,6 +37,8 @@ class Simulator {
   double time() const { return static_cast<double>(steps_) * world_.step; }
   uint64_t steps() const { return steps_; }
   const World& world() const { return world_; }
+  // How many threads sense (1: the caller's alone, robot by robot as asked).
+  unsigned threads() const;
 
   size_t robot_count() const;
   robot::Robot& robot(size_t index);
@@ -55,17 +62,22 @@ class Simulator {
                Point2D& contact) const;
   struct RangerBeams;
   struct Nearby;
+  struct Scratch;
   robot::SensorFrame sense(size_t robot_index) const;
-  const RangerBeams& ranger_beams(size_t robot_index) const;
-  void find_nearby(size_t robot_index) const;
-  void see(size_t robot_index) const;
+  void see_ranges(size_t robot_index) const;
+  void see_all() const;
+  void see_one(size_t robot_index, Scratch& scratch) const;
+  const RangerBeams& ranger_beams(size_t robot_index, Scratch& scratch) const;
+  void find_nearby(size_t robot_index, Scratch& scratch) const;
+  void see(size_t robot_index, Scratch& scratch) const;
   robot::RangeScan scan(size_t robot_index, const robot::SensorDescription& sensor, size_t ranger) const;
-  void add_objects(const RangerBeams& beams, size_t first_beam, size_t count) const;
-  void cut_at_near_robots(RangerBeams& beams) const;
-  void add_robots(const RangerBeams& beams, Pose2D sensor_at, double angle_min, double increment, double* ranges,
-                  size_t count, size_t first_beam, size_t begin, size_t end) const;
-  void add_robots_to_lone_beams(const RangerBeams& beams, double* ranges, size_t begin, size_t end) const;
-  void add_noise(size_t robot_index, const robot::SensorDescription& sensor, size_t first_beam, size_t count) const;
+  void add_objects(RangerBeams& beams, const Scratch& scratch, size_t first_beam, size_t count) const;
+  void cut_at_near_robots(RangerBeams& beams, Scratch& scratch) const;
+  void add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D sensor_at, double angle_min, double increment,
+                  double* ranges, size_t count, size_t first_beam, size_t begin, size_t end) const;
+  void add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges, size_t begin,
+                                size_t end) const;
+  double noisy(size_t robot_index, const robot::SensorDescription& sensor, size_t beam, double range) const;
   std::vector<robot::FiducialDetection> fiducials(size_t robot_index, const robot::SensorDescription& s) const;
   // The nearest hit along a ray: walls, objects (but `skip_object`) and other robots.
   double cast(size_t robot_index, Point2D from, double dx, double dy, double max_range, int skip_object) const;
@@ -88,13 +100,13 @@ class Simulator {
   uint64_t seed_;
   uint64_t steps_ = 0;
   // What sensing keeps between calls (so a Simulator is not for use from two threads):
-  // each robot's ranger beams and their ranges to the walls, reused while it has not
-  // moved; the robots and objects near the one sensing; its beams' ranges as worked on.
+  // each robot's ranger beams, their ranges to the walls (reused while it has not moved)
+  // and what it saw this step, written only by the thread that senses that robot; one
+  // scratch a thread (the robots and objects near the one it senses); the threads.
   mutable std::vector<RangerBeams> ranger_beams_;
-  mutable std::vector<Nearby> nearby_robots_;
-  mutable std::vector<uint32_t> nearby_objects_;
-  mutable std::vector<double> ranges_;
-  mutable std::vector<double> range_maxima_;
+  mutable std::vector<Scratch> scratch_;
+  mutable std::vector<size_t> to_see_;  // the robots see_all() hands out
+  std::unique_ptr<WorkerPool> pool_;    // none for one thread
 };
 
 }  // namespace spbd::world

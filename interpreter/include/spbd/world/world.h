@@ -51,6 +51,7 @@ struct RobotSpec {
 struct World {
   std::string name;
   double step = 0.1;              // seconds per simulation step (Stage's interval_sim)
+  unsigned threads = 1;           // threads that sense (Stage's `threads`; 1 as in Stage)
   OccupancyGrid grid;             // floorplans and ROS maps, rasterised
   std::vector<WorldObject> objects;
   std::vector<RobotSpec> robots;

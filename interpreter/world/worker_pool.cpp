@@ -1,0 +1,60 @@
+// The pool's threads wait for a job, take its items one by one from a shared counter
+// (so a slow item does not hold back the others) and say when they are done.
+#include "world/worker_pool.h"
+
+namespace spbd::world {
+
+WorkerPool::WorkerPool(unsigned threads) {
+  for (unsigned w = 1; w < threads; ++w)
+    workers_.emplace_back([this, w](std::stop_token stop) { work(stop, w); });
+}
+
+// The jthreads are asked to stop and joined (start_ waits on their stop tokens).
+WorkerPool::~WorkerPool() = default;
+
+void WorkerPool::run(size_t items, const std::function<void(size_t, unsigned)>& job) {
+  {
+    // The job is set under the lock the workers take to see the new generation, so
+    // they read it, and the counter reset, after it was written.
+    std::lock_guard lock(mutex_);
+    job_ = &job, items_ = items, error_ = nullptr;
+    next_.store(0, std::memory_order_relaxed);
+    busy_ = static_cast<unsigned>(workers_.size());
+    ++generation_;
+  }
+  start_.notify_all();
+  take_items(0);
+  std::unique_lock lock(mutex_);
+  // Each worker counts itself out under the lock after its last item: what it wrote
+  // happens before this wait returns.
+  done_.wait(lock, [this] { return busy_ == 0; });
+  job_ = nullptr;
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void WorkerPool::work(std::stop_token stop, unsigned worker) {
+  uint64_t seen = 0;
+  for (;;) {
+    {
+      std::unique_lock lock(mutex_);
+      if (!start_.wait(lock, stop, [&] { return generation_ != seen; })) return;  // stopped
+      seen = generation_;
+    }
+    take_items(worker);
+    std::lock_guard lock(mutex_);
+    if (--busy_ == 0) done_.notify_one();
+  }
+}
+
+void WorkerPool::take_items(unsigned worker) {
+  for (size_t item; (item = next_.fetch_add(1, std::memory_order_relaxed)) < items_;) {
+    try {
+      (*job_)(item, worker);
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+  }
+}
+
+}  // namespace spbd::world

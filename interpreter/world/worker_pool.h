@@ -1,0 +1,51 @@
+// A small pool of threads that run the items of one job at a time: the simulator's
+// sensing of many robots in parallel (Stage's worldfile `threads`).
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <exception>
+#include <functional>
+#include <utility>
+#include <mutex>
+#include <stop_token>
+#include <thread>
+#include <vector>
+
+namespace spbd::world {
+
+class WorkerPool {
+ public:
+  // `threads` in all, the caller of run() among them: threads - 1 are started here.
+  explicit WorkerPool(unsigned threads);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  unsigned threads() const { return static_cast<unsigned>(workers_.size()) + 1; }
+
+  // Calls job(item, worker) for every item in [0, items), each once, on the calling
+  // thread (worker 0) and the pool's (1 ... threads - 1), and returns when all are done;
+  // what the job wrote is then visible to the caller. Which worker takes which item
+  // varies from run to run: a job must give the same whichever takes it. The first
+  // exception a job throws is thrown here once all are done.
+  void run(size_t items, const std::function<void(size_t item, unsigned worker)>& job);
+
+ private:
+  void work(std::stop_token stop, unsigned worker);
+  void take_items(unsigned worker);
+
+  std::mutex mutex_;
+  std::condition_variable_any start_;  // a new job (generation_ moved on), or stop
+  std::condition_variable done_;       // busy_ fell to 0
+  uint64_t generation_ = 0;
+  unsigned busy_ = 0;                  // workers of the pool still on this job
+  const std::function<void(size_t, unsigned)>* job_ = nullptr;
+  size_t items_ = 0;
+  std::atomic<size_t> next_{0};        // the next item to take
+  std::exception_ptr error_;
+  std::vector<std::jthread> workers_;  // last: stopped and joined before the rest goes
+};
+
+}  // namespace spbd::world
