@@ -663,8 +663,12 @@ robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s, si
   const RangerBeams& beams = ranger_beams_[i];
   size_t first = beams.first[ranger], count = static_cast<size_t>(n);
   out.ranges.resize(count);
-  for (size_t b = 0; b < count; ++b)
-    out.ranges[b] = static_cast<float>(std::max(noisy(i, s, first + b, beams.seen[first + b]), s.range_min));
+  const double* seen = &beams.seen[first];
+  if (s.noise.constant == 0 && s.noise.proportional == 0) {  // noisy() would return each as it is
+    for (size_t b = 0; b < count; ++b) out.ranges[b] = static_cast<float>(std::max(seen[b], s.range_min));
+    return out;
+  }
+  for (size_t b = 0; b < count; ++b) out.ranges[b] = static_cast<float>(std::max(noisy(i, s, first + b, seen[b]), s.range_min));
   return out;
 }
 
