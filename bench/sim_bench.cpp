@@ -6,6 +6,7 @@
 // `--threads=T` (before the others) senses on T threads (the world's `threads`; 1 by default).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <bit>
@@ -141,10 +142,19 @@ int report_peak_memory(int robots) {
   return 0;
 }
 
+double cpu_seconds(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
 // A digest of every frame (each range's float bits, poses, bumpers) of `robots` robots
 // wandering for `steps` steps: to check that a faster simulator senses exactly the same.
+// Also the CPU seconds of the steps, the main thread's and all threads': on a loaded
+// machine, the main thread's is what a step would take with a free core for each thread.
 int report_digest(int robots, int steps) {
   world::Simulator sim(cave(robots), 1);
+  double main_cpu = cpu_seconds(CLOCK_THREAD_CPUTIME_ID), all_cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
   uint64_t h = 1469598103934665603u;  // FNV-1a over 64-bit words
   auto mix = [&h](uint64_t v) { h = (h ^ v) * 1099511628211u; };
   auto mix_double = [&](double v) { mix(std::bit_cast<uint64_t>(v)); };
@@ -159,8 +169,11 @@ int report_digest(int robots, int steps) {
       r.act(wander(f));
       if (i + 1 == sim.robot_count()) sim.step();
     }
+  main_cpu = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - main_cpu, all_cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - all_cpu;
   for (size_t i = 0; i < sim.robot_count(); ++i)
     mix_double(sim.true_pose(i).x), mix_double(sim.true_pose(i).y), mix_double(sim.true_pose(i).yaw);
+  std::fprintf(stderr, "CPU a step: main thread %.3f ms, all threads %.3f ms\n", main_cpu * 1e3 / std::max(steps, 1),
+               all_cpu * 1e3 / std::max(steps, 1));
   std::printf("cave, %d robot(s), %d steps, %u thread(s): digest %016llx, %zu collisions\n", robots, steps,
               sim.threads(), static_cast<unsigned long long>(h), sim.collisions().size());
   return 0;
