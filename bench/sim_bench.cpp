@@ -3,8 +3,10 @@
 // faster than real time. `--memory=N` instead runs N robots for a simulated minute and
 // prints the process's peak memory (max RSS); `--digest=N STEPS` prints a digest of every
 // frame of N robots wandering for STEPS steps (to compare versions bit for bit).
+// `--threads=T` (before the others) senses on T threads (the world's `threads`; 1 by default).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <bit>
@@ -22,6 +24,8 @@ namespace fs = std::filesystem;
 using namespace spbd;
 
 namespace {
+
+unsigned g_threads = 1;  // --threads=T
 
 // Is there room for a robot at (x, y): no wall within `radius`?
 bool room_at(const world::OccupancyGrid& g, double x, double y, double radius) {
@@ -54,6 +58,7 @@ world::World cave(int robots) {
       w->robots.push_back(r);
     }
   if (static_cast<int>(w->robots.size()) < robots) std::abort();
+  w->threads = g_threads;
   return *w;
 }
 
@@ -118,11 +123,13 @@ void BM_CaveHundredRobots(benchmark::State& state) { run_steps(state, 100, Drivi
 void BM_CaveOneRobotOnArcs(benchmark::State& state) { run_steps(state, 1, Driving::Arcs); }
 void BM_CaveHundredRobotsOnArcs(benchmark::State& state) { run_steps(state, 100, Driving::Arcs); }
 
-// CPU time (the rates too): the machine is shared, and wall time rises with other jobs.
-BENCHMARK(BM_CaveOneRobot)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_CaveHundredRobots)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_CaveOneRobotOnArcs)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_CaveHundredRobotsOnArcs)->Repetitions(5)->ReportAggregatesOnly(true);
+// Wall time (the rates too), since sensing may run on several threads; the CPU column is
+// the whole process's, every thread's. On a shared machine wall time rises with other
+// jobs: read the load beside it (x_real_time * Time / CPU is the rate per CPU second).
+BENCHMARK(BM_CaveOneRobot)->Repetitions(5)->ReportAggregatesOnly(true)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_CaveHundredRobots)->Repetitions(5)->ReportAggregatesOnly(true)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_CaveOneRobotOnArcs)->Repetitions(5)->ReportAggregatesOnly(true)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_CaveHundredRobotsOnArcs)->Repetitions(5)->ReportAggregatesOnly(true)->MeasureProcessCPUTime()->UseRealTime();
 
 // The cave with `robots` robots driving for a simulated minute; the peak memory of the
 // whole process (loading the world included), from getrusage.
@@ -135,10 +142,19 @@ int report_peak_memory(int robots) {
   return 0;
 }
 
+double cpu_seconds(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
 // A digest of every frame (each range's float bits, poses, bumpers) of `robots` robots
 // wandering for `steps` steps: to check that a faster simulator senses exactly the same.
+// Also the CPU seconds of the steps, the main thread's and all threads': on a loaded
+// machine, the main thread's is what a step would take with a free core for each thread.
 int report_digest(int robots, int steps) {
   world::Simulator sim(cave(robots), 1);
+  double main_cpu = cpu_seconds(CLOCK_THREAD_CPUTIME_ID), all_cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
   uint64_t h = 1469598103934665603u;  // FNV-1a over 64-bit words
   auto mix = [&h](uint64_t v) { h = (h ^ v) * 1099511628211u; };
   auto mix_double = [&](double v) { mix(std::bit_cast<uint64_t>(v)); };
@@ -153,16 +169,23 @@ int report_digest(int robots, int steps) {
       r.act(wander(f));
       if (i + 1 == sim.robot_count()) sim.step();
     }
+  main_cpu = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - main_cpu, all_cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - all_cpu;
   for (size_t i = 0; i < sim.robot_count(); ++i)
     mix_double(sim.true_pose(i).x), mix_double(sim.true_pose(i).y), mix_double(sim.true_pose(i).yaw);
-  std::printf("cave, %d robot(s), %d steps: digest %016llx, %zu collisions\n", robots, steps,
-              static_cast<unsigned long long>(h), sim.collisions().size());
+  std::fprintf(stderr, "CPU a step: main thread %.3f ms, all threads %.3f ms\n", main_cpu * 1e3 / std::max(steps, 1),
+               all_cpu * 1e3 / std::max(steps, 1));
+  std::printf("cave, %d robot(s), %d steps, %u thread(s): digest %016llx, %zu collisions\n", robots, steps,
+              sim.threads(), static_cast<unsigned long long>(h), sim.collisions().size());
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strncmp(argv[1], "--threads=", 10) == 0) {
+    g_threads = static_cast<unsigned>(std::max(1, std::atoi(argv[1] + 10)));
+    argv[1] = argv[0], ++argv, --argc;  // the rest as if it had not been given
+  }
   if (argc == 2 && std::strncmp(argv[1], "--memory=", 9) == 0) return report_peak_memory(std::atoi(argv[1] + 9));
   if (argc == 3 && std::strncmp(argv[1], "--digest=", 9) == 0)
     return report_digest(std::atoi(argv[1] + 9), std::atoi(argv[2]));
