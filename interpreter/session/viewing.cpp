@@ -84,8 +84,7 @@ class DocumentWriter {
     if (t.recording) out["recording"] = *t.recording;
     out["steps"] = json::array();
     block(t.body, "", out["steps"]);
-    out["breaks"] = json::array();
-    for (const program::Guard& g : t.body.breaks) out["breaks"].push_back(written(g.where));
+    watches(t.body, out);
     return out;
   }
 
@@ -100,6 +99,16 @@ class DocumentWriter {
     std::string s = written(r);
     size_t nl = s.find_first_of("\r\n");
     return nl == std::string::npos ? s : s.substr(0, nl);
+  }
+
+  // The break conditions and branches that watch over a body (a task's or a block's), as
+  // written: what unbreak and unbranch take.
+  void watches(const program::Block& b, json& out) const {
+    out["breaks"] = json::array();
+    for (const program::Guard& g : b.breaks) out["breaks"].push_back(written(g.where));
+    out["branches"] = json::array();
+    for (const program::Branch& br : b.branches)
+      out["branches"].push_back({{"guard", written(br.when.where)}, {"handler", br.then ? first_line(br.then->where) : ""}});
   }
 
   static void atoms_of(const program::Guard& g, std::vector<const program::Guard*>& out) {
@@ -140,6 +149,11 @@ class DocumentWriter {
         step["seen"] = json::array();
         for (const program::Guard& g : p.seen) step["seen"].push_back(written(g.where));
       }
+      if (s.block) {
+        step["block"] = s.block->kind == program::Block::Kind::Loop ? "loop"
+                        : s.block->kind == program::Block::Kind::Or ? "or" : "sequence";
+        watches(*s.block, step);
+      }
       out.push_back(step);
       if (s.block) block(*s.block, path + ".", out);
     }
@@ -179,6 +193,24 @@ std::string Session::document_json() const {
   out["tasks"] = json::array();
   for (const program::Task& t : s.checked->program.tasks) out["tasks"].push_back(w.task(t));
   return out.dump();
+}
+
+std::string Session::predicates_json() const {
+  json list = json::array();
+  for (const program::PredicateSignature& p : impl_->catalog.all()) {
+    json args = json::array();
+    std::string signature = p.name + "(";
+    for (const program::ArgSpec& a : p.args) {
+      json symbols = json::array();
+      for (std::string_view w : program::symbols_of(a.kind)) symbols.push_back(std::string(w));
+      std::string kind(program::arg_kind_name(a.kind));
+      args.push_back({{"name", a.name}, {"kind", kind}, {"symbols", symbols}});
+      signature += (args.size() > 1 ? ", " : "") + a.name + ": " + kind;
+    }
+    list.push_back({{"name", p.name}, {"signature", signature + ")"}, {"summary", p.summary}, {"achieve", p.achieve},
+                    {"args", args}});
+  }
+  return json{{"predicates", list}}.dump();
 }
 
 std::string Session::world_json() const {

@@ -451,6 +451,10 @@ void Studio::Impl::routes() {
     std::lock_guard lock(m);
     send_json(res, 200, session->world_json());
   });
+  server.Get("/api/predicates", [this](const httplib::Request&, httplib::Response& res) {
+    std::lock_guard lock(m);
+    send_json(res, 200, session->predicates_json());
+  });
   server.Get("/api/render", [this](const httplib::Request&, httplib::Response& res) {
     std::string error, png;
     {

@@ -291,6 +291,53 @@ TEST_F(StudioTest, TheEventStreamCarriesThePoseAndTheTraceTwentyTimesASecond) {
   EXPECT_TRUE(traced);
 }
 
+// The predicate entry's list comes from the models the session loaded, not the page.
+TEST_F(StudioTest, ThePredicatesAGuardMayNameAreListedWithTheirArguments) {
+  json p = get("/api/predicates");
+  ASSERT_TRUE(p["predicates"].is_array()) << p;
+  const json* adjacent = nullptr;
+  for (const json& one : p["predicates"])
+    if (one["name"] == "adjacent") adjacent = &one;
+  ASSERT_NE(adjacent, nullptr) << p;
+  EXPECT_EQ((*adjacent)["signature"], "adjacent(side: direction)");
+  EXPECT_EQ((*adjacent)["args"][0]["symbols"], json::array({"front", "back", "left", "right"}));
+  EXPECT_FALSE((*adjacent)["summary"].get<std::string>().empty());
+  bool at = false;
+  for (const json& one : p["predicates"]) at = at || (one["name"] == "at" && one["achieve"] == "goto");
+  EXPECT_TRUE(at) << p;
+}
+
+// Composition by touch: combine, then a break and a branch on the new task's loop and
+// body, each shown in the document as the page lists them, and taken off again.
+TEST_F(StudioTest, TasksAreCombinedAndWatchedOverThroughEdits) {
+  auto [combined, c] = post("/api/edit", R"j({"op": "combine", "how": "loop", "name": "again", "tasks": ["hop"]})j");
+  ASSERT_EQ(combined, 200) << c;
+  auto [taken, refusal] = post("/api/edit", R"j({"op": "combine", "how": "and", "name": "again", "tasks": ["hop", "far"]})j");
+  EXPECT_EQ(taken, 422) << refusal;
+  EXPECT_NE(refusal["error"].get<std::string>().find("there is already a task 'again'"), std::string::npos) << refusal;
+  ASSERT_EQ(post("/api/edit", R"j({"op": "break", "task": "again", "step": "1", "guard": "adjacent(front)"})j").first, 200);
+  ASSERT_EQ(post("/api/edit", R"j({"op": "break", "task": "again", "guard": "clear(front)", "negate": true})j").first, 200);
+  auto [branched, b] = post("/api/edit", R"j({"op": "branch", "task": "again", "guard": "adjacent(back)", "handler": "far"})j");
+  ASSERT_EQ(branched, 200) << b;
+  json again = b["state"]["document"]["tasks"].back();
+  EXPECT_EQ(again["name"], "again");
+  EXPECT_EQ(again["breaks"], json::array({"not clear(front)"}));
+  EXPECT_EQ(again["branches"], json::array({{{"guard", "adjacent(back)"}, {"handler", "far"}}}));
+  ASSERT_EQ(again["steps"].size(), 2u) << again;
+  EXPECT_EQ(again["steps"][0]["block"], "loop");
+  EXPECT_EQ(again["steps"][0]["breaks"], json::array({"adjacent(front)"}));
+  EXPECT_EQ(again["steps"][0]["branches"], json::array());
+  EXPECT_NE(read(file).find("task again {\n  loop {\n    hop\n    break when adjacent(front)\n  }\n  break when not clear(front)\n"
+                            "  on adjacent(back) -> far\n}"),
+            std::string::npos)
+      << read(file);
+  ASSERT_EQ(post("/api/edit", R"j({"op": "unbranch", "task": "again"})j").first, 200);
+  ASSERT_EQ(post("/api/edit", R"j({"op": "unbreak", "task": "again", "step": "1", "guard": "adjacent(front)"})j").first, 200);
+  json after = state()["document"]["tasks"].back();
+  EXPECT_EQ(after["branches"], json::array());
+  EXPECT_EQ(after["steps"][0]["breaks"], json::array());
+}
+
 TEST_F(StudioTest, ThePageTheWorldAndThePicture) {
   auto c = client();
   auto res = c.Get("/");

@@ -161,6 +161,10 @@ class Session {
   std::string transitions_json(const std::string& task) const;
   // The overhead view (render()'s picture) as PNG bytes; empty, with `error`, on failure.
   std::string overhead_png(std::string& error) const;
+  // The predicates a guard may name (the models loaded: the stdlib's and the user's), for
+  // an editor's predicate entry: {"predicates": [{"name", "signature", "summary",
+  // "achieve", "args": [{"name", "kind", "symbols"}]}]}, in the catalog's order.
+  std::string predicates_json() const;
 
   class Impl;
 
