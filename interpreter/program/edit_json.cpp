@@ -28,6 +28,7 @@ Keys keys_of(EditOp op) {
     case EditOp::Combine: return {{}, {}, {}, {}, {}, {}, true, true, true, {}, {}};
     case EditOp::Parameterize: return {true, true, {}, {}, {}, {}, true, {}, {}, true, {}};
     case EditOp::Rename: return {{}, {}, {}, {}, {}, {}, true, {}, {}, {}, {}};
+    case EditOp::Motor: return {true, {}, {}, {}, {}, {}, true, {}, {}, {}, {}};
     case EditOp::Replace: return {{}, {}, {}, {}, {}, {}, {}, {}, {}, {}, true};
   }
   return {};
@@ -45,7 +46,7 @@ class Reader {
     std::string op = string_at("op", true);
     auto kind = syntax::edit_op_named(op);
     if (!kind) throw "unknown op '" + op + "'; the ops are choose, unchoose, accept, set_args, add, discard, insert, "
-                     "break, break_not, unbreak, branch, unbranch, combine, param, rename, replace";
+                     "break, break_not, unbreak, branch, unbranch, combine, param, rename, motor, replace";
     Edit e;
     e.op = *kind;
     Keys k = keys_of(e.op);
@@ -59,7 +60,7 @@ class Reader {
     if (k.text) e.text = string_at("text", true);
     if (k.guard) e.guard = string_at("guard", e.op == EditOp::SetBreak || e.op == EditOp::AddBranch);
     if (k.handler) e.handler = string_at("handler", true);
-    if (k.name) e.name = string_at("name", true);
+    if (k.name) e.name = string_at(e.op == EditOp::Motor ? "motor" : "name", true);
     if (k.how) e.how = string_at("how", true);
     if (k.tasks) e.tasks = tasks_at();
     if (k.arg) e.arg = static_cast<int>(number_at("arg", false, 1));
@@ -141,7 +142,7 @@ std::string edit_to_json(const Edit& e) {
   if (k.guard && !e.guard.empty()) j["guard"] = e.guard;
   if (e.op == EditOp::SetBreak && e.negate) j["negate"] = true;
   if (k.handler) j["handler"] = e.handler;
-  if (k.name) j["name"] = e.name;
+  if (k.name) j[e.op == EditOp::Motor ? "motor" : "name"] = e.name;
   if (k.how) j["how"] = e.how;
   if (k.tasks) j["tasks"] = e.tasks;
   if (k.arg && e.arg > 0) j["arg"] = e.arg;

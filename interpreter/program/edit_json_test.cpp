@@ -43,6 +43,10 @@ TEST(EditJson, ReadsTheEditorsForm) {
   syntax::Edit c = from_json(R"j({"op": "combine", "how": "loop", "name": "p", "tasks": ["a", "b"]})j");
   EXPECT_EQ(c.tasks, (std::vector<std::string>{"a", "b"}));
   EXPECT_EQ(from_json(R"j({"op": "param", "task": "t", "step": "1", "atom": "goto", "name": "x", "arg": 2})j").arg, 2);
+  syntax::Edit m = from_json(R"j({"op": "motor", "task": "t", "step": "2", "motor": "forward"})j");
+  EXPECT_EQ(m.op, syntax::EditOp::Motor);
+  EXPECT_EQ(m.name, "forward");
+  EXPECT_EQ(error_of(R"j({"op": "motor", "task": "t", "step": "2", "name": "forward"})j"), "this edit needs \"motor\"");
 }
 
 TEST(EditJson, RoundTrips) {
@@ -51,7 +55,8 @@ TEST(EditJson, RoundTrips) {
                         R"j({"guard":"adjacent(front)","handler":"back_off","op":"branch","task":"t"})j",
                         R"j({"how":"or","name":"either","op":"combine","tasks":["a","b"]})j",
                         R"j({"new":"x\ny","offset":12,"old":"\"q\"","op":"replace"})j",
-                        R"j({"name":"leg","op":"rename","task":"patrol_step"})j"})
+                        R"j({"name":"leg","op":"rename","task":"patrol_step"})j",
+                        R"j({"motor":"forward","op":"motor","step":"5","task":"demo_1"})j"})
     EXPECT_EQ(edit_to_json(from_json(j)), j);
 }
 
@@ -89,6 +94,7 @@ const char* kEverything[] = {
     R"j({"op": "param", "task": "demo_1", "step": "1", "atom": "movedBy", "name": "distance"})j",
     R"j({"op": "param", "task": "patrol", "step": "2", "atom": "goto", "name": "far", "arg": 1})j",
     R"j({"op": "rename", "task": "patrol_step", "name": "leg"})j",
+    R"j({"op": "motor", "task": "demo_1", "step": "5", "motor": "forward"})j",
 };
 
 TEST(EditJson, EveryEditOfTheFixtureChecksCleanlyAndUndoes) {

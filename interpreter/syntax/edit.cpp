@@ -212,6 +212,7 @@ class Editor {
       case EditOp::Combine: return combine(e);
       case EditOp::Parameterize: return parameterize(e);
       case EditOp::Rename: return rename(e);
+      case EditOp::Motor: return motor(e);
       case EditOp::Replace: break;  // apply_edit applies it as a change
     }
   }
@@ -772,6 +773,24 @@ class Editor {
     for (Span c : calls) replace(c.begin, c.end, e.name);
     summary = "task '" + e.task + "' is now '" + e.name + "', and " + std::to_string(calls.size()) +
               (calls.size() == 1 ? " call" : " calls") + " of it";
+  }
+
+  // A goal the compiler guessed from a stop at a pointed place ('achieve at(x, y)') when
+  // the user meant the run that ended there: the step becomes that motor state, waiting
+  // for nothing yet, and the goal joins what was seen, so that the guard is chosen among
+  // the observations (movedBy of the run) as for any motor step.
+  void motor(const Edit& e) {
+    StepView s = find_step(e);
+    if (s.kind() != NodeKind::AchieveStep)
+      refuse_at(s.span(), where_step(e) + " is not a goal step (achieve ...); only a goal is turned into a motor state");
+    if (!is_motor_state(e.name))
+      refuse("'" + e.name + "' is not a motor state; the motor states are forward, backward, turn_left, turn_right and neutral");
+    AtomView goal = s.goal();
+    std::string atom = trimmed(goal.node().text());
+    replace(s.word_span().begin, goal.span().end, e.name);
+    remove_guess(s);  // a motor step without a guard has no guess to mark
+    add_to_seen(s, atom);
+    summary = where_step(e) + ": " + e.name + " instead of achieve " + atom + " (" + atom + " is seen)";
   }
 
   std::string_view text_;

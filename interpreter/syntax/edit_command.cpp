@@ -44,6 +44,8 @@ constexpr OpForm kForms[] = {
     {EditOp::Parameterize, "param", "TASK STEP ATOM NAME [ARG]", "param square 1 movedBy side",
      "turn a literal argument into a parameter with that default"},
     {EditOp::Rename, "rename", "TASK NAME", "rename demo_1 go_to_door", "rename a task and every call of it"},
+    {EditOp::Motor, "motor", "TASK STEP STATE", "motor demo_1 2 forward",
+     "turn a goal step (achieve at(...)) into the motor state shown there, its goal into seen { }"},
     {EditOp::Replace, "replace", "OFFSET OLD NEW", "replace 120 \"1.0\" \"1.02\"",
      "replace the bytes OLD at OFFSET by NEW (what undo does)"},
 };
@@ -136,6 +138,10 @@ class CommandReader {
       case EditOp::Rename:
         if (!count(2, 2)) return false;
         e.task = w_[0], e.name = w_[1];
+        return true;
+      case EditOp::Motor:
+        if (!count(3, 3)) return false;
+        e.task = w_[0], e.step = w_[1], e.name = w_[2];
         return true;
       case EditOp::Replace: {
         int offset = 0;

@@ -375,6 +375,35 @@ TEST(Edit, RenameATaskAndItsCalls) {
   EXPECT_EQ(refusal(fixture(), e), "'forward' is a motor state or a command; a task named so could never be called");
 }
 
+// A stop at a pointed place compiles to a goal; the user meant the run that ended there.
+TEST(Edit, MotorTurnsAGoalIntoTheRunThatReachedIt) {
+  Edit e = make(EditOp::Motor, "demo_1", "5");
+  e.name = "forward";
+  EXPECT_EQ(diff_of(e), (LineDiff{{"  achieve at(0, 0) guessed   # home"}, {"  forward seen { at(0, 0) }   # home"}}));
+  const std::string shown =
+      "task t from \"t.json\" {\n"
+      "  achieve at(0.25, 0.24) @(0.22, 0.27, 130) guessed seen { clear(front) movedBy(0.27) }  # the tap\n"
+      "}\n";
+  std::string driven = applied(shown, e = [] {
+    Edit m = make(EditOp::Motor, "t", "1");
+    m.name = "forward";
+    return m;
+  }());
+  EXPECT_EQ(driven, "task t from \"t.json\" {\n"
+                    "  forward @(0.22, 0.27, 130) seen { clear(front) movedBy(0.27) at(0.25, 0.24) }  # the tap\n"
+                    "}\n");
+  // Then the guard is chosen among what was seen, as for any motor step.
+  EXPECT_EQ(applied(driven, with_atom(EditOp::Choose, "t", "1", "movedBy")),
+            "task t from \"t.json\" {\n"
+            "  forward until movedBy(0.27) @(0.22, 0.27, 130) seen { clear(front) at(0.25, 0.24) }  # the tap\n"
+            "}\n");
+  e.name = "sideways";
+  EXPECT_NE(refusal(shown, e).find("'sideways' is not a motor state"), std::string::npos);
+  Edit not_a_goal = make(EditOp::Motor, "demo_1", "1");
+  not_a_goal.name = "forward";
+  EXPECT_NE(refusal(fixture(), not_a_goal).find("step 1 of 'demo_1' is not a goal step"), std::string::npos);
+}
+
 TEST(Edit, CrlfLinesStayCrlf) {
   std::string lf = fixture(), crlf;
   for (char c : lf) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
@@ -460,6 +489,12 @@ TEST(Edit, CommandForm) {
             "usage: choose TASK STEP ATOM   (example: choose demo_1 3 \"at(1.02, 0.00)\")");
   EXPECT_EQ(parse_edit_command({"chose"}).error.substr(0, 40), "unknown edit 'chose'; the edits are:\n  c");
   EXPECT_FALSE(parse_edit_command({"param", "t", "1", "goto", "x", "0"}).edit);
+  p = parse_edit_command({"motor", "t", "2", "forward"});
+  ASSERT_TRUE(p.edit) << p.error;
+  EXPECT_EQ(p.edit->op, EditOp::Motor);
+  EXPECT_EQ(p.edit->name, "forward");
+  EXPECT_EQ(parse_edit_command({"motor", "t", "2"}).error,
+            "usage: motor TASK STEP STATE   (example: motor demo_1 2 forward)");
 }
 
 TEST(Edit, HunkShowsTheLinesChanged) {

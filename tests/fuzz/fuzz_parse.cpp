@@ -248,6 +248,9 @@ void check_edits(const ParseResult& r, std::string_view text) {
       atom.op = EditOp::Add;
       atom.atom = "adjacent(front)";
       check_edit(r, text, atom);
+      Edit motor = fuzz_edit(EditOp::Motor, name, path);
+      motor.name = "forward";
+      check_edit(r, text, motor);
       Edit param = fuzz_edit(EditOp::Parameterize, name, path);
       param.atom = "movedBy", param.name = "fuzz_d";
       check_edit(r, text, param);

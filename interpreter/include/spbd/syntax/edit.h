@@ -29,6 +29,7 @@ enum class EditOp {
   Combine,       // a new task `name` of the `tasks` in 'and', 'or' or 'loop' (`how`)
   Parameterize,  // turn a literal argument of `atom` (an atom, a command, a task call) into parameter `name` with that default
   Rename,        // rename the task to `name`, and every call of it
+  Motor,         // turn the goal step 'achieve G' into the motor step `name` (forward, ...), G into its seen { }
   Replace,       // a raw text change (offset, old, new): what undo applies
 };
 
@@ -51,7 +52,8 @@ struct Edit {
   std::string guard;    // SetBreak, RemoveBreak, AddBranch, RemoveBranch
   bool negate = false;  // SetBreak: break when not (guard)
   std::string handler;  // AddBranch: the step after '->'
-  std::string name;     // Combine: the new task; Parameterize: the parameter; Rename: the new name
+  std::string name;     // Combine: the new task; Parameterize: the parameter; Rename: the new name;
+                        // Motor: the motor state
   std::string how;      // Combine: "and", "or" or "loop"
   std::vector<std::string> tasks;  // Combine
   int arg = 0;          // Parameterize: which argument (1-based); 0: the atom's only literal
