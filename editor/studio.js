@@ -16,6 +16,7 @@ const studio = {
   currentStep: null,  // {line, col} of the step playing now, from the trace
   sending: false,     // a text change is on its way
   dirty: false,       // the textarea holds text the server has not acknowledged
+  hooks: [],          // other parts of the page (compose.js) draw after the task list
 };
 window.studio = studio;  // for the browser tests and the curious
 
@@ -181,6 +182,7 @@ function showTasks() {
   $('run').textContent = task ? `Run ${task.name}` : 'Run';
   showDots();
   showTransition();
+  for (const hook of studio.hooks) hook();
 }
 
 function dotColour(steps, step) {
@@ -233,6 +235,9 @@ $('discard').addEventListener('click', async () => {
   if (!answer.error) { studio.selectedStep = null; showTasks(); }
 });
 $('close-transition').addEventListener('click', () => { studio.selectedStep = null; showTasks(); });
+
+// What the other parts of the page (compose.js) use.
+Object.assign(studio, { api, button, showTasks: () => showTasks() });
 
 function button(text, onClick) {
   const b = document.createElement('button');

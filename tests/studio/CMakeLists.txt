@@ -11,7 +11,8 @@ if(NOT SPBD_NODE OR NOT EXISTS /usr/bin/chromium)
 endif()
 # name -> file
 set(SPBD_BROWSER_TESTS TextToGraphicsToText=text_round_trip TwoPagesStayConsistent=two_pages TapToDrive=tap_to_drive
-                       DemonstrateByTapping=demonstrate DragAWaypoint=drag_waypoint)
+                       DemonstrateByTapping=demonstrate DragAWaypoint=drag_waypoint
+                       TeachNaiveTracking=teach_naive_tracking ComposeTasks=compose)
 foreach(entry ${SPBD_BROWSER_TESTS})
   string(REPLACE "=" ";" pair ${entry})
   list(GET pair 0 name)

@@ -5,24 +5,11 @@
 // to: it turns for the new place.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startStudio, startBrowser, keep, onMap, until } from './harness.mjs';
+import { startStudio, startBrowser, keep, onMap, until, dragByTouch } from './harness.mjs';
 
 const TAPPED = [[0, 2], [1.8, 1.2]];
 const DROPPED = [1.2, 0.3];
 const FIRST_DROPPED = [-0.6, 1.6];
-
-// A finger put down at `from`, moved to `to` in `steps`, and lifted: real touch events
-// (Chromium makes the pointer events of them), which playwright's touchscreen lacks.
-async function dragByTouch(page, cdp, from, to, steps, beforeLifting) {
-  const at = (k) => [{ x: from.x + (to.x - from.x) * k / steps, y: from.y + (to.y - from.y) * k / steps }];
-  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: at(0) });
-  for (let k = 1; k <= steps; ++k) {
-    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: at(k) });
-    await page.waitForTimeout(20);
-  }
-  await beforeLifting();
-  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
-}
 
 test('DragAWaypoint', { timeout: 60000 }, async () => {
   const studio = await startStudio('dragged', '# taught by pointing, then dragging\n');

@@ -95,3 +95,17 @@ export async function typeText(page, text) {
 export async function until(page, predicate, arg, timeout = 10000) {
   await page.waitForFunction(predicate, arg, { timeout, polling: 50 });
 }
+
+// A finger put down at `from`, moved to `to` in `steps`, and lifted: real touch events
+// (Chromium makes the pointer events of them), which playwright's touchscreen lacks.
+// `beforeLifting` runs while the finger is still down.
+export async function dragByTouch(page, cdp, from, to, steps, beforeLifting = async () => {}) {
+  const at = (k) => [{ x: from.x + (to.x - from.x) * k / steps, y: from.y + (to.y - from.y) * k / steps }];
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: at(0) });
+  for (let k = 1; k <= steps; ++k) {
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: at(k) });
+    await page.waitForTimeout(20);
+  }
+  await beforeLifting();
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+}
