@@ -12,7 +12,8 @@
 // the turn is left out (a goto's turn on its way). The capture: discard the approach,
 // restore the turn (`turn_left until objectSpotted(target, center)`), drive instead of
 // achieving the last place (`motor ... forward`), choose `movedBy` of that run, loop the
-// task, break when adjacent(front).
+// task, break when adjacent(front). Then a tap sends the robot a little way north, and
+// Run plays naive_tracking from there.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -22,6 +23,7 @@ import { startStudio, startBrowser, keep, onMap, until, dragByTouch, sourceDir, 
 const FIRST = [0.6, 0];        // the approach
 const ROUGH = [0.05, 0.55];    // tapped roughly...
 const MEANT = [0.25, 0.24];    // ...and dragged to where the tracking step goes
+const RESTART = [0.25, 0.6];   // where the robot is sent before the playback
 const GOLDEN = join(sourceDir, 'tests/studio/teach_naive_tracking.task');
 
 // The text is compared byte for byte, numbers and all, although the simulation runs in
@@ -106,6 +108,11 @@ test('TeachNaiveTracking', { timeout: 60000 }, async () => {
     await keep(page, 'naive_tracking_composed');
 
     // --- play it back --------------------------------------------------------------------
+    // From a little way north first: where the demonstration left it the target is to its
+    // right, and naive tracking turns only left (most of a circle, 12 s).
+    await tapOn(page, ...RESTART);
+    await until(page, () => window.studio.mode === 'idle' && /^completed/.test(window.studio.state.outcome || ''),
+                undefined, 20000);
     await page.locator('#run').tap();
     await until(page, () => window.studio.mode === 'running');
     await until(page, () => window.studio.mode === 'idle', undefined, 40000);
