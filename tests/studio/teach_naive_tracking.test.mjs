@@ -85,6 +85,7 @@ test('TeachNaiveTracking', { timeout: 60000 }, async () => {
     await stepButton(page, '2').tap();
     await page.locator('#compose-motor button').tap();
     await until(page, () => window.studio.good.tasks[0].steps[1].kind === 'motor');
+    await page.locator('#compose-motor').waitFor({ state: 'hidden' });  // a motor step has no goal to drive instead of
     await page.locator('#seen button', { hasText: 'movedBy(' }).tap();
     await until(page, () => /^forward until movedBy\(/.test(window.studio.good.tasks[0].steps[1].text));
     task = await page.evaluate(() => window.studio.good.tasks[0]);
