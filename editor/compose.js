@@ -244,35 +244,6 @@ function transitionsOf(task) {
   return asked.get(key);
 }
 
-// What compile left out (a goto's turns and runs on its way) or the user discarded, each
-// with a button that puts its step back (POST /api/restore). Starts from rest and pauses
-// are not listed: their steps wait for nothing.
-let leftOutShown = '';
-async function showLeftOut() {
-  const task = selectedTask();
-  const key = task ? `${task.name}@${studio.good.version}` : '';
-  if (key === leftOutShown) return;
-  leftOutShown = key;
-  const list = task && task.recording ? await transitionsOf(task.name) : [];
-  if (leftOutShown !== key) return;
-  const out = list.filter((t) => t.step === null && t.from !== 'neutral');
-  $('left-out').hidden = out.length === 0;
-  $('left-out-list').replaceChildren(...out.map((t) => {
-    const li = document.createElement('li');
-    const label = document.createElement('span');
-    label.textContent = t.step_text.replace(/ @\(.*$/, '');
-    label.title = t.why;
-    const restore = studio.button('Restore', async () => {
-      const answer = await studio.api('restore', { task: task.name, transition: t.index });
-      say('left-out-message', answer.error || answer.message, !!answer.error);
-    });
-    restore.setAttribute('aria-label', `Restore transition ${t.index}: ${label.textContent}`);
-    li.dataset.transition = t.index;
-    li.append(label, restore);
-    return li;
-  }));
-}
-
 let motorShown = '';  // the step the row was made for (task/path@version), so it is asked once
 async function showMotorChoice() {
   const row = $('compose-motor');
@@ -306,7 +277,7 @@ function motorRow() {
 
 decorateTaskList.redraw = () => studio.showTasks();
 motorRow();
-studio.hooks.push(() => { decorateTaskList(); showWatches(); showMotorChoice(); showLeftOut(); });
+studio.hooks.push(() => { decorateTaskList(); showWatches(); showMotorChoice(); });
 
 async function start() {
   const [predicates, world] = await Promise.all([

@@ -299,7 +299,8 @@ TEST_F(StudioTest, ThePredicatesAGuardMayNameAreListedWithTheirArguments) {
   for (const json& one : p["predicates"])
     if (one["name"] == "adjacent") adjacent = &one;
   ASSERT_NE(adjacent, nullptr) << p;
-  EXPECT_EQ((*adjacent)["signature"], "adjacent(side: direction)");
+  EXPECT_EQ((*adjacent)["args"][0]["name"], "side");
+  EXPECT_EQ((*adjacent)["args"][0]["kind"], "direction");
   EXPECT_EQ((*adjacent)["args"][0]["symbols"], json::array({"front", "back", "left", "right"}));
   EXPECT_FALSE((*adjacent)["summary"].get<std::string>().empty());
   bool at = false;
@@ -358,6 +359,18 @@ TEST_F(StudioTest, ThePageTheWorldAndThePicture) {
   EXPECT_EQ(res->status, 200);
   EXPECT_EQ(res->get_header_value("Content-Type"), "image/png");
   EXPECT_EQ(res->body.substr(1, 3), "PNG");
+}
+
+TEST_F(StudioTest, ThePredicatesForThePicker) {
+  json p = get("/api/predicates");
+  ASSERT_TRUE(p["predicates"].is_array());
+  std::vector<std::string> names;
+  for (const json& x : p["predicates"]) names.push_back(x["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"at", "orientation", "movedBy", "turnedBy", "objectSpotted", "adjacent",
+                                             "near", "clear", "obstacle"}));
+  EXPECT_EQ(p["predicates"][0]["args"][1]["name"], "y");
+  EXPECT_DOUBLE_EQ(p["predicates"][0]["params"]["tolerance"].get<double>(), 0.1);
+  EXPECT_GT(p["robot"]["reach"]["left"].get<double>(), 0.1);
 }
 
 TEST_F(StudioTest, ADemonstrationByTapsIsRecordedAndCompiledIntoTheText) {

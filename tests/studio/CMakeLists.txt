@@ -12,6 +12,7 @@ endif()
 # name -> file
 set(SPBD_BROWSER_TESTS TextToGraphicsToText=text_round_trip TwoPagesStayConsistent=two_pages TapToDrive=tap_to_drive
                        DemonstrateByTapping=demonstrate DragAWaypoint=drag_waypoint
+                       CaptureIntentions=capture BreakOnABlock=capture_block
                        TeachNaiveTracking=teach_naive_tracking ComposeTasks=compose)
 foreach(entry ${SPBD_BROWSER_TESTS})
   string(REPLACE "=" ";" pair ${entry})

@@ -109,3 +109,16 @@ export async function dragByTouch(page, cdp, from, to, steps, beforeLifting = as
   await beforeLifting();
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
 }
+
+// Compares `actual` with the golden file tests/studio/NAME; SPBD_UPDATE_GOLDENS=1 writes
+// it instead (review the diff).
+export function expectGolden(name, actual, assertEqual) {
+  const golden = join(here, name);
+  const update = process.env.SPBD_UPDATE_GOLDENS;
+  if (update && update !== '0') { writeFileSync(golden, actual); return; }
+  let expected;
+  try { expected = readFileSync(golden, 'utf8'); } catch {
+    throw new Error(`${golden} is missing; run with SPBD_UPDATE_GOLDENS=1 to create it`);
+  }
+  assertEqual(actual, expected, `${name} differs (SPBD_UPDATE_GOLDENS=1 rewrites it)`);
+}

@@ -41,7 +41,7 @@ async function tapOn(page, x, y) {
 
 // The turn a goto made on its way, listed as left out of the task, restored by a touch.
 async function restoreTheTurn(page) {
-  const turn = page.locator('#left-out-list li', { hasText: /^turn_left until objectSpotted\(target, center\)/ });
+  const turn = page.locator('#left-out-list li', { hasText: 'turn_left until objectSpotted(target, center)' });
   await turn.waitFor({ timeout: 10000 });
   await turn.locator('button').tap();
 }
