@@ -171,11 +171,14 @@ function wordsFor(arg) {
   return [];
 }
 
+// "adjacent(side: direction)": how the predicate is written, from GET /api/predicates.
+const signature = (p) => `${p.name}(${p.args.map((a) => `${a.name}: ${a.kind}`).join(', ')})`;
+
 function showEntry() {
   const e = compose.entry;
   const next = e ? e.args.findIndex((a, k) => e.values[k] === undefined) : -1;
   const pred = e && compose.predicates.find((p) => p.name === e.name);
-  $('watch-hint').textContent = pred ? `${pred.signature}: ${pred.summary}` +
+  $('watch-hint').textContent = pred ? `${signature(pred)}: ${pred.summary}` +
     (next >= 0 ? `. Now its ${e.args[next].name}${wordsFor(e.args[next]).length ? '' : ' (type it)'}` : '') : '';
   const words = next >= 0 ? wordsFor(e.args[next]) : [];
   $('watch-words').replaceChildren(...words.map((w) => studio.button(w, () => {
@@ -204,7 +207,7 @@ function showPredicates() {
       $('watch-guard').value = p.args.length ? entryText(compose.entry) : `${p.name}()`;
       showEntry();
     });
-    b.title = p.signature;
+    b.title = signature(p);
     return b;
   }));
 }

@@ -76,6 +76,7 @@ test('ComposeTasks', { timeout: 60000 }, async () => {
     await page.locator('#watch-where button', { hasText: 'loop (step 1)' }).tap();
     await page.locator('#watch-predicates button', { hasText: /^clear$/ }).tap();
     assert.equal(await page.locator('#watch-guard').inputValue(), 'clear(side)');
+    assert.match(await page.locator('#watch-hint').textContent(), /^clear\(side: direction\): .+\. Now its side$/);
     await page.locator('#watch-words button', { hasText: /^front$/ }).tap();
     await page.locator('#break-when-not').tap();
     await until(page, () => window.studio.good.tasks.find((t) => t.name === 'again').steps[0].breaks.length === 1);
