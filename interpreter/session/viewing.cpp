@@ -85,8 +85,7 @@ class DocumentWriter {
     if (t.recording) out["recording"] = *t.recording;
     out["steps"] = json::array();
     block(t.body, "", out["steps"]);
-    out["breaks"] = json::array();
-    for (const program::Guard& g : t.body.breaks) out["breaks"].push_back(written(g.where));
+    watches(t.body, out);
     return out;
   }
 
@@ -101,6 +100,16 @@ class DocumentWriter {
     std::string s = written(r);
     size_t nl = s.find_first_of("\r\n");
     return nl == std::string::npos ? s : s.substr(0, nl);
+  }
+
+  // The break conditions and branches that watch over a body (a task's or a block's), as
+  // written: what unbreak and unbranch take.
+  void watches(const program::Block& b, json& out) const {
+    out["breaks"] = json::array();
+    for (const program::Guard& g : b.breaks) out["breaks"].push_back(written(g.where));
+    out["branches"] = json::array();
+    for (const program::Branch& br : b.branches)
+      out["branches"].push_back({{"guard", written(br.when.where)}, {"handler", br.then ? first_line(br.then->where) : ""}});
   }
 
   static void atoms_of(const program::Guard& g, std::vector<const program::Guard*>& out) {
@@ -142,8 +151,9 @@ class DocumentWriter {
         for (const program::Guard& g : p.seen) step["seen"].push_back(written(g.where));
       }
       if (s.block) {
-        step["breaks"] = json::array();  // what `unbreak` on this block's path removes
-        for (const program::Guard& g : s.block->breaks) step["breaks"].push_back(written(g.where));
+        step["block"] = s.block->kind == program::Block::Kind::Loop ? "loop"
+                        : s.block->kind == program::Block::Kind::Or ? "or" : "sequence";
+        watches(*s.block, step);
       }
       out.push_back(step);
       if (s.block) block(*s.block, path + ".", out);

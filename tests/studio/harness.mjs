@@ -98,7 +98,7 @@ export async function until(page, predicate, arg, timeout = 10000) {
 
 // A finger put down at `from`, moved to `to` in `steps`, and lifted: real touch events
 // (Chromium makes the pointer events of them), which playwright's touchscreen lacks.
-// `beforeLifting` runs with the finger still down.
+// `beforeLifting` runs while the finger is still down.
 export async function dragByTouch(page, cdp, from, to, steps, beforeLifting = async () => {}) {
   const at = (k) => [{ x: from.x + (to.x - from.x) * k / steps, y: from.y + (to.y - from.y) * k / steps }];
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: at(0) });
