@@ -20,7 +20,12 @@ test('DemonstrateByTapping', { timeout: 90000 }, async () => {
     }
     await until(page, () => (window.studio.robot.waypoints || []).length > 0);
     await keep(page, 'demonstrating');
-    await until(page, () => window.studio.robot.waypoints.length === 0 && window.studio.robot.time > 2, undefined, 40000);
+    // Until it is at the last: a tap that reached the server late (a loaded machine) may
+    // leave the path empty for a moment at the first.
+    await until(page, () => {
+      const r = window.studio.robot;
+      return r.waypoints.length === 0 && Math.hypot(r.pose.x - 0.6, r.pose.y - 0.8) < 0.25;
+    }, undefined, 40000);
     const pose = await page.evaluate(() => window.studio.robot.pose);
     assert.ok(Math.hypot(pose.x - 0.6, pose.y - 0.8) < 0.25, JSON.stringify(pose));
 

@@ -1,8 +1,8 @@
 // Dragging a demonstration's waypoint: Demonstrate, tap two far points, and while the
-// robot is on its way drag the second with a finger; the waypoint follows the finger, the
+// robot is on its way the mouse drags the first, the one it is driving to: it turns for
+// the new place. Then a finger drags the second; the waypoint follows the finger, the
 // robot goes where it was let go, and the compiled task's second `achieve at` is there,
-// not where it was tapped. Then the mouse drags the first, the one the robot is driving
-// to: it turns for the new place.
+// not where it was tapped.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { startStudio, startBrowser, keep, onMap, until, dragByTouch } from './harness.mjs';
@@ -29,6 +29,18 @@ test('DragAWaypoint', { timeout: 60000 }, async () => {
     assert.equal(second.index, 1, JSON.stringify(second));
     assert.deepEqual([second.x, second.y], TAPPED[1]);
 
+    const there = ([index, x, y]) => (window.studio.robot.waypoints || []).some(
+      (w) => w.index === index && Math.hypot(w.x - x, w.y - y) < 0.05);
+    // The mouse drags the first, under way, first: the robot is soon there, and a browser
+    // slowed by a loaded machine must not find it reached.
+    const first = await onMap(page, ...TAPPED[0]), firstTo = await onMap(page, ...FIRST_DROPPED);
+    await page.mouse.move(first.x, first.y);
+    await page.mouse.down();
+    await page.mouse.move(firstTo.x, firstTo.y, { steps: 8 });
+    await page.mouse.up();
+    await until(page, there, [0, ...FIRST_DROPPED]);
+
+    // Then a finger drags the second, still queued behind it.
     const from = await onMap(page, ...TAPPED[1]), to = await onMap(page, ...DROPPED);
     await dragByTouch(page, cdp, from, to, 10, async () => {
       // Under the finger before it is lifted, and the server not yet told.
@@ -38,19 +50,9 @@ test('DragAWaypoint', { timeout: 60000 }, async () => {
       assert.deepEqual([told.x, told.y], TAPPED[1]);
       await keep(page, 'dragging_a_waypoint');
     });
-    const there = ([index, x, y]) => (window.studio.robot.waypoints || []).some(
-      (w) => w.index === index && Math.hypot(w.x - x, w.y - y) < 0.05);
     await until(page, there, [1, ...DROPPED]);
-    assert.equal(await page.evaluate(() => window.studio.robot.waypoints.length), 2, 'the drag added no waypoint');
-
-    // The mouse drags the first, under way.
-    const first = await onMap(page, ...TAPPED[0]), firstTo = await onMap(page, ...FIRST_DROPPED);
-    assert.equal(await page.evaluate(() => window.studio.robot.waypoints[0].index), 0);
-    await page.mouse.move(first.x, first.y);
-    await page.mouse.down();
-    await page.mouse.move(firstTo.x, firstTo.y, { steps: 8 });
-    await page.mouse.up();
-    await until(page, there, [0, ...FIRST_DROPPED]);
+    assert.ok(await page.evaluate(() => window.studio.robot.waypoints.every((w) => w.index < 2)),
+              'the drags added no waypoint');
 
     await until(page, () => window.studio.robot.waypoints.length === 0, undefined, 30000);
     const pose = await page.evaluate(() => window.studio.robot.pose);
