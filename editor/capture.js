@@ -172,7 +172,7 @@ export class Capture {
   // The transitions of the selected task that are not in it, each restorable.
   async showLeftOut(task, version) {
     const panel = this.$('left-out');
-    if (!task || !task.recording) { panel.hidden = true; return; }
+    if (!task || !task.recording) { panel.hidden = true; this.map.setLeftOut([]); return; }
     panel.hidden = false;
     this.$('left-out-title').textContent = `Transitions left out of ${task.name}`;
     const key = `${task.name}@${version}`;
@@ -193,6 +193,7 @@ export class Capture {
   listLeftOut(task) {
     const { list, error } = this.transitions;
     const out = (list || []).filter((t) => t.step === null || t.step === undefined);
+    this.map.setLeftOut(out.map((t) => ({ ...t.pose, task: task.name, index: t.index })));
     this.$('left-out-list').replaceChildren(...out.map((t) => {
       const li = document.createElement('li');
       li.dataset.transition = t.index;

@@ -25,11 +25,12 @@ function distanceToSegment(px, py, a, b) {
 }
 
 export class MapView {
-  constructor(canvas, { onTap, onDot, onDrag, onBend }) {
+  constructor(canvas, { onTap, onDot, onDrag, onBend, onLeftOut }) {
     this.canvas = canvas;
     this.ctx = canvas.getContext('2d');
     this.onTap = onTap;
     this.onDot = onDot;
+    this.onLeftOut = onLeftOut;              // (a hollow dot) when one is touched: restore it
     this.onDrag = onDrag;                    // ({index, x, y}) once a dragged waypoint is let go
     this.onBend = onBend;                    // ({before, x, y}) once the path bent is let go
     this.onView = null;                      // () after every draw
@@ -41,6 +42,7 @@ export class MapView {
     this.trail = [];
     this.laser = [];
     this.dots = [];                          // {x, y, a, colour, label, key}
+    this.leftOut = [];                       // {x, y, a, task, index}: transitions not in the task, hollow
     this.selectedDot = null;
     this.target = null;                      // the last tapped point
     this.moved = null;                       // {index, x, y}: a waypoint dragged, shown there until the server has it
@@ -117,6 +119,12 @@ export class MapView {
     if (!last || Math.hypot(last.x - p.x, last.y - p.y) > 0.02) this.trail.push({ x: p.x, y: p.y });
     if (this.trail.length > 5000) this.trail.splice(0, this.trail.length - 5000);
     this.laser = laser ? (robot.laser || []) : [];
+    this.scheduleDraw();
+  }
+
+  // The transitions of the selected task's recording that are not in it, drawn hollow.
+  setLeftOut(leftOut) {
+    this.leftOut = leftOut;
     this.scheduleDraw();
   }
 
@@ -263,6 +271,15 @@ export class MapView {
 
   drawDots() {
     const c = this.ctx;
+    for (const d of this.leftOut) {
+      const s = this.toScreen(d.x, d.y);
+      c.beginPath(); c.arc(s.x, s.y, DOT_RADIUS, 0, 2 * Math.PI);
+      c.fillStyle = 'rgba(255, 255, 255, 0.85)'; c.fill();
+      c.setLineDash([4, 3]); c.lineWidth = 2; c.strokeStyle = '#616161'; c.stroke(); c.setLineDash([]);
+      c.fillStyle = '#616161'; c.font = 'bold 13px system-ui'; c.textAlign = 'center'; c.textBaseline = 'middle';
+      c.fillText('+', s.x, s.y);
+      c.textAlign = 'start'; c.textBaseline = 'alphabetic';
+    }
     for (const d of this.dots) {
       const s = this.toScreen(d.x, d.y);
       const selected = d.key === this.selectedDot;
@@ -430,14 +447,16 @@ export class MapView {
     }
   }
 
-  // The dot under (px, py) within 22 px (a 44 px target), else the floor.
+  // The dot under (px, py) within 22 px (a 44 px target), a step's or a hollow one of a
+  // transition left out (the nearest), else the floor.
   tap(px, py) {
-    let best = null, bestDistance = 2 * DOT_RADIUS;
-    for (const d of this.dots) {
-      const s = this.toScreen(d.x, d.y), dist = Math.hypot(s.x - px, s.y - py);
-      if (dist <= bestDistance) { best = d; bestDistance = dist; }
-    }
-    if (best) return this.onDot(best);
+    let best = null, bestDistance = 2 * DOT_RADIUS, hollow = false;
+    for (const [list, isHollow] of [[this.dots, false], [this.leftOut, true]])
+      for (const d of list) {
+        const s = this.toScreen(d.x, d.y), dist = Math.hypot(s.x - px, s.y - py);
+        if (dist <= bestDistance) { best = d; bestDistance = dist; hollow = isHollow; }
+      }
+    if (best) return hollow ? this.onLeftOut(best) : this.onDot(best);
     const w = this.toWorld(px, py);
     this.target = w;
     this.scheduleDraw();

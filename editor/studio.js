@@ -26,6 +26,7 @@ const map = new MapView($('map'), {
   onDot: (d) => selectStep(d.task, d.path),
   onDrag: (w) => api('demo/repoint', { index: w.index, x: round2(w.x), y: round2(w.y) }),
   onBend: (w) => api('demo/insert', { before: w.before, x: round2(w.x), y: round2(w.y) }),
+  onLeftOut: (d) => capture.restore(d.task, d.index),
 });
 studio.map = map;
 const capture = new Capture({ api, map, studio, $ });  // the touched step's predicates: shapes and tools
