@@ -4,7 +4,8 @@
 // compiled task has its `achieve at` before the tapped one's.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startStudio, startBrowser, keep, onMap, until, dragByTouch } from './harness.mjs';
+import { startStudio, startBrowser, keep, onMap, until, dragByTouch, nearestOnTrail, stopDemonstrating,
+         achievedPlaces } from './harness.mjs';
 
 const TAPPED = [1.8, 0.3];
 const PULLED_TO = [0.6, 1.2];
@@ -38,16 +39,13 @@ test('BendThePath', { timeout: 60000 }, async () => {
     }, PULLED_TO);
 
     await until(page, () => window.studio.robot.waypoints.length === 0, undefined, 30000);
-    const nearest = await page.evaluate(([x, y]) => Math.min(...window.studio.map.trail.map(
-      (p) => Math.hypot(p.x - x, p.y - y))), PULLED_TO);
+    const nearest = await nearestOnTrail(page, ...PULLED_TO);
     assert.ok(nearest < 0.2, `the robot passed ${nearest} m from where the path was pulled to`);
     await keep(page, 'bent_the_path');
 
-    await page.locator('#demo').tap();
-    await until(page, () => window.studio.mode === 'idle' && window.studio.good &&
-                            window.studio.good.tasks.length === 1);
+    await stopDemonstrating(page);
     const text = studio.text();
-    const places = [...text.matchAll(/achieve at\((-?[\d.]+), (-?[\d.]+)\)/g)].map((m) => [Number(m[1]), Number(m[2])]);
+    const places = achievedPlaces(text);
     assert.equal(places.length, 2, text);
     assert.ok(Math.hypot(places[0][0] - PULLED_TO[0], places[0][1] - PULLED_TO[1]) < 0.05, text);
     assert.deepEqual(places[1], TAPPED, text);

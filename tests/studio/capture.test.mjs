@@ -5,7 +5,7 @@
 // with capture.golden.task (the robot's measured numbers normalised).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startStudio, startBrowser, keep, onMap, until, expectGolden } from './harness.mjs';
+import { startStudio, startBrowser, keep, onMap, until, expectGolden, stopDemonstrating } from './harness.mjs';
 
 const TAPS = [[0, 0.8], [0.6, 0.8]];
 
@@ -46,8 +46,7 @@ test('CaptureIntentions', { timeout: 90000 }, async () => {
     }
     await until(page, () => (window.studio.robot.waypoints || []).length > 0);
     await until(page, () => window.studio.robot.waypoints.length === 0 && window.studio.robot.time > 2, undefined, 40000);
-    await page.locator('#demo').tap();
-    await until(page, () => window.studio.mode === 'idle' && window.studio.good && window.studio.good.tasks.length === 1);
+    await stopDemonstrating(page);
     let text = await page.locator('#text').inputValue();
     assert.match(text, /task demo_1 from "demo_1\.json" \{\n  achieve at\(/, text);
 

@@ -5,7 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
-import { startStudio, startBrowser, keep, onMap, until } from './harness.mjs';
+import { startStudio, startBrowser, keep, onMap, until, stopDemonstrating } from './harness.mjs';
 
 test('DemonstrateByTapping', { timeout: 90000 }, async () => {
   const studio = await startStudio('taught', '# taught by pointing\n');
@@ -29,8 +29,7 @@ test('DemonstrateByTapping', { timeout: 90000 }, async () => {
     const pose = await page.evaluate(() => window.studio.robot.pose);
     assert.ok(Math.hypot(pose.x - 0.6, pose.y - 0.8) < 0.25, JSON.stringify(pose));
 
-    await page.locator('#demo').tap();
-    await until(page, () => window.studio.mode === 'idle' && window.studio.good && window.studio.good.tasks.length === 1);
+    await stopDemonstrating(page);
     const text = await page.locator('#text').inputValue();
     assert.match(text, /^# taught by pointing\n\ntask demo_1 from "demo_1\.json" \{\n/);
     assert.equal(studio.text(), text);

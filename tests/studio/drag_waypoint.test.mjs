@@ -5,7 +5,8 @@
 // not where it was tapped.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startStudio, startBrowser, keep, onMap, until, dragByTouch } from './harness.mjs';
+import { startStudio, startBrowser, keep, onMap, until, dragByTouch, nearestOnTrail, stopDemonstrating,
+         achievedPlaces } from './harness.mjs';
 
 const TAPPED = [[0, 2], [1.8, 1.2]];
 const DROPPED = [1.2, 0.3];
@@ -57,16 +58,13 @@ test('DragAWaypoint', { timeout: 60000 }, async () => {
     await until(page, () => window.studio.robot.waypoints.length === 0, undefined, 30000);
     const pose = await page.evaluate(() => window.studio.robot.pose);
     assert.ok(Math.hypot(pose.x - DROPPED[0], pose.y - DROPPED[1]) < 0.2, JSON.stringify(pose));
-    const nearest = await page.evaluate(([x, y]) => Math.min(...window.studio.map.trail.map(
-      (p) => Math.hypot(p.x - x, p.y - y))), FIRST_DROPPED);
+    const nearest = await nearestOnTrail(page, ...FIRST_DROPPED);
     assert.ok(nearest < 0.2, `the robot passed ${nearest} m from where the first was let go`);
     await keep(page, 'dragged_a_waypoint');
 
-    await page.locator('#demo').tap();
-    await until(page, () => window.studio.mode === 'idle' && window.studio.good &&
-                            window.studio.good.tasks.length === 1);
+    await stopDemonstrating(page);
     const text = studio.text();
-    const places = [...text.matchAll(/achieve at\((-?[\d.]+), (-?[\d.]+)\)/g)].map((m) => [Number(m[1]), Number(m[2])]);
+    const places = achievedPlaces(text);
     assert.equal(places.length, 2, text);
     assert.ok(Math.hypot(places[0][0] - FIRST_DROPPED[0], places[0][1] - FIRST_DROPPED[1]) < 0.05, text);
     assert.ok(Math.hypot(places[1][0] - DROPPED[0], places[1][1] - DROPPED[1]) < 0.05, text);

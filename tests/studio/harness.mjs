@@ -122,3 +122,21 @@ export function expectGolden(name, actual, assertEqual) {
   }
   assertEqual(actual, expected, `${name} differs (SPBD_UPDATE_GOLDENS=1 rewrites it)`);
 }
+
+// How near the robot's drawn trail came to (x, y), in metres.
+export async function nearestOnTrail(page, x, y) {
+  return page.evaluate(([px, py]) => Math.min(...window.studio.map.trail.map(
+    (p) => Math.hypot(p.x - px, p.y - py))), [x, y]);
+}
+
+// Ends a demonstration from the page and waits for its task, the file's only one.
+export async function stopDemonstrating(page) {
+  await page.locator('#demo').tap();
+  await until(page, () => window.studio.mode === 'idle' && window.studio.good &&
+                          window.studio.good.tasks.length === 1);
+}
+
+// The places of the text's `achieve at(x, y)` steps, in order, as [x, y].
+export function achievedPlaces(text) {
+  return [...text.matchAll(/achieve at\((-?[\d.]+), (-?[\d.]+)\)/g)].map((m) => [Number(m[1]), Number(m[2])]);
+}

@@ -3,7 +3,7 @@
 // task, in the text and the file, and its dot becomes a step's. Undo takes it back.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startStudio, startBrowser, keep, onMap, until } from './harness.mjs';
+import { startStudio, startBrowser, keep, onMap, until, stopDemonstrating } from './harness.mjs';
 
 test('RestoreByTouch', { timeout: 60000 }, async () => {
   const studio = await startStudio('restored', '# taught by pointing\n');
@@ -18,8 +18,7 @@ test('RestoreByTouch', { timeout: 60000 }, async () => {
       const r = window.studio.robot;
       return r.waypoints.length === 0 && Math.hypot(r.pose.x, r.pose.y - 0.8) < 0.25;
     }, undefined, 30000);
-    await page.locator('#demo').tap();
-    await until(page, () => window.studio.mode === 'idle' && window.studio.good && window.studio.good.tasks.length === 1);
+    await stopDemonstrating(page);
     // Select the task: its hollow dot is where the robot set off.
     await page.locator('#tasks li[data-task="demo_1"] .name').tap();
     await until(page, () => window.studio.map.leftOut.length === 1);

@@ -18,7 +18,8 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { startStudio, startBrowser, keep, onMap, until, dragByTouch, sourceDir, artefacts } from './harness.mjs';
+import { startStudio, startBrowser, keep, onMap, until, dragByTouch, sourceDir, artefacts,
+         stopDemonstrating } from './harness.mjs';
 
 const FIRST = [0.6, 0];        // the approach
 const ROUGH = [0.05, 0.55];    // tapped roughly...
@@ -68,8 +69,7 @@ test('TeachNaiveTracking', { timeout: 60000 }, async () => {
     await keep(page, 'tracking_demonstrated');
     await until(page, () => window.studio.robot.waypoints.length === 0 && window.studio.robot.pose.y > 0.1,
                 undefined, 30000);
-    await page.locator('#demo').tap();
-    await until(page, () => window.studio.mode === 'idle' && window.studio.good && window.studio.good.tasks.length === 1);
+    await stopDemonstrating(page);
     let task = await page.evaluate(() => window.studio.good.tasks[0]);
     assert.deepEqual(task.steps.map((s) => s.kind), ['achieve', 'achieve'], JSON.stringify(task));
 
