@@ -127,6 +127,42 @@ inline size_t polygon_seen(Point2D o, const std::vector<Point2D>& poly, SegmentS
   return poly.size();
 }
 
+// +1 if the polygon is convex and counter-clockwise, -1 if convex and clockwise, 0 if it
+// is not convex (or has no area).
+inline double convex_orientation(const std::vector<Point2D>& poly) {
+  size_t n = poly.size();
+  if (n < 3) return 0;
+  int sign = 0;
+  for (size_t i = 0; i < n; ++i) {
+    double turn = cross(poly[i], poly[(i + 1) % n], poly[(i + 2) % n]);
+    int s = (turn > 0) - (turn < 0);
+    if (s != 0 && sign != 0 && s != sign) return 0;
+    if (s != 0) sign = s;
+  }
+  return sign;
+}
+
+// The edges of a convex polygon (orientation +-1, as convex_orientation gives it) by
+// which a ray from o may enter it, as seen from o: those with o on the outer side of
+// their line, or within rounding of it. A ray from outside enters before it leaves, so
+// its nearest hit is on one of these. From inside or on the polygon's edge, and for a
+// polygon that is not convex (orientation 0), every edge. out holds poly.size() edges.
+inline size_t polygon_faces(Point2D o, const std::vector<Point2D>& poly, double orientation, SegmentSeen* out) {
+  if (orientation == 0) return polygon_seen(o, poly, out);
+  size_t facing = 0, n = poly.size();
+  bool outside = false;
+  for (size_t i = 0; i < n; ++i) {
+    SegmentSeen seen = segment_seen(o, poly[i], poly[i + 1 == n ? 0 : i + 1]);
+    // t_num is the cross product of the edge with o - a: positive (counter-clockwise)
+    // when o is on the edge's inner side.
+    double side = orientation * seen.t_num;
+    double margin = 1e-9 * (std::abs(seen.ax) + std::abs(seen.ay)) * (std::abs(seen.ex) + std::abs(seen.ey));
+    if (side <= margin) out[facing++] = seen;
+    outside = outside || side < -margin;
+  }
+  return outside ? facing : polygon_seen(o, poly, out);
+}
+
 inline std::optional<double> ray_hits_polygon(Point2D o, double dx, double dy, const std::vector<Point2D>& poly) {
   std::optional<double> best;
   for (size_t i = 0; i < poly.size(); ++i)

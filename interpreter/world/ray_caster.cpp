@@ -80,6 +80,15 @@ double RayCaster::clearance(double x, double y) const {
   return c == 0 ? 0.0 : (c - 1) * grid_->resolution();
 }
 
+// The cells a ray from (x, y) surely leaps at its first move (advance()'s c - 1 where it
+// leaps), or -infinity if it does not leap (in or beside a wall, or off the grid).
+double RayCaster::leap_from(double x, double y) const {
+  double gx = (x - grid_->origin_x()) * inv_resolution_, gy = (y - grid_->origin_y()) * inv_resolution_;
+  if (!(gx >= 0 && gy >= 0 && gx < width_ && gy < height_)) return -kInfinity;
+  uint8_t c = cell(floor_to_int(gx), floor_to_int(gy));
+  return c > 1 ? c - 1 : -kInfinity;
+}
+
 double RayCaster::cast(double x, double y, double dx, double dy, double max_range) const {
   RayQuery ray{x, y, dx, dy, max_range};
   double range = max_range;
@@ -95,11 +104,12 @@ bool RayCaster::start(const RayQuery& ray, Walk& w) const {
   const double inv = inv_resolution_;
   w.gx = (ray.x - grid_->origin_x()) * inv, w.gy = (ray.y - grid_->origin_y()) * inv;
   w.dx = ray.dx, w.dy = ray.dy, w.t_max = ray.max_range * inv;
+  bool inside = w.gx >= 0 && w.gy >= 0 && w.gx < width_ && w.gy < height_;
   w.inv_dx = ray.dx != 0 ? 1 / ray.dx : kInfinity, w.inv_dy = ray.dy != 0 ? 1 / ray.dy : kInfinity;
   w.step_x = ray.dx < 0 ? -1 : 1, w.step_y = ray.dy < 0 ? -1 : 1;
   w.ahead_x = w.step_x > 0, w.ahead_y = w.step_y > 0;
   w.t = 0, w.stepped = false, w.crossed_x = false;
-  if (w.gx < 0 || w.gy < 0 || w.gx >= width_ || w.gy >= height_) {
+  if (!inside) {
     double enter = 0, leave = w.t_max;
     auto slab = [&](double g, double d, double size) {
       if (d == 0) {
@@ -169,10 +179,18 @@ void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges) c
     double t = w.t;
     ranges[w.index] = t < w.t_max ? std::min(t * grid_->resolution(), rays[w.index].max_range) : rays[w.index].max_range;
   };
+  // A ray shorter than the free space all round its origin hits nothing (advance()'s
+  // first move would leap past its end, by the same comparison), so it is not walked.
+  // The rays of a scan share their origin: its leap is looked up once.
+  double from_x = std::numeric_limits<double>::quiet_NaN(), from_y = from_x, free_leap = -kInfinity;
+  auto short_of_walls = [&](const RayQuery& ray) {
+    if (ray.x != from_x || ray.y != from_y) from_x = ray.x, from_y = ray.y, free_leap = leap_from(ray.x, ray.y);
+    return free_leap >= ray.max_range * inv_resolution_;
+  };
   // The next ray that enters the grid into lane l, true if there was one.
   auto refill = [&](int l) {
     for (; next < rays.size(); ++next) {
-      if (start(rays[next], lanes[l])) {
+      if (!short_of_walls(rays[next]) && start(rays[next], lanes[l])) {
         lanes[l].index = next++;
         return true;
       }

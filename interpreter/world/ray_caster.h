@@ -33,6 +33,7 @@ class RayCaster {
   struct Walk;
   bool start(const RayQuery& ray, Walk& walk) const;
   bool advance(Walk& walk) const;
+  double leap_from(double x, double y) const;
   uint8_t cell(int cx, int cy) const { return field_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)]; }
 
   const OccupancyGrid* grid_ = nullptr;

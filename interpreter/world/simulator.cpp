@@ -27,6 +27,7 @@ struct Simulator::RangerBeams {
   bool cut_short = false;        // some walls were cast only up to a near robot
   Pose2D pose;                   // where the robot was when they were cast
   std::vector<Pose2D> sensor_at; // each ranger's pose in the world
+  std::vector<Point2D> heading;  // each beam's direction in the robot's frame
   std::vector<size_t> first;     // each ranger's first beam
   std::vector<size_t> lone;      // the beams of the rangers of one beam each (sonars) ...
   std::vector<double> lone_offset;  // ... and a bound on their sensors' distance from the robot's origin
@@ -59,6 +60,21 @@ namespace {
 bool is_ranger(const robot::SensorDescription& s) {
   using K = robot::SensorDescription::Kind;
   return s.kind == K::Laser || s.kind == K::Sonar;
+}
+
+// Every ranger beam's direction in the robot's frame, in the order of the sensors.
+std::vector<Point2D> beam_headings(const robot::RobotDescription& d) {
+  std::vector<Point2D> out;
+  for (const auto& s : d.sensors) {
+    if (!is_ranger(s)) continue;
+    int n = std::max(1, s.samples);
+    double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
+    for (int k = 0; k < n; ++k) {
+      double a = s.mount.yaw + angle_min + k * increment;
+      out.push_back({std::cos(a), std::sin(a)});
+    }
+  }
+  return out;
 }
 
 double ranger_reach(const robot::RobotDescription& d) {
@@ -114,6 +130,7 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
     double radius = 0;  // from the footprint itself: a description's radius may be unset
     for (Point2D p : spec.description.footprint) radius = std::max(radius, std::hypot(p.x, p.y));
     robot_radius_.push_back(radius);
+    robot_orientation_.push_back(convex_orientation(spec.description.footprint));
     robots_.push_back(std::make_unique<SimRobot>(*this, i));
     ranger_beams_.push_back(RangerBeams{});
     ranger_beams_.back().robot = i;
@@ -332,10 +349,10 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
     b.near = 0;  // the near robots may have moved: every robot is tried at the scan
     return b;
   }
-  // A ranger whose heading has not changed (the robot went straight) keeps its beams'
-  // directions: the same angles, so the same cosines and sines.
-  bool had_beams = b.cast;
-  std::vector<Pose2D> was_at = std::move(b.sensor_at);
+  // Each beam's direction in the robot's frame is fixed (its ranger's mount, its bearing):
+  // found once; in the world it is that turned by the robot's heading, one cosine and
+  // sine for all of them. Noisy bearings are drawn afresh each time.
+  if (b.heading.empty()) b.heading = beam_headings(world_.robots[i].description);
   b.first.clear(), b.sensor_at.clear(), b.lone.clear(), b.lone_offset.clear();
   b.jittered = false;
   size_t beam = 0;
@@ -346,17 +363,19 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
     int n = std::max(1, s.samples);
     double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
     double spacing = s.fov / std::max(n - 1, 1);  // Stage's, for bearing noise
-    size_t ranger = b.first.size();
-    bool same_heading = had_beams && s.noise.angular == 0 && was_at[ranger].yaw == at.yaw;
     b.first.push_back(beam), b.sensor_at.push_back(at);
     if (n == 1) b.lone.push_back(beam), b.lone_offset.push_back(std::hypot(at.x - pose.x, at.y - pose.y) + 1e-9);
     if (b.rays.size() < beam + static_cast<size_t>(n)) b.rays.resize(beam + static_cast<size_t>(n));
     for (int k = 0; k < n; ++k, ++beam) {
       RayQuery& ray = b.rays[beam];
       ray.x = at.x, ray.y = at.y, ray.max_range = s.range_max;
-      if (same_heading) continue;
+      if (s.noise.angular == 0) {
+        Point2D u = b.heading[beam];
+        ray.dx = robot_frame.c * u.x - robot_frame.s * u.y, ray.dy = robot_frame.s * u.x + robot_frame.c * u.y;
+        continue;
+      }
       double a = at.yaw + angle_min + k * increment;
-      if (s.noise.angular != 0) a += spacing * s.noise.angular * (2 * noise_uniform(i, beam, 0) - 1) * 0.5;
+      a += spacing * s.noise.angular * (2 * noise_uniform(i, beam, 0) - 1) * 0.5;
       ray.dx = std::cos(a), ray.dy = std::sin(a);
     }
     b.jittered = b.jittered || s.noise.angular != 0;
@@ -454,16 +473,23 @@ double approximate_atan2(double y, double x) {
 // The beams k in [0, n) of a scan (bearing angle_min + k * increment) that pass within
 // `half` of bearing `centre` (all relative to the sensor, centre in (-3 pi, 3 pi)), in up
 // to three runs (the bearing may be seen a turn either way), as [first, last] pairs.
+// Which beams to try need not be exact (the margin is far wider than rounding): it
+// multiplies by 1 / increment, and rounds in beams of [0, n - 1] alone.
 int beams_within(double centre, double half, double angle_min, double increment, size_t n, size_t (&runs)[3][2]) {
   if (centre > std::numbers::pi) centre -= 2 * std::numbers::pi;
   else if (centre < -std::numbers::pi) centre += 2 * std::numbers::pi;
+  double per_radian = 1 / increment, last_beam = static_cast<double>(n - 1);
+  double low = (centre - half - angle_min) * per_radian, high = (centre + half - angle_min) * per_radian;
+  double turn = 2 * std::numbers::pi * per_radian;
   int count = 0;
-  for (double turn : {-2 * std::numbers::pi, 0.0, 2 * std::numbers::pi}) {
-    double first = std::ceil((centre + turn - half - angle_min) / increment);
-    double last = std::floor((centre + turn + half - angle_min) / increment);
-    if (last < 0 || first > static_cast<double>(n - 1) || first > last) continue;
-    runs[count][0] = static_cast<size_t>(std::max(0.0, first));
-    runs[count][1] = static_cast<size_t>(std::min(static_cast<double>(n - 1), last));
+  for (double shift : {-turn, 0.0, turn}) {
+    double first = low + shift, last = high + shift;
+    if (last < 0 || first > last_beam) continue;
+    first = std::max(0.0, first), last = std::min(last_beam, last);
+    auto from = static_cast<size_t>(first), to = static_cast<size_t>(last);  // floors, as both are >= 0
+    from += static_cast<double>(from) < first;                                // ceil
+    if (from > to) continue;
+    runs[count][0] = from, runs[count][1] = to;
     ++count;
   }
   return count;
@@ -518,12 +544,16 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
     int count = 1;
     if (increment > 0 && d2 > r * r) {
       double centre = approximate_atan2(vy, vx) - at.yaw;
-      double half = approximate_atan2(r, std::sqrt(d2 - r * r)) + kMargin;
+      // The circle's half-width seen from the sensor, asin(r / d): at most its tangent,
+      // which is near enough for a far robot and saves an arc tangent.
+      double tangent = r / std::sqrt(d2 - r * r);
+      double half = (tangent < 0.25 ? tangent : approximate_atan2(r, std::sqrt(d2 - r * r))) + kMargin;
       count = beams_within(centre, half, angle_min, increment, n, runs);
     }
     double nearest = std::sqrt(d2) - r;  // of the robot's circle from the sensor
-    // Its edges as seen from the sensor, the origin of all these beams: found once, at
-    // the first beam that may hit it (ray_hits_polygon for a shape of many vertices).
+    // The edges it turns toward the sensor, the origin of all these beams (a ray enters
+    // before it leaves): found once, at the first beam that may hit it
+    // (ray_hits_polygon for a shape of many vertices).
     const std::vector<Point2D>& shape = robot_shapes_[j];
     SegmentSeen seen[kSeenEdges];
     size_t edges = 0;
@@ -533,7 +563,7 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
         const RayQuery& ray = beams.rays[first + b];
         double& best = ranges[b];
         if (nearest > best + 1e-9 || !ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, r)) continue;
-        if (edges == 0 && shape.size() <= kSeenEdges) edges = polygon_seen({at.x, at.y}, shape, seen);
+        if (edges == 0 && shape.size() <= kSeenEdges) edges = polygon_faces({at.x, at.y}, shape, robot_orientation_[j], seen);
         auto t = edges > 0 ? ray_hits_segments(seen, edges, ray.dx, ray.dy) : ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape);
         if (t && *t < best) best = *t;
       }
@@ -542,29 +572,28 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
 }
 
 // Other robots along the beams of the rangers that cast one beam each (sonars, their
-// ranges in ranges[beam]), all in one pass over the nearby robots [begin, end), nearest
-// first. Each beam meets the robots in the order add_robots would give them, and the
-// same tests decide (ray_near_circle, then the polygon); what add_robots skips sooner
-// (robots past the beam's reach, or whose circle is beyond it) could not shorten it.
+// ranges in ranges[beam]): each beam meets the nearby robots [begin, end) nearest first,
+// as add_robots would give them, and the same tests decide (ray_near_circle, then the
+// polygon); it stops at the first robot beyond its reach (add_robots' bound, for this
+// beam alone), which shrinks as robots shorten the beam: a short beam meets a few.
 void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges, size_t begin,
                                          size_t end) const {
-  if (beams.lone.empty()) return;
   const std::vector<Nearby>& nearby = scratch.nearby_robots;
-  // From the robot's origin to anything these beams reach (as add_robots bounds it).
-  double reach = 0;
-  for (size_t m = 0; m < beams.lone.size(); ++m) reach = std::max(reach, ranges[beams.lone[m]] + beams.lone_offset[m]);
-  reach += largest_robot_radius_;
-  for (size_t k = begin; k < end && nearby[k].distance <= reach; ++k) {
-    size_t j = nearby[k].index;
-    Point2D c{bodies_[j].pose.x, bodies_[j].pose.y};
-    for (size_t m = 0; m < beams.lone.size(); ++m) {
-      size_t beam = beams.lone[m];
-      const RayQuery& ray = beams.rays[beam];
-      double& best = ranges[beam];
-      // Beyond this beam's reach (add_robots' bound, for this beam alone)?
-      if (nearby[k].distance > best + beams.lone_offset[m] + largest_robot_radius_) continue;
-      if (!ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, robot_radius_[j])) continue;
-      if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, robot_shapes_[j]); t && *t < best) best = *t;
+  for (size_t m = 0; m < beams.lone.size(); ++m) {
+    size_t beam = beams.lone[m];
+    const RayQuery& ray = beams.rays[beam];
+    double& best = ranges[beam];
+    double beyond = beams.lone_offset[m] + largest_robot_radius_;
+    for (size_t k = begin; k < end && nearby[k].distance <= best + beyond; ++k) {
+      size_t j = nearby[k].index;
+      if (!ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, {bodies_[j].pose.x, bodies_[j].pose.y}, robot_radius_[j]))
+        continue;
+      const std::vector<Point2D>& shape = robot_shapes_[j];
+      SegmentSeen faces[kSeenEdges];
+      auto t = shape.size() <= kSeenEdges
+                   ? ray_hits_segments(faces, polygon_faces({ray.x, ray.y}, shape, robot_orientation_[j], faces), ray.dx, ray.dy)
+                   : ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape);
+      if (t && *t < best) best = *t;
     }
   }
 }

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "world/geometry.h"
+#include "world/ray_caster.h"
 
 namespace spbd::world {
 namespace {
@@ -381,6 +382,66 @@ TEST(Simulator, EdgesSeenOnceFromTheSensorGiveEachBeamItsOwnHitToTheBit) {
   EXPECT_LT(hits, 35000);
 }
 
+TEST(Geometry, AConvexPolygonsOrientationAndAnyOtherPolygonsNone) {
+  std::vector<Point2D> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  EXPECT_EQ(convex_orientation(square), 1);
+  EXPECT_EQ(convex_orientation({square.rbegin(), square.rend()}), -1);
+  EXPECT_EQ(convex_orientation({{0, 0}, {2, 0}, {1, 0.5}, {2, 2}, {0, 2}}), 0);  // a notch
+  EXPECT_EQ(convex_orientation({{0, 0}, {1, 0}, {2, 0}, {2, 1}}), 1);            // a straight angle
+  EXPECT_EQ(convex_orientation({{0, 0}, {1, 1}}), 0);
+}
+
+// The edges a convex polygon turns toward the sensor hold every beam's nearest hit:
+// shapes of either orientation, seen from outside (the entry: the same hit, nearly
+// always to the bit), from on an edge and from inside (every edge: the exit); rays
+// aimed at corners included.
+TEST(Geometry, TheEdgesFacingTheSensorHoldEveryBeamsNearestHit) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(0, 1), angle(-std::numbers::pi, std::numbers::pi);
+  int rays = 0, hits = 0, exact = 0, through_corners = 0;
+  for (int shape = 0; shape < 300; ++shape) {
+    int n = 3 + shape % 6;  // a regular-ish n-gon, stretched and turned, either way round
+    double sx = 0.2 + unit(rng), sy = 0.2 + unit(rng), turn = angle(rng), cx = angle(rng), cy = angle(rng);
+    std::vector<Point2D> poly;
+    for (int k = 0; k < n; ++k) {
+      double a = 2 * std::numbers::pi * (k + 0.3 * unit(rng)) / n * (shape % 2 ? 1 : -1);
+      double x = sx * std::cos(a), y = sy * std::sin(a);
+      poly.push_back({cx + x * std::cos(turn) - y * std::sin(turn), cy + x * std::sin(turn) + y * std::cos(turn)});
+    }
+    double orientation = convex_orientation(poly);
+    ASSERT_EQ(orientation, shape % 2 ? 1 : -1);
+    Point2D o = shape % 7 == 0   ? Point2D{cx, cy}  // inside
+                : shape % 7 == 1 ? Point2D{(poly[0].x + poly[1].x) / 2, (poly[0].y + poly[1].y) / 2}
+                                 : Point2D{cx + 4 * angle(rng), cy + 4 * angle(rng)};
+    SegmentSeen faces[8];
+    size_t count = polygon_faces(o, poly, orientation, faces);
+    ASSERT_GE(count, 1u);
+    for (int beam = 0; beam < 100; ++beam, ++rays) {
+      Point2D toward = beam % 2 ? poly[beam % n] : Point2D{cx, cy};
+      double a = beam < 50 ? angle(rng) : std::atan2(toward.y - o.y, toward.x - o.x);
+      double dx = std::cos(a), dy = std::sin(a);
+      auto all = ray_hits_polygon(o, dx, dy, poly), facing = ray_hits_segments(faces, count, dx, dy);
+      // A ray through a corner may slip between the corner's two edges by rounding: the
+      // test of every edge then finds the exit, or nothing, and the faces nothing, or
+      // another corner. Those rays are counted, not compared.
+      double corner = 1e9;
+      for (Point2D v : poly) corner = std::min(corner, std::abs((v.x - o.x) * dy - (v.y - o.y) * dx));
+      if (corner < 1e-9) {
+        ++through_corners;
+        continue;
+      }
+      ASSERT_EQ(all.has_value(), facing.has_value()) << shape << " " << beam;
+      if (!all) continue;
+      ++hits;
+      ASSERT_NEAR(*facing, *all, 1e-12 * (1 + *all));
+      exact += *facing == *all;
+    }
+  }
+  EXPECT_GT(hits, rays / 3);
+  EXPECT_GT(exact, hits * 99 / 100);
+  EXPECT_LT(through_corners, rays / 3);
+}
+
 // A robot at the centre of the room, its laser's ranges against the wall ahead: over
 // `steps` scans, each reading less the exact one.
 std::vector<double> range_errors(robot::SensorDescription::RangeNoise noise, uint64_t seed, int steps) {
@@ -623,6 +684,56 @@ TEST(SimulatorThreads, ARobotSensesTheSameWhicheverAsksFirstAndHowOften) {
   EXPECT_TRUE(one.bits == three.bits);
   CrowdRun alone = run_crowd(1, 30, {12}), alone_on_two = run_crowd(2, 30, {12});
   EXPECT_TRUE(alone.bits == alone_on_two.bits);
+}
+
+// Every beam of every robot, seen the slow way: each ray on its own against the walls
+// (the ray caster), the objects and every other robot's footprint where it stands.
+float reference_range(const Simulator& sim, const World& w, const RayCaster& walls, size_t self,
+                      const robot::SensorDescription& s, int k) {
+  Pose2D at = compose(sim.true_pose(self), s.mount);
+  int n = std::max(1, s.samples);
+  double a = at.yaw + (n > 1 ? -s.fov / 2 + k * (s.fov / (n - 1)) : 0), dx = std::cos(a), dy = std::sin(a);
+  double best = walls.cast(at.x, at.y, dx, dy, s.range_max);
+  auto nearer = [&](const std::vector<Point2D>& shape) {
+    if (auto t = ray_hits_polygon({at.x, at.y}, dx, dy, shape); t && *t < best) best = *t;
+  };
+  for (size_t o = 0; o < w.objects.size(); ++o)
+    for (const auto& shape : w.objects[o].shapes) nearer(transform(sim.object_pose(o), shape));
+  for (size_t j = 0; j < sim.robot_count(); ++j)
+    if (j != self) nearer(transform(sim.true_pose(j), w.robots[j].description.footprint));
+  return static_cast<float>(std::max(best, s.range_min));
+}
+
+// The fast scan (walls cut at near robots, kept while a robot stands, beams turned with
+// the robot, edges seen once, robots culled by bearing) against the slow one, in a crowd
+// that meets, on the move and standing: every reading within a micrometre.
+TEST(Simulator, EveryReadingOfACrowdIsWhatEachRayAloneSees) {
+  World w = crowd(1);
+  for (auto& r : w.robots)
+    for (auto& s : r.description.sensors) s.noise = {};
+  const World reference = w;
+  RayCaster walls(reference.grid);
+  Simulator sim(w, 5);
+  size_t readings = 0, exact = 0;
+  for (int step = 0; step < 60; ++step) {
+    for (size_t i = 0; i < sim.robot_count(); ++i) {
+      robot::SensorFrame f = sim.robot(i).sense();
+      size_t scan = 0;
+      for (const auto& s : reference.robots[i].description.sensors) {
+        if (s.kind != robot::SensorDescription::Kind::Laser && s.kind != robot::SensorDescription::Kind::Sonar) continue;
+        const std::vector<float>& ranges = f.scans.at(scan++).ranges;
+        for (int k = 0; k < static_cast<int>(ranges.size()); ++k, ++readings) {
+          float slow = reference_range(sim, reference, walls, i, s, k);
+          ASSERT_NEAR(ranges[k], slow, 1e-6) << "step " << step << ", robot " << i << ", " << s.name << " beam " << k;
+          exact += ranges[k] == slow;
+        }
+      }
+      sim.robot(i).act(i % 3 == 0 ? robot::Velocity{0, 0} : wander(f));  // every third stands still
+    }
+    sim.step();
+  }
+  EXPECT_EQ(readings, 60u * 30 * 182);
+  EXPECT_GT(exact, readings * 99 / 100) << exact << " of " << readings;  // the few others differ in the float's last bit
 }
 
 TEST(SimulatorThreads, OneThreadUnlessTheWorldAsksForMore) {

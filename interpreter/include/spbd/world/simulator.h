@@ -90,6 +90,7 @@ class Simulator {
   std::vector<Body> bodies_;              // robots' moving state
   std::vector<std::vector<Point2D>> robot_shapes_;  // footprints in the world, this step
   std::vector<double> robot_radius_;      // of a circle about each robot's origin holding it
+  std::vector<double> robot_orientation_; // its footprint's: +1 or -1 if convex (either way round), else 0
   double largest_robot_radius_ = 0;
   std::vector<double> object_radius_;     // of a circle about each object's origin holding it
   std::vector<Pose2D> object_poses_;
