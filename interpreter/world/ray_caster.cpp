@@ -35,12 +35,6 @@ int floor_to_int(double v) {
   return i - (v < i);
 }
 
-// `yes ? a : b` by masks: a branch here would be mispredicted every other move.
-double select(int yes, double a, double b) {
-  uint64_t mask = -static_cast<uint64_t>(yes);
-  return std::bit_cast<double>((std::bit_cast<uint64_t>(a) & mask) | (std::bit_cast<uint64_t>(b) & ~mask));
-}
-
 }  // namespace
 
 // A ray being walked, in grid units (one cell = 1), its origin at (gx, gy).
@@ -133,8 +127,9 @@ bool RayCaster::start(const RayQuery& ray, Walk& w) const {
 // One move of a walk: a leap while the field allows, else a step into the cell beyond
 // the nearer of the next x and y boundaries, each crossing computed afresh from the
 // origin (no sum of steps to drift). False when the walk is over: w.t is then where
-// the ray enters a wall, or infinite. Written without branches but the last, so that
-// several walks interleave well.
+// the ray enters a wall, or infinite. Four moves in five are leaps: a branch between
+// leap and step does less than computing both and choosing by masks, as it did until
+// Dec 15 2026 (about 5 % less time for 100 wandering robots).
 bool RayCaster::advance(Walk& w) const {
   uint8_t c = cell(w.cx, w.cy);
   if (c == 0) {
@@ -142,15 +137,18 @@ bool RayCaster::advance(Walk& w) const {
     if (w.stepped) w.t = w.crossed_x ? (w.cx + 1 - w.ahead_x - w.gx) / w.dx : (w.cy + 1 - w.ahead_y - w.gy) / w.dy;
     return false;
   }
-  double leap_t = w.t + (c - 1);
-  double tx = (w.cx + w.ahead_x - w.gx) * w.inv_dx;
-  double ty = (w.cy + w.ahead_y - w.gy) * w.inv_dy;
-  int leap = c > 1, along_x = tx < ty;  // a tie steps along y, as the walk always has
-  int leap_x = floor_to_int(w.gx + w.dx * leap_t), leap_y = floor_to_int(w.gy + w.dy * leap_t);
-  int step_x = w.cx + along_x * w.step_x, step_y = w.cy + (1 - along_x) * w.step_y;
-  w.t = select(leap, leap_t, std::min(tx, ty));
-  w.cx = step_x + leap * (leap_x - step_x), w.cy = step_y + leap * (leap_y - step_y);
-  w.stepped = !leap, w.crossed_x = along_x;
+  if (c > 1) {
+    w.t += c - 1;
+    w.cx = floor_to_int(w.gx + w.dx * w.t), w.cy = floor_to_int(w.gy + w.dy * w.t);
+    w.stepped = false;
+  } else {
+    double tx = (w.cx + w.ahead_x - w.gx) * w.inv_dx;
+    double ty = (w.cy + w.ahead_y - w.gy) * w.inv_dy;
+    int along_x = tx < ty;  // a tie steps along y, as the walk always has
+    w.t = std::min(tx, ty);
+    w.cx += along_x * w.step_x, w.cy += (1 - along_x) * w.step_y;
+    w.stepped = true, w.crossed_x = along_x;
+  }
   // The grid is convex: a ray that leaves it never returns.
   bool outside = static_cast<unsigned>(w.cx) >= static_cast<unsigned>(width_) ||
                  static_cast<unsigned>(w.cy) >= static_cast<unsigned>(height_);

@@ -28,6 +28,7 @@ struct Simulator::RangerBeams {
   Pose2D pose;                   // where the robot was when they were cast
   std::vector<Pose2D> sensor_at; // each ranger's pose in the world
   std::vector<Point2D> heading;  // each beam's direction in the robot's frame
+  std::vector<uint32_t> order;   // the other robots, nearest first when it last sensed
   std::vector<size_t> first;     // each ranger's first beam
   std::vector<size_t> lone;      // the beams of the rangers of one beam each (sonars) ...
   std::vector<double> lone_offset;  // ... and a bound on their sensors' distance from the robot's origin
@@ -45,12 +46,14 @@ struct Simulator::RangerBeams {
 struct Simulator::Nearby {
   uint32_t index;
   double distance;
+  double squared;  // the distance squared, as computed
 };
 
 // What one thread needs while it senses a robot, overwritten for each robot it senses:
 // the other robots and the objects near that robot, and the longest ranges by blocks.
 struct Simulator::Scratch {
   std::vector<Nearby> nearby_robots;
+  std::vector<Nearby> other_robots;  // every other robot, nearest first
   std::vector<uint32_t> nearby_objects;
   std::vector<double> range_maxima;
 };
@@ -422,19 +425,51 @@ void Simulator::cut_at_near_robots(RangerBeams& b, Scratch& scratch) const {
   }
 }
 
+namespace {
+
+// Sorts robots nearly in order (as the order of the last step is) by insertion, in a
+// pass or two; the ones far out of order (robots that jumped, the first time) by sort.
+template <class Robots>
+void sort_by_distance(Robots& robots) {
+  size_t shifts = 0, most = 4 * robots.size() + 16;
+  for (size_t k = 1; k < robots.size() && shifts <= most; ++k) {
+    auto robot = robots[k];
+    size_t m = k;
+    for (; m > 0 && robots[m - 1].distance > robot.distance; --m, ++shifts) robots[m] = robots[m - 1];
+    robots[m] = robot;
+  }
+  if (shifts > most) std::sort(robots.begin(), robots.end(), [](const auto& a, const auto& b) { return a.distance < b.distance; });
+}
+
+}  // namespace
+
 // The other robots and the objects that robot i's rangers may see: those within reach,
 // robots nearest first (so that a near one shortens the beams before far ones are tried).
+// Every other robot is sorted in the order it had when robot i last sensed: robots move
+// little in a step, so that order is nearly right.
 void Simulator::find_nearby(size_t i, Scratch& scratch) const {
   const Pose2D& at = bodies_[i].pose;
   double reach = ranger_beams_[i].reach;
+  std::vector<uint32_t>& order = ranger_beams_[i].order;
+  if (order.empty())
+    for (size_t j = 0; j < bodies_.size(); ++j)
+      if (j != i) order.push_back(static_cast<uint32_t>(j));
+  std::vector<Nearby>& everyone = scratch.other_robots;
+  everyone.clear();
+  for (uint32_t j : order) {
+    double dx = bodies_[j].pose.x - at.x, dy = bodies_[j].pose.y - at.y;
+    everyone.push_back({j, std::sqrt(dx * dx + dy * dy), dx * dx + dy * dy});
+  }
+  sort_by_distance(everyone);
   std::vector<Nearby>& nearby = scratch.nearby_robots;
   std::vector<uint32_t>& objects_near = scratch.nearby_objects;
   nearby.clear();
-  for (size_t j = 0; j < bodies_.size(); ++j) {
-    double dx = bodies_[j].pose.x - at.x, dy = bodies_[j].pose.y - at.y, limit = reach + robot_radius_[j];
-    if (j != i && dx * dx + dy * dy <= limit * limit) nearby.push_back({static_cast<uint32_t>(j), std::sqrt(dx * dx + dy * dy)});
+  for (size_t k = 0; k < everyone.size(); ++k) {
+    const Nearby& other = everyone[k];
+    order[k] = other.index;
+    double limit = reach + robot_radius_[other.index];
+    if (other.squared <= limit * limit) nearby.push_back(other);
   }
-  std::sort(nearby.begin(), nearby.end(), [](const Nearby& a, const Nearby& b) { return a.distance < b.distance; });
   objects_near.clear();
   for (size_t k = 0; k < world_.objects.size(); ++k) {
     double dx = object_poses_[k].x - at.x, dy = object_poses_[k].y - at.y, limit = reach + object_radius_[k];
