@@ -128,8 +128,8 @@ bool RayCaster::start(const RayQuery& ray, Walk& w) const {
 // the nearer of the next x and y boundaries, each crossing computed afresh from the
 // origin (no sum of steps to drift). False when the walk is over: w.t is then where
 // the ray enters a wall, or infinite. Four moves in five are leaps: a branch between
-// leap and step does less than computing both and choosing by masks, as it did until
-// Dec 15 2026 (about 5 % less time for 100 wandering robots).
+// leap and step does less than computing both and choosing by masks (as the walk did
+// until Dec 15 2026), and measured faster (bench/README.md).
 bool RayCaster::advance(Walk& w) const {
   uint8_t c = cell(w.cx, w.cy);
   if (c == 0) {
