@@ -31,13 +31,17 @@ inline Pose2D compose(const Pose2D& a, const Pose2D& b) {
 }
 
 // A pose and its heading's cosine and sine, for composing many poses onto it (a robot's
-// sensors): compose()'s arithmetic, in the same order, without a cosine and sine each.
+// sensors): compose()'s arithmetic, in the same order, without a cosine and sine each;
+// a heading already in [-pi, pi) is kept as it is (normalize_angle's fmod may move its
+// last bit).
 struct Frame {
   Pose2D pose;
   double c, s;
   explicit Frame(const Pose2D& p) : pose(p), c(std::cos(p.yaw)), s(std::sin(p.yaw)) {}
   Pose2D compose(const Pose2D& b) const {
-    return {pose.x + c * b.x - s * b.y, pose.y + s * b.x + c * b.y, normalize_angle(pose.yaw + b.yaw)};
+    double yaw = pose.yaw + b.yaw;
+    return {pose.x + c * b.x - s * b.y, pose.y + s * b.x + c * b.y,
+            yaw >= -std::numbers::pi && yaw < std::numbers::pi ? yaw : normalize_angle(yaw)};
   }
 };
 

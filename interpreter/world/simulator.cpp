@@ -65,21 +65,6 @@ bool is_ranger(const robot::SensorDescription& s) {
   return s.kind == K::Laser || s.kind == K::Sonar;
 }
 
-// Every ranger beam's direction in the robot's frame, in the order of the sensors.
-std::vector<Point2D> beam_headings(const robot::RobotDescription& d) {
-  std::vector<Point2D> out;
-  for (const auto& s : d.sensors) {
-    if (!is_ranger(s)) continue;
-    int n = std::max(1, s.samples);
-    double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
-    for (int k = 0; k < n; ++k) {
-      double a = s.mount.yaw + angle_min + k * increment;
-      out.push_back({std::cos(a), std::sin(a)});
-    }
-  }
-  return out;
-}
-
 double ranger_reach(const robot::RobotDescription& d) {
   double reach = 0;
   for (const auto& s : d.sensors)
@@ -341,6 +326,26 @@ double Simulator::cast(size_t self, Point2D o, double dx, double dy, double max_
   return best;
 }
 
+// What of a robot's beams never changes, found at its first scan: each ranger's first
+// beam, each beam's direction in the robot's frame (its ranger's mount and bearing), and
+// the rangers of one beam each (sonars) with how far their sensors are from the origin.
+void Simulator::lay_out(RangerBeams& b, const robot::RobotDescription& d) {
+  size_t beam = 0;
+  for (const auto& s : d.sensors) {
+    if (!is_ranger(s)) continue;
+    int n = std::max(1, s.samples);
+    double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
+    b.first.push_back(beam);
+    if (n == 1) b.lone.push_back(beam), b.lone_offset.push_back(std::hypot(s.mount.x, s.mount.y) + 1e-9);
+    for (int k = 0; k < n; ++k, ++beam) {
+      double a = s.mount.yaw + angle_min + k * increment;
+      b.heading.push_back({std::cos(a), std::sin(a)});
+    }
+  }
+  b.sensor_at.resize(b.first.size());
+  b.rays.resize(beam);
+}
+
 // Robot i's ranger beams with their ranges to the walls: cast again only if it has
 // moved since they were last cast (or its bearings are noisy, or they were cut short).
 // find_nearby(i) has been called.
@@ -355,10 +360,9 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
   // Each beam's direction in the robot's frame is fixed (its ranger's mount, its bearing):
   // found once; in the world it is that turned by the robot's heading, one cosine and
   // sine for all of them. Noisy bearings are drawn afresh each time.
-  if (b.heading.empty()) b.heading = beam_headings(world_.robots[i].description);
-  b.first.clear(), b.sensor_at.clear(), b.lone.clear(), b.lone_offset.clear();
+  if (b.heading.empty()) lay_out(b, world_.robots[i].description);
   b.jittered = false;
-  size_t beam = 0;
+  size_t beam = 0, ranger = 0;
   const Frame robot_frame(pose);
   for (const auto& s : world_.robots[i].description.sensors) {
     if (!is_ranger(s)) continue;
@@ -366,9 +370,7 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
     int n = std::max(1, s.samples);
     double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
     double spacing = s.fov / std::max(n - 1, 1);  // Stage's, for bearing noise
-    b.first.push_back(beam), b.sensor_at.push_back(at);
-    if (n == 1) b.lone.push_back(beam), b.lone_offset.push_back(std::hypot(at.x - pose.x, at.y - pose.y) + 1e-9);
-    if (b.rays.size() < beam + static_cast<size_t>(n)) b.rays.resize(beam + static_cast<size_t>(n));
+    b.sensor_at[ranger++] = at;
     for (int k = 0; k < n; ++k, ++beam) {
       RayQuery& ray = b.rays[beam];
       ray.x = at.x, ray.y = at.y, ray.max_range = s.range_max;
@@ -509,11 +511,11 @@ double approximate_atan2(double y, double x) {
 // `half` of bearing `centre` (all relative to the sensor, centre in (-3 pi, 3 pi)), in up
 // to three runs (the bearing may be seen a turn either way), as [first, last] pairs.
 // Which beams to try need not be exact (the margin is far wider than rounding): it
-// multiplies by 1 / increment, and rounds in beams of [0, n - 1] alone.
-int beams_within(double centre, double half, double angle_min, double increment, size_t n, size_t (&runs)[3][2]) {
+// multiplies by per_radian (1 / increment), and rounds in beams of [0, n - 1] alone.
+int beams_within(double centre, double half, double angle_min, double per_radian, size_t n, size_t (&runs)[3][2]) {
   if (centre > std::numbers::pi) centre -= 2 * std::numbers::pi;
   else if (centre < -std::numbers::pi) centre += 2 * std::numbers::pi;
-  double per_radian = 1 / increment, last_beam = static_cast<double>(n - 1);
+  double last_beam = static_cast<double>(n - 1);
   double low = (centre - half - angle_min) * per_radian, high = (centre + half - angle_min) * per_radian;
   double turn = 2 * std::numbers::pi * per_radian;
   int count = 0;
@@ -561,6 +563,7 @@ double longest(const std::vector<double>& maxima, size_t first, size_t last) {
 void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at, double angle_min, double increment,
                            double* ranges, size_t n, size_t first, size_t begin, size_t end) const {
   constexpr double kMargin = 1e-3;  // radians, against the approximate bearings
+  double per_radian = increment > 0 ? 1 / increment : 0;
   std::vector<double>& maxima = scratch.range_maxima;
   const std::vector<Nearby>& nearby = scratch.nearby_robots;
   block_maxima(ranges, n, maxima);
@@ -577,15 +580,15 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
     double vx = c.x - at.x, vy = c.y - at.y, d2 = vx * vx + vy * vy;
     size_t runs[3][2] = {{0, n - 1}};
     int count = 1;
-    if (increment > 0 && d2 > r * r) {
+    double d = std::sqrt(d2), nearest = d - r;  // of the robot's circle from the sensor
+    if (increment > 0 && d > r) {
       double centre = approximate_atan2(vy, vx) - at.yaw;
-      // The circle's half-width seen from the sensor, asin(r / d): at most its tangent,
-      // which is near enough for a far robot and saves an arc tangent.
-      double tangent = r / std::sqrt(d2 - r * r);
-      double half = (tangent < 0.25 ? tangent : approximate_atan2(r, std::sqrt(d2 - r * r))) + kMargin;
-      count = beams_within(centre, half, angle_min, increment, n, runs);
+      // The circle's half-width seen from the sensor, asin(r / d): at most x + x^3 / 4
+      // for x = r / d up to 1 / 2 (the series of asin), without an arc tangent.
+      double x = r / d;
+      double half = (x <= 0.5 ? x + x * x * x / 4 : approximate_atan2(r, std::sqrt(d2 - r * r))) + kMargin;
+      count = beams_within(centre, half, angle_min, per_radian, n, runs);
     }
-    double nearest = std::sqrt(d2) - r;  // of the robot's circle from the sensor
     // The edges it turns toward the sensor, the origin of all these beams (a ray enters
     // before it leaves): found once, at the first beam that may hit it
     // (ray_hits_polygon for a shape of many vertices).

@@ -68,6 +68,7 @@ class Simulator {
   void see_all() const;
   void see_one(size_t robot_index, Scratch& scratch) const;
   const RangerBeams& ranger_beams(size_t robot_index, Scratch& scratch) const;
+  static void lay_out(RangerBeams& beams, const robot::RobotDescription& robot);
   void find_nearby(size_t robot_index, Scratch& scratch) const;
   void see(size_t robot_index, Scratch& scratch) const;
   robot::RangeScan scan(size_t robot_index, const robot::SensorDescription& sensor, size_t ranger) const;
