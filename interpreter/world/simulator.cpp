@@ -39,6 +39,7 @@ struct Simulator::RangerBeams {
   std::vector<RayQuery> cut;     // the rays as cast, cut short
   size_t rangers = 0;            // how many lasers and sonars the robot has
   std::vector<double> seen;      // every beam's range, before noise, at step seen_at
+  std::vector<float> readings;   // and its reading, with noise
   uint64_t seen_at = UINT64_MAX; // none yet
 };
 
@@ -687,13 +688,34 @@ void Simulator::see(size_t i, Scratch& scratch) const {
   add_robots_to_lone_beams(beams, scratch, ranges.data(), beams.near, nearby);
 }
 
-// Robot i's ranges of this step, before noise, found with this thread's scratch. It
-// reads the world as the step left it and writes robot i's beams alone (and the
-// scratch): so robots are seen on several threads at once without a race.
+// Robot i's readings of what see() found: the noise added (a hash of the seed, the
+// step, the robot and the beam: the same on any thread), no nearer than range_min, as
+// floats, every ranger's in beams.readings.
+void Simulator::read(size_t i) const {
+  RangerBeams& beams = ranger_beams_[i];
+  beams.readings.resize(beams.seen.size());
+  size_t ranger = 0;
+  for (const auto& s : world_.robots[i].description.sensors) {
+    if (!is_ranger(s)) continue;
+    size_t first = beams.first[ranger++], count = static_cast<size_t>(std::max(1, s.samples));
+    const double* seen = &beams.seen[first];
+    float* out = &beams.readings[first];
+    if (s.noise.constant == 0 && s.noise.proportional == 0) {  // noisy() would return each as it is
+      for (size_t b = 0; b < count; ++b) out[b] = static_cast<float>(std::max(seen[b], s.range_min));
+      continue;
+    }
+    for (size_t b = 0; b < count; ++b) out[b] = static_cast<float>(std::max(noisy(i, s, first + b, seen[b]), s.range_min));
+  }
+}
+
+// Robot i's readings of this step, found with this thread's scratch. It reads the world
+// as the step left it and writes robot i's beams alone (and the scratch): so robots are
+// seen on several threads at once without a race.
 void Simulator::see_one(size_t i, Scratch& scratch) const {
   find_nearby(i, scratch);
   ranger_beams(i, scratch);
   see(i, scratch);
+  read(i);
   ranger_beams_[i].seen_at = steps_;
 }
 
@@ -728,14 +750,8 @@ robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s, si
   out.angle_min = n > 1 ? -s.fov / 2 : 0;
   out.angle_increment = n > 1 ? s.fov / (n - 1) : 0;
   const RangerBeams& beams = ranger_beams_[i];
-  size_t first = beams.first[ranger], count = static_cast<size_t>(n);
-  out.ranges.resize(count);
-  const double* seen = &beams.seen[first];
-  if (s.noise.constant == 0 && s.noise.proportional == 0) {  // noisy() would return each as it is
-    for (size_t b = 0; b < count; ++b) out.ranges[b] = static_cast<float>(std::max(seen[b], s.range_min));
-    return out;
-  }
-  for (size_t b = 0; b < count; ++b) out.ranges[b] = static_cast<float>(std::max(noisy(i, s, first + b, seen[b]), s.range_min));
+  const float* readings = &beams.readings[beams.first[ranger]];
+  out.ranges.assign(readings, readings + n);
   return out;
 }
 

@@ -71,6 +71,7 @@ class Simulator {
   static void lay_out(RangerBeams& beams, const robot::RobotDescription& robot);
   void find_nearby(size_t robot_index, Scratch& scratch) const;
   void see(size_t robot_index, Scratch& scratch) const;
+  void read(size_t robot_index) const;
   robot::RangeScan scan(size_t robot_index, const robot::SensorDescription& sensor, size_t ranger) const;
   void add_objects(RangerBeams& beams, const Scratch& scratch, size_t first_beam, size_t count) const;
   void cut_at_near_robots(RangerBeams& beams, Scratch& scratch) const;
