@@ -2,7 +2,29 @@
 // (so a slow item does not hold back the others) and say when they are done.
 #include "world/worker_pool.h"
 
+#include <chrono>
+
 namespace spbd::world {
+
+namespace {
+
+// How long a thread spins for the next job, or for the others to finish, before it
+// sleeps: a simulator's steps come a fraction of a millisecond apart, and waking a
+// sleeping thread costs tens of microseconds (more on a virtual machine).
+constexpr auto kSpin = std::chrono::microseconds(200);
+
+// Spins until ready() or kSpin has passed; true if ready.
+template <class Ready>
+bool spin_until(Ready ready) {
+  auto until = std::chrono::steady_clock::now() + kSpin;
+  for (int k = 0;; ++k) {
+    if (ready()) return true;
+    if (k % 64 == 63 && std::chrono::steady_clock::now() >= until) return false;
+    __builtin_ia32_pause();
+  }
+}
+
+}  // namespace
 
 WorkerPool::WorkerPool(unsigned threads) {
   for (unsigned w = 1; w < threads; ++w)
@@ -20,10 +42,13 @@ void WorkerPool::run(size_t items, const std::function<void(size_t, unsigned)>& 
     job_ = &job, items_ = items, error_ = nullptr;
     next_.store(0, std::memory_order_relaxed);
     busy_ = static_cast<unsigned>(workers_.size());
+    working_.store(busy_, std::memory_order_relaxed);
     ++generation_;
+    posted_.store(generation_, std::memory_order_release);
   }
   start_.notify_all();
   take_items(0);
+  spin_until([this] { return working_.load(std::memory_order_acquire) == 0; });
   std::unique_lock lock(mutex_);
   // Each worker counts itself out under the lock after its last item: what it wrote
   // happens before this wait returns.
@@ -35,6 +60,7 @@ void WorkerPool::run(size_t items, const std::function<void(size_t, unsigned)>& 
 void WorkerPool::work(std::stop_token stop, unsigned worker) {
   uint64_t seen = 0;
   for (;;) {
+    spin_until([&] { return posted_.load(std::memory_order_acquire) != seen || stop.stop_requested(); });
     {
       std::unique_lock lock(mutex_);
       if (!start_.wait(lock, stop, [&] { return generation_ != seen; })) return;  // stopped
@@ -42,6 +68,7 @@ void WorkerPool::work(std::stop_token stop, unsigned worker) {
     }
     take_items(worker);
     std::lock_guard lock(mutex_);
+    working_.store(busy_ - 1, std::memory_order_release);
     if (--busy_ == 0) done_.notify_one();
   }
 }

@@ -44,6 +44,10 @@ class WorkerPool {
   const std::function<void(size_t, unsigned)>* job_ = nullptr;
   size_t items_ = 0;
   std::atomic<size_t> next_{0};        // the next item to take
+  // Mirrors of generation_ and busy_ to spin on, briefly, before sleeping on the
+  // condition variables (what they guard is still read under the mutex).
+  std::atomic<uint64_t> posted_{0};
+  std::atomic<unsigned> working_{0};
   std::exception_ptr error_;
   std::vector<std::jthread> workers_;  // last: stopped and joined before the rest goes
 };
