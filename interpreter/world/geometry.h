@@ -93,23 +93,15 @@ inline SegmentSeen segment_seen(Point2D o, Point2D a, Point2D b) {
 }
 
 // Distance along the ray from the segment's `o` in direction (dx, dy) (a unit vector)
-// to the segment. Segments the ray surely misses are told by the signs and sizes of the
-// numerators, before dividing; the quotients are as they always were for the rest, so
-// that a hit is the same to the last bit.
+// to the segment: t = t_num / den along the ray and u = u_num / den along the segment,
+// a hit for t >= 0 and u in [0, 1]. Those are told from the numerators with den's sign
+// taken off them (a product by +-1, exact) against |den|, so only t is divided.
 inline std::optional<double> ray_hits(const SegmentSeen& s, double dx, double dy) {
   double den = dx * s.ey - dy * s.ex;
   if (std::abs(den) < 1e-15) return std::nullopt;
-  double t_num = s.t_num, u_num = s.ax * dy - s.ay * dx;
-  // Surely negative once divided (far from underflowing to -0), or surely above 1: the
-  // numerators' signs and sizes against den's, told with den's sign taken off them (a
-  // product by +-1, exact): `t_num * sign < -1e-280` is "t_num's sign is not den's and
-  // |t_num| > 1e-280", and so on, the same decisions as comparing signs one by one.
-  double sign = den < 0 ? -1.0 : 1.0;
-  if (t_num * sign < -1e-280 || u_num * sign < -1e-280 || u_num * sign > std::abs(den) * (1 + 1e-12)) return std::nullopt;
-  double t = t_num / den;  // along the ray
-  double u = u_num / den;  // along the segment
-  if (t < 0 || u < 0 || u > 1) return std::nullopt;
-  return t;
+  double sign = den < 0 ? -1.0 : 1.0, u_num = s.ax * dy - s.ay * dx;
+  if (s.t_num * sign < 0 || u_num * sign < 0 || u_num * sign > std::abs(den)) return std::nullopt;
+  return s.t_num / den;
 }
 
 // Distance along the ray from `o` in direction (dx, dy) (a unit vector) to segment ab.
