@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "spbd/robot/robot.h"
@@ -55,7 +56,7 @@ inline std::vector<Point2D> transform(const Pose2D& pose, const std::vector<Poin
 inline double cross(Point2D o, Point2D a, Point2D b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
 
 // Even-odd rule; points on an edge may go either way.
-inline bool inside(const std::vector<Point2D>& poly, Point2D p) {
+inline bool inside(std::span<const Point2D> poly, Point2D p) {
   bool in = false;
   for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
     const Point2D &a = poly[i], &b = poly[j];
@@ -69,7 +70,7 @@ inline bool segments_cross(Point2D a, Point2D b, Point2D c, Point2D d) {
   return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
 }
 
-inline bool polygons_overlap(const std::vector<Point2D>& p, const std::vector<Point2D>& q) {
+inline bool polygons_overlap(std::span<const Point2D> p, std::span<const Point2D> q) {
   if (p.empty() || q.empty()) return false;
   for (size_t i = 0; i < p.size(); ++i)
     for (size_t j = 0; j < q.size(); ++j)

@@ -36,7 +36,7 @@ struct Simulator::RangerBeams {
   std::vector<double> walls;     // range to the walls along each (cut short: at least the near hit)
   size_t near = 0;               // the first `near` of the nearby robots are in near_hits
   std::vector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max)
-  std::vector<RayQuery> cut;     // the rays as cast, cut short
+  std::vector<double> range_max; // each beam's ranger's
   size_t rangers = 0;            // how many lasers and sonars the robot has
   std::vector<double> seen;      // every beam's range, before noise, at step seen_at
   std::vector<float> readings;   // and its reading, with noise
@@ -277,8 +277,8 @@ bool Simulator::blocked(size_t self, const std::vector<Point2D>& fp, std::string
       for (int x = g.cell_x(min_x); x <= g.cell_x(max_x); ++x) {
         if (!g.occupied(x, y)) continue;
         double r = g.resolution();
-        std::vector<Point2D> cell{{g.origin_x() + x * r, g.origin_y() + y * r}, {g.origin_x() + (x + 1) * r, g.origin_y() + y * r},
-                                  {g.origin_x() + (x + 1) * r, g.origin_y() + (y + 1) * r}, {g.origin_x() + x * r, g.origin_y() + (y + 1) * r}};
+        Point2D cell[4] = {{g.origin_x() + x * r, g.origin_y() + y * r}, {g.origin_x() + (x + 1) * r, g.origin_y() + y * r},
+                           {g.origin_x() + (x + 1) * r, g.origin_y() + (y + 1) * r}, {g.origin_x() + x * r, g.origin_y() + (y + 1) * r}};
         if (polygons_overlap(fp, cell)) {
           with = "wall";
           contact = {g.origin_x() + (x + 0.5) * r, g.origin_y() + (y + 0.5) * r};
@@ -341,6 +341,7 @@ void Simulator::lay_out(RangerBeams& b, const robot::RobotDescription& d) {
     for (int k = 0; k < n; ++k, ++beam) {
       double a = s.mount.yaw + angle_min + k * increment;
       b.heading.push_back({std::cos(a), std::sin(a)});
+      b.range_max.push_back(s.range_max);
     }
   }
   b.sensor_at.resize(b.first.size());
@@ -391,13 +392,15 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
   // the nearest robots let each beam see.
   b.near = 0, b.cut_short = false;
   if (!still || b.jittered) cut_at_near_robots(b, scratch);
-  rays_->caster.cast(b.cut_short ? b.cut : b.rays, b.walls);
+  rays_->caster.cast(b.rays, b.walls);
+  if (b.cut_short)  // the rays' own reach again
+    for (size_t k = 0; k < b.rays.size(); ++k) b.rays[k].max_range = b.range_max[k];
   b.pose = pose, b.cast = true;
   return b;
 }
 
 // The nearest hits of the robots near robot b.robot (those within kNear of it) along each
-// of its beams, and the rays cut short there. A wall beyond such a hit is never seen, so
+// of its beams, and the rays cut short there (their max_range, until the walls are cast). A wall beyond such a hit is never seen, so
 // its range need not be found: the scan is min(walls, hits) whether the walk stops at the
 // hit or goes on to the wall, as long as the walk stops a margin past the hit (the margin
 // keeps a wall just before the hit from being taken for the hit by rounding).
@@ -419,11 +422,10 @@ void Simulator::cut_at_near_robots(RangerBeams& b, Scratch& scratch) const {
                  first, 0, b.near);
   }
   add_robots_to_lone_beams(b, scratch, b.near_hits.data(), 0, b.near);
-  b.cut = b.rays;
   for (size_t k = 0; k < b.rays.size(); ++k) {
     double hit = b.near_hits[k];
     if (hit >= b.rays[k].max_range) continue;
-    b.cut[k].max_range = std::min(b.rays[k].max_range, hit + 1e-6 + hit * 1e-9);
+    b.rays[k].max_range = std::min(b.rays[k].max_range, hit + 1e-6 + hit * 1e-9);
     b.cut_short = true;
   }
 }
@@ -458,10 +460,11 @@ void Simulator::find_nearby(size_t i, Scratch& scratch) const {
     for (size_t j = 0; j < bodies_.size(); ++j)
       if (j != i) order.push_back(static_cast<uint32_t>(j));
   std::vector<Nearby>& everyone = scratch.other_robots;
-  everyone.clear();
-  for (uint32_t j : order) {
+  everyone.resize(order.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    uint32_t j = order[k];
     double dx = bodies_[j].pose.x - at.x, dy = bodies_[j].pose.y - at.y;
-    everyone.push_back({j, std::sqrt(dx * dx + dy * dy), dx * dx + dy * dy});
+    everyone[k] = {j, std::sqrt(dx * dx + dy * dy), dx * dx + dy * dy};
   }
   sort_by_distance(everyone);
   std::vector<Nearby>& nearby = scratch.nearby_robots;
