@@ -216,7 +216,10 @@ void Simulator::move_robot(size_t i) {
   std::string with;
   Point2D contact;
   const auto& footprint = world_.robots[i].description.footprint;
-  if ((v != 0 || w != 0) && blocked(i, transform(next, footprint), with, contact)) {
+  std::vector<Point2D>& moved = moved_shape_;  // where the footprint would be (kept: no allocation a move)
+  moved.resize(footprint.size());
+  for (size_t k = 0; k < footprint.size(); ++k) moved[k] = to_world(next, footprint[k]);
+  if ((v != 0 || w != 0) && blocked(i, moved, with, contact)) {
     // A collision stops the robot where it was; the bumper on that side is pressed.
     b.bumpers = bumper_at(b.pose, contact);
     if (!b.stalled) collisions_.push_back({time() + dt, world_.robots[i].description.name, with, b.pose});
@@ -226,7 +229,7 @@ void Simulator::move_robot(size_t i) {
   }
   if (v != 0 || w != 0) b.bumpers = {}, b.stalled = false;
   b.pose = next;
-  robot_shapes_[i] = transform(next, footprint);
+  robot_shapes_[i].swap(moved);
   b.velocity = {v, w};
   // Stage's odometry: each motion integrated with a fixed error fraction per axis.
   const OdometryError& e = b.integration_error;

@@ -11,7 +11,7 @@ namespace {
 // How long a thread spins for the next job, or for the others to finish, before it
 // sleeps: a simulator's steps come a fraction of a millisecond apart, and waking a
 // sleeping thread costs tens of microseconds (more on a virtual machine).
-constexpr auto kSpin = std::chrono::microseconds(200);
+constexpr auto kSpin = std::chrono::microseconds(500);
 
 // Spins until ready() or kSpin has passed; true if ready.
 template <class Ready>

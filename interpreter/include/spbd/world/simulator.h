@@ -91,6 +91,7 @@ class Simulator {
   std::vector<std::unique_ptr<SimRobot>> robots_;
   std::vector<Body> bodies_;              // robots' moving state
   std::vector<std::vector<Point2D>> robot_shapes_;  // footprints in the world, this step
+  std::vector<Point2D> moved_shape_;                // a footprint where move_robot would put it
   std::vector<double> robot_radius_;      // of a circle about each robot's origin holding it
   std::vector<double> robot_orientation_; // its footprint's: +1 or -1 if convex (either way round), else 0
   double largest_robot_radius_ = 0;
