@@ -90,7 +90,8 @@ double RayCaster::cast(double x, double y, double dx, double dy, double max_rang
   return range;
 }
 
-// Sets up the walk of a ray; false if it misses the grid (or the grid is empty).
+// Sets up the walk of a ray, and takes its first leap; false if it misses the grid
+// (or leaves it by that leap). The caller has told rays shorter than that leap.
 // Outside the grid all is free: a ray from outside starts where it enters the grid.
 // (Not forced inline into cast(), nor advance(): that took a sixth of the instructions
 // of a move away but made the walk slower by CPU time, Dec 15 2026.)
@@ -121,7 +122,16 @@ bool RayCaster::start(const RayQuery& ray, Walk& w) const {
   // Clamped: a ray entering from outside starts on the grid's edge.
   w.cx = std::clamp(floor_to_int(w.gx + w.dx * w.t), 0, width_ - 1);
   w.cy = std::clamp(floor_to_int(w.gy + w.dy * w.t), 0, height_ - 1);
-  return true;
+  if (!inside) return true;
+  // advance()'s first move, here: the leap out of the origin's cell (the caller has
+  // made sure it ends short of t_max), unless that is a wall or beside one.
+  uint8_t c = cell(w.cx, w.cy);
+  if (c <= 1) return true;
+  w.t = c - 1;
+  w.cx = floor_to_int(w.gx + w.dx * w.t), w.cy = floor_to_int(w.gy + w.dy * w.t);
+  // The grid is convex: a ray that leaves it never returns, and hits nothing.
+  return static_cast<unsigned>(w.cx) < static_cast<unsigned>(width_) &&
+         static_cast<unsigned>(w.cy) < static_cast<unsigned>(height_);
 }
 
 // One move of a walk: a leap while the field allows, else a step into the cell beyond
