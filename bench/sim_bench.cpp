@@ -1,5 +1,5 @@
 // Benchmarks of the simulator: one Pioneer (simple.world's own: a 180-beam SICK laser
-// and 16 sonars) wandering in Stage's cave, and 100 of them, at 100 ms steps: times
+// and 16 sonars, with a fiducial finder) wandering in Stage's cave, and 100 of them, at 100 ms steps: times
 // faster than real time. `--memory=N` instead runs N robots for a simulated minute and
 // prints the process's peak memory (max RSS); `--digest=N STEPS` prints a digest of every
 // frame of N robots wandering for STEPS steps (to compare versions bit for bit).
@@ -36,8 +36,8 @@ bool room_at(const world::OccupancyGrid& g, double x, double y, double radius) {
 }
 
 // The cave of Stage's simple.world, with `robots` copies of its first Pioneer (r0:
-// sonars and laser), heading 45 degrees, on the free points of a 0.7 m lattice taken
-// row by row from the lower left (the cave has room for 100 and more).
+// sonars and laser, and a fiducial finder), heading 45 degrees, on the free points of a
+// 0.7 m lattice taken row by row from the lower left (the cave has room for 100 and more).
 world::World cave(int robots) {
   fs::path simple = fs::path(SPBD_SOURCE_DIR) / ".." / "shared" / "stage-worlds" / "simple.world";
   world::WorldDiagnostics ds;
@@ -47,6 +47,11 @@ world::World cave(int robots) {
     std::abort();
   }
   world::RobotSpec pioneer = w->robots.front();
+  // The Pioneer has a fiducial finder too: spbd's Pioneer 3-DX's (8 m, 180
+  // degrees, ids read to 5 m); each robot carries pioneer.inc's marker (fiducial_return 1).
+  for (const auto& s : world::pioneer3dx("p3dx").sensors)
+    if (s.kind == robot::SensorDescription::Kind::Fiducial) pioneer.description.sensors.push_back(s);
+  if (pioneer.fiducial_return <= 0) std::abort();
   w->robots.clear();
   for (int row = 0; row < 22 && static_cast<int>(w->robots.size()) < robots; ++row)
     for (int col = 0; col < 22 && static_cast<int>(w->robots.size()) < robots; ++col) {
@@ -164,6 +169,7 @@ int report_digest(int robots, int steps) {
       robot::SensorFrame f = r.sense();
       for (const auto& scan : f.scans)
         for (float range : scan.ranges) mix(std::bit_cast<uint32_t>(range));
+      for (const auto& d : f.fiducials) mix(static_cast<uint64_t>(d.id)), mix_double(d.range), mix_double(d.bearing);
       mix_double(f.odometry.x), mix_double(f.odometry.y), mix_double(f.odometry.yaw);
       mix(f.bumpers.front | f.bumpers.back << 1 | f.bumpers.left << 2 | f.bumpers.right << 3 | f.stalled << 4);
       r.act(wander(f));

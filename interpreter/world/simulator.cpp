@@ -22,7 +22,7 @@ struct RayCasterHolder {
 // the next scan only if no beam was cut short.
 struct Simulator::RangerBeams {
   size_t robot = 0;
-  double reach = 0;              // the farthest any of its rangers sees from its origin
+  double reach = 0;              // the farthest any of its rangers or fiducial finders sees from its origin
   bool cast = false, jittered = false;  // jittered: bearing noise, so cast afresh each time
   bool cut_short = false;        // some walls were cast only up to a near robot
   Pose2D pose;                   // where the robot was when they were cast
@@ -38,6 +38,8 @@ struct Simulator::RangerBeams {
   std::vector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max)
   std::vector<double> range_max; // each beam's ranger's
   size_t rangers = 0;            // how many lasers and sonars the robot has
+  size_t finders = 0;            // and fiducial finders
+  std::vector<robot::FiducialDetection> detections;  // its (last) finder's, at step seen_at
   std::vector<double> seen;      // every beam's range, before noise, at step seen_at
   std::vector<float> readings;   // and its reading, with noise
   uint64_t seen_at = UINT64_MAX; // none yet
@@ -57,6 +59,9 @@ struct Simulator::Scratch {
   std::vector<Nearby> other_robots;  // every other robot, nearest first
   std::vector<uint32_t> nearby_objects;
   std::vector<double> range_maxima;
+  // The nearby robots that may cross a ray in each of kSectors directions from a fiducial
+  // finder, nearest first: positions in nearby_robots, sector k's from sector_start[k].
+  std::vector<uint32_t> sector_start, sector_robots;
 };
 
 namespace {
@@ -66,10 +71,12 @@ bool is_ranger(const robot::SensorDescription& s) {
   return s.kind == K::Laser || s.kind == K::Sonar;
 }
 
-double ranger_reach(const robot::RobotDescription& d) {
+// The farthest any of a robot's rangers or fiducial finders sees from its origin.
+double sensing_reach(const robot::RobotDescription& d) {
   double reach = 0;
   for (const auto& s : d.sensors)
-    if (is_ranger(s)) reach = std::max(reach, std::hypot(s.mount.x, s.mount.y) + s.range_max);
+    if (is_ranger(s) || s.kind == robot::SensorDescription::Kind::Fiducial)
+      reach = std::max(reach, std::hypot(s.mount.x, s.mount.y) + s.range_max);
   return reach;
 }
 
@@ -123,8 +130,11 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
     robots_.push_back(std::make_unique<SimRobot>(*this, i));
     ranger_beams_.push_back(RangerBeams{});
     ranger_beams_.back().robot = i;
-    ranger_beams_.back().reach = ranger_reach(spec.description);
-    for (const auto& s : spec.description.sensors) ranger_beams_.back().rangers += is_ranger(s);
+    ranger_beams_.back().reach = sensing_reach(spec.description);
+    for (const auto& s : spec.description.sensors) {
+      ranger_beams_.back().rangers += is_ranger(s);
+      ranger_beams_.back().finders += s.kind == robot::SensorDescription::Kind::Fiducial;
+    }
     largest_robot_radius_ = std::max(largest_robot_radius_, radius);
   }
   for (const WorldObject& o : world_.objects) {
@@ -311,23 +321,6 @@ bool Simulator::blocked(size_t self, const std::vector<Point2D>& fp, std::string
     }
   }
   return false;
-}
-
-double Simulator::cast(size_t self, Point2D o, double dx, double dy, double max_range, int skip_object) const {
-  double best = rays_->caster.cast(o.x, o.y, dx, dy, max_range);
-  for (size_t i = 0; i < world_.objects.size(); ++i) {
-    if (static_cast<int>(i) == skip_object || !world_.objects[i].ranger_return) continue;
-    const Pose2D& c = object_poses_[i];
-    if (!ray_near_circle(o, dx, dy, best, {c.x, c.y}, object_radius_[i])) continue;
-    for (const auto& shape : object_shapes_[i])
-      if (auto t = ray_hits_polygon(o, dx, dy, shape); t && *t < best) best = *t;
-  }
-  for (size_t j = 0; j < bodies_.size(); ++j) {
-    const Pose2D& c = bodies_[j].pose;
-    if (j == self || !ray_near_circle(o, dx, dy, best, {c.x, c.y}, robot_radius_[j])) continue;
-    if (auto t = ray_hits_polygon(o, dx, dy, robot_shapes_[j]); t && *t < best) best = *t;
-  }
-  return best;
 }
 
 // What of a robot's beams never changes, found at its first scan: each ranger's first
@@ -719,10 +712,15 @@ void Simulator::read(size_t i) const {
 // seen on several threads at once without a race.
 void Simulator::see_one(size_t i, Scratch& scratch) const {
   find_nearby(i, scratch);
-  ranger_beams(i, scratch);
-  see(i, scratch);
-  read(i);
-  ranger_beams_[i].seen_at = steps_;
+  RangerBeams& beams = ranger_beams_[i];
+  if (beams.rangers > 0) {
+    ranger_beams(i, scratch);
+    see(i, scratch);
+    read(i);
+  }
+  for (const auto& s : world_.robots[i].description.sensors)  // the last finder's, as a frame has one list
+    if (s.kind == robot::SensorDescription::Kind::Fiducial) find_fiducials(i, s, scratch, beams.detections);
+  beams.seen_at = steps_;
 }
 
 // Every robot's ranges of this step, on the pool's threads: nothing else runs meanwhile
@@ -731,7 +729,8 @@ void Simulator::see_one(size_t i, Scratch& scratch) const {
 void Simulator::see_all() const {
   to_see_.clear();
   for (size_t i = 0; i < ranger_beams_.size(); ++i)
-    if (ranger_beams_[i].rangers > 0 && ranger_beams_[i].seen_at != steps_) to_see_.push_back(i);
+    if ((ranger_beams_[i].rangers > 0 || ranger_beams_[i].finders > 0) && ranger_beams_[i].seen_at != steps_)
+      to_see_.push_back(i);
   if (to_see_.size() == 1) return see_one(to_see_[0], scratch_[0]);  // not worth waking the pool
   pool_->run(to_see_.size(), [this](size_t item, unsigned worker) { see_one(to_see_[item], scratch_[worker]); });
 }
@@ -761,18 +760,97 @@ robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s, si
   return out;
 }
 
-std::vector<robot::FiducialDetection> Simulator::fiducials(size_t i, const robot::SensorDescription& s) const {
-  std::vector<robot::FiducialDetection> out;
+namespace {
+
+constexpr int kSectors = 64;  // directions from a fiducial finder, for the robots that may hide a marker
+
+int sector_of(double angle) {  // angle in [-pi, pi] (or a little beyond)
+  int k = static_cast<int>(std::floor((angle + std::numbers::pi) * (kSectors / (2 * std::numbers::pi))));
+  return ((k % kSectors) + kSectors) % kSectors;
+}
+
+}  // namespace
+
+// Files the nearby robots by the directions from `at` in which they may cross a ray: the
+// sectors their bounding circles cover (with a margin far wider than the approximate
+// arc tangent's error); a robot the sensor is within crosses every direction.
+void Simulator::file_by_direction(Point2D at, double farthest, Scratch& scratch) const {
+  constexpr double kMargin = 1e-3;
+  const std::vector<Nearby>& nearby = scratch.nearby_robots;
+  std::vector<uint32_t>& start = scratch.sector_start;
+  std::vector<uint32_t>& robots = scratch.sector_robots;
+  start.assign(kSectors + 1, 0);
+  auto each_sector = [&](size_t k, auto&& visit) {
+    size_t j = nearby[k].index;
+    double vx = bodies_[j].pose.x - at.x, vy = bodies_[j].pose.y - at.y, d2 = vx * vx + vy * vy, r = robot_radius_[j];
+    if (d2 <= r * r * (1 + 1e-9) + 1e-12) {
+      for (int sector = 0; sector < kSectors; ++sector) visit(sector);
+      return;
+    }
+    double d = std::sqrt(d2), centre = approximate_atan2(vy, vx), x = r / d;
+    double half = (x <= 0.5 ? x + x * x * x / 4 : approximate_atan2(r, std::sqrt(d2 - r * r))) + kMargin;
+    int first = sector_of(centre - half), count = sector_of(centre + half) - first;
+    if (count < 0) count += kSectors;
+    if (half >= std::numbers::pi / 2) count = kSectors - 1;
+    for (int n = 0; n <= count; ++n) visit((first + n) % kSectors);
+  };
+  size_t end = 0;
+  while (end < nearby.size() && nearby[end].distance <= farthest) ++end;
+  for (size_t k = 0; k < end; ++k) each_sector(k, [&](int sector) { ++start[sector + 1]; });
+  for (int sector = 0; sector < kSectors; ++sector) start[sector + 1] += start[sector];
+  robots.resize(start[kSectors]);
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);  // small: kSectors
+  for (size_t k = 0; k < end; ++k) each_sector(k, [&](int sector) { robots[fill[sector]++] = static_cast<uint32_t>(k); });
+}
+
+// Is anything (a wall, an object but `skip_object`, another robot, the target robot
+// itself among them) along the ray from `o` in direction `angle` nearer than `limit`?
+// Robots first, nearest first, only those filed in that direction (in a crowd most
+// targets hide behind one), then objects, then the walls.
+bool Simulator::occluded(Point2D o, double dx, double dy, double angle, double limit, double beyond, int skip_object,
+                         const Scratch& scratch) const {
+  if (limit <= 0) return false;
+  int sector = sector_of(angle);
+  for (uint32_t n = scratch.sector_start[sector]; n < scratch.sector_start[sector + 1]; ++n) {
+    const Nearby& near = scratch.nearby_robots[scratch.sector_robots[n]];
+    if (near.distance > limit + beyond) break;
+    size_t j = near.index;
+    if (!ray_near_circle(o, dx, dy, limit, {bodies_[j].pose.x, bodies_[j].pose.y}, robot_radius_[j])) continue;
+    if (auto t = ray_hits_polygon(o, dx, dy, robot_shapes_[j]); t && *t < limit) return true;
+  }
+  for (size_t k = 0; k < world_.objects.size(); ++k) {
+    if (static_cast<int>(k) == skip_object || !world_.objects[k].ranger_return) continue;
+    if (!ray_near_circle(o, dx, dy, limit, {object_poses_[k].x, object_poses_[k].y}, object_radius_[k])) continue;
+    for (const auto& shape : object_shapes_[k])
+      if (auto t = ray_hits_polygon(o, dx, dy, shape); t && *t < limit) return true;
+  }
+  return rays_->caster.cast(o.x, o.y, dx, dy, limit) < limit;  // walked no farther than needed
+}
+
+// What fiducial finder s of robot i sees, nearest first: markers within its range and
+// field of view, not hidden by anything 0.3 m or more before them (the target's own
+// shape does not count, within that). find_nearby(i) has been called.
+void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scratch& scratch,
+                               std::vector<robot::FiducialDetection>& out) const {
+  out.clear();
   Pose2D at = compose(bodies_[i].pose, s.mount);
+  // From the robot's origin to the sensor, and on to any robot that could hide a marker.
+  double beyond = std::hypot(s.mount.x, s.mount.y) + 1e-9 + largest_robot_radius_;
+  file_by_direction({at.x, at.y}, s.range_max + beyond, scratch);
+  // Within the field of view for sure, or surely not, by a dot product with the heading
+  // (a margin far wider than rounding); the arc tangent decides the few in between.
+  double hx = std::cos(at.yaw), hy = std::sin(at.yaw), edge = std::cos(std::min(s.fov / 2, std::numbers::pi));
   auto consider = [&](Pose2D target, int id, int skip_object) {
-    if (id <= 0) return;  // nothing to see: no hypot for each robot without a marker
-    double dx = target.x - at.x, dy = target.y - at.y, range = std::hypot(dx, dy);
+    if (id <= 0) return;  // nothing to see: no square root for each robot without a marker
+    double dx = target.x - at.x, dy = target.y - at.y, d2 = dx * dx + dy * dy;
+    if (d2 > s.range_max * s.range_max * (1 + 1e-9)) return;
+    double range = std::hypot(dx, dy);
     if (range > s.range_max || range < 1e-9) return;
-    double bearing = normalize_angle(std::atan2(dy, dx) - at.yaw);
-    if (std::abs(bearing) > s.fov / 2) return;
-    // Occluded by walls and by other things; the target's own shape does not count.
-    double free = cast(i, {at.x, at.y}, dx / range, dy / range, range, skip_object);
-    if (free < range - 0.3) return;
+    double ahead = (dx * hx + dy * hy) / range;
+    if (ahead < edge - 1e-6) return;
+    double angle = approximate_atan2(dy, dx);
+    if (ahead <= edge + 1e-6 && std::abs(normalize_angle(std::atan2(dy, dx) - at.yaw)) > s.fov / 2) return;
+    if (occluded({at.x, at.y}, dx / range, dy / range, angle, range - 0.3, beyond, skip_object, scratch)) return;
     Pose2D robot_pose = bodies_[i].pose;
     double rx = target.x - robot_pose.x, ry = target.y - robot_pose.y;
     double id_range = s.id_range_max > 0 ? s.id_range_max : s.range_max;
@@ -783,7 +861,6 @@ std::vector<robot::FiducialDetection> Simulator::fiducials(size_t i, const robot
   for (size_t j = 0; j < bodies_.size(); ++j)
     if (j != i) consider(bodies_[j].pose, world_.robots[j].fiducial_return, -1);
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.range < b.range; });
-  return out;
 }
 
 robot::SensorFrame Simulator::sense(size_t i) const {
@@ -796,14 +873,13 @@ robot::SensorFrame Simulator::sense(size_t i) const {
   f.bumpers = b.bumpers;
   f.stalled = b.stalled;
   const auto& sensors = world_.robots[i].description.sensors;
-  size_t rangers = ranger_beams_[i].rangers;
-  if (rangers > 0) see_ranges(i);
-  f.scans.reserve(rangers);
+  const RangerBeams& beams = ranger_beams_[i];
+  if (beams.rangers > 0 || beams.finders > 0) see_ranges(i);
+  f.scans.reserve(beams.rangers);
   size_t ranger = 0;
-  for (const auto& s : sensors) {
+  for (const auto& s : sensors)
     if (is_ranger(s)) f.scans.push_back(scan(i, s, ranger++));
-    else if (s.kind == robot::SensorDescription::Kind::Fiducial) f.fiducials = fiducials(i, s);
-  }
+  if (beams.finders > 0) f.fiducials = beams.detections;
   return f;
 }
 

@@ -743,6 +743,67 @@ TEST(Simulator, EveryReadingOfACrowdIsWhatEachRayAloneSees) {
   EXPECT_GT(exact, readings * 99 / 100) << exact << " of " << readings;  // the few others differ in the float's last bit
 }
 
+// What a fiducial finder sees, the slow way: every marker in range and view, hidden if a
+// wall, an object (not its own) or any other robot (the target's own shape included, as
+// the simulator has it) crosses the ray 0.3 m or more before it.
+std::vector<robot::FiducialDetection> reference_fiducials(const Simulator& sim, const World& w, const RayCaster& walls,
+                                                         size_t self, const robot::SensorDescription& s) {
+  Pose2D at = compose(sim.true_pose(self), s.mount), me = sim.true_pose(self);
+  std::vector<robot::FiducialDetection> out;
+  auto consider = [&](Pose2D target, int id, int skip_object) {
+    double dx = target.x - at.x, dy = target.y - at.y, range = std::hypot(dx, dy);
+    if (id <= 0 || range > s.range_max || range < 1e-9) return;
+    if (std::abs(normalize_angle(std::atan2(dy, dx) - at.yaw)) > s.fov / 2) return;
+    double ux = dx / range, uy = dy / range, nearest = walls.cast(at.x, at.y, ux, uy, range);
+    auto nearer = [&](const std::vector<Point2D>& shape) {
+      if (auto t = ray_hits_polygon({at.x, at.y}, ux, uy, shape); t && *t < nearest) nearest = *t;
+    };
+    for (size_t o = 0; o < w.objects.size(); ++o)
+      if (static_cast<int>(o) != skip_object && w.objects[o].ranger_return)
+        for (const auto& shape : w.objects[o].shapes) nearer(transform(sim.object_pose(o), shape));
+    for (size_t j = 0; j < sim.robot_count(); ++j)
+      if (j != self) nearer(transform(sim.true_pose(j), w.robots[j].description.footprint));
+    if (nearest < range - 0.3) return;
+    double rx = target.x - me.x, ry = target.y - me.y;
+    out.push_back({range <= s.id_range_max ? id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - me.yaw)});
+  };
+  for (size_t o = 0; o < w.objects.size(); ++o) consider(sim.object_pose(o), w.objects[o].fiducial_return, static_cast<int>(o));
+  for (size_t j = 0; j < sim.robot_count(); ++j)
+    if (j != self) consider(sim.true_pose(j), w.robots[j].fiducial_return, -1);
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.range < b.range; });
+  return out;
+}
+
+// The crowd's markers seen through the fast path (robots filed by direction, the field
+// of view by a dot product, walls walked last), on one thread and on three, against the
+// slow way: the same detections, every step.
+TEST(Simulator, EveryFiducialOfACrowdIsWhatTheSlowWaySees) {
+  for (unsigned threads : {1u, 3u}) {
+    World w = crowd(threads);
+    const World reference = w;
+    RayCaster walls(reference.grid);
+    Simulator sim(w, 5);
+    size_t seen = 0, hidden_or_away = 0;
+    for (int step = 0; step < 40; ++step) {
+      for (size_t i = 0; i < sim.robot_count(); ++i) {
+        robot::SensorFrame f = sim.robot(i).sense();
+        auto slow = reference_fiducials(sim, reference, walls, i, reference.robots[i].description.sensors.at(1));
+        ASSERT_EQ(f.fiducials.size(), slow.size()) << "step " << step << ", robot " << i;
+        for (size_t k = 0; k < slow.size(); ++k) {
+          EXPECT_EQ(f.fiducials[k].id, slow[k].id);
+          EXPECT_NEAR(f.fiducials[k].range, slow[k].range, 1e-12);
+          EXPECT_NEAR(f.fiducials[k].bearing, slow[k].bearing, 1e-12);
+        }
+        seen += slow.size(), hidden_or_away += reference.robots.size() - slow.size();
+        sim.robot(i).act(wander(f));
+      }
+      sim.step();
+    }
+    EXPECT_GT(seen, 3000u);            // many markers seen ...
+    EXPECT_GT(hidden_or_away, 10000u);  // ... and many more hidden, behind or too far
+  }
+}
+
 TEST(SimulatorThreads, OneThreadUnlessTheWorldAsksForMore) {
   World w = room();
   w.robots.push_back(pioneer_at({0, 0, 0}));

@@ -80,9 +80,11 @@ class Simulator {
   void add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges, size_t begin,
                                 size_t end) const;
   double noisy(size_t robot_index, const robot::SensorDescription& sensor, size_t beam, double range) const;
-  std::vector<robot::FiducialDetection> fiducials(size_t robot_index, const robot::SensorDescription& s) const;
-  // The nearest hit along a ray: walls, objects (but `skip_object`) and other robots.
-  double cast(size_t robot_index, Point2D from, double dx, double dy, double max_range, int skip_object) const;
+  void find_fiducials(size_t robot_index, const robot::SensorDescription& s, Scratch& scratch,
+                      std::vector<robot::FiducialDetection>& out) const;
+  void file_by_direction(Point2D at, double farthest, Scratch& scratch) const;
+  bool occluded(Point2D from, double dx, double dy, double angle, double limit, double beyond, int skip_object,
+                const Scratch& scratch) const;
   double uniform();
   double noise_uniform(size_t robot_index, size_t beam, uint64_t draw) const;
 
