@@ -61,7 +61,7 @@ struct Simulator::Scratch {
   std::vector<double> range_maxima;
   // The nearby robots that may cross a ray in each of kSectors directions from a fiducial
   // finder, nearest first: positions in nearby_robots, sector k's from sector_start[k].
-  std::vector<uint32_t> sector_start, sector_robots;
+  std::vector<uint32_t> sector_start, sector_robots, sector_spans, sector_fill;
 };
 
 namespace {
@@ -764,9 +764,10 @@ namespace {
 
 constexpr int kSectors = 64;  // directions from a fiducial finder, for the robots that may hide a marker
 
-int sector_of(double angle) {  // angle in [-pi, pi] (or a little beyond)
-  int k = static_cast<int>(std::floor((angle + std::numbers::pi) * (kSectors / (2 * std::numbers::pi))));
-  return ((k % kSectors) + kSectors) % kSectors;
+static_assert((kSectors & (kSectors - 1)) == 0, "a power of two: sectors wrap by a mask");
+
+int sector_of(double angle) {  // angle within a turn of [-pi, pi]: floor() of a positive number
+  return static_cast<int>((angle + 3 * std::numbers::pi) * (kSectors / (2 * std::numbers::pi))) & (kSectors - 1);
 }
 
 }  // namespace
@@ -779,28 +780,31 @@ void Simulator::file_by_direction(Point2D at, double farthest, Scratch& scratch)
   const std::vector<Nearby>& nearby = scratch.nearby_robots;
   std::vector<uint32_t>& start = scratch.sector_start;
   std::vector<uint32_t>& robots = scratch.sector_robots;
+  std::vector<uint32_t>& spans = scratch.sector_spans;  // each robot's first sector and how many more
   start.assign(kSectors + 1, 0);
-  auto each_sector = [&](size_t k, auto&& visit) {
+  spans.clear();
+  for (size_t k = 0; k < nearby.size() && nearby[k].distance <= farthest; ++k) {
     size_t j = nearby[k].index;
     double vx = bodies_[j].pose.x - at.x, vy = bodies_[j].pose.y - at.y, d2 = vx * vx + vy * vy, r = robot_radius_[j];
-    if (d2 <= r * r * (1 + 1e-9) + 1e-12) {
-      for (int sector = 0; sector < kSectors; ++sector) visit(sector);
-      return;
+    int first = 0, more = kSectors - 1;
+    double x2 = r * r / d2;  // (r / d)^2
+    if (x2 < 0.25) {  // else near enough to cross (almost) any direction
+      double x = std::sqrt(x2), half = x + x * x2 / 4 + kMargin;  // asin(r / d) <= x + x^3 / 4 for x <= 1 / 2
+      double centre = approximate_atan2(vy, vx);
+      first = sector_of(centre - half), more = sector_of(centre + half) - first;
+      more &= kSectors - 1;
     }
-    double d = std::sqrt(d2), centre = approximate_atan2(vy, vx), x = r / d;
-    double half = (x <= 0.5 ? x + x * x * x / 4 : approximate_atan2(r, std::sqrt(d2 - r * r))) + kMargin;
-    int first = sector_of(centre - half), count = sector_of(centre + half) - first;
-    if (count < 0) count += kSectors;
-    if (half >= std::numbers::pi / 2) count = kSectors - 1;
-    for (int n = 0; n <= count; ++n) visit((first + n) % kSectors);
-  };
-  size_t end = 0;
-  while (end < nearby.size() && nearby[end].distance <= farthest) ++end;
-  for (size_t k = 0; k < end; ++k) each_sector(k, [&](int sector) { ++start[sector + 1]; });
+    spans.push_back(static_cast<uint32_t>(first) << 8 | static_cast<uint32_t>(more));
+    for (int n = 0; n <= more; ++n) ++start[((first + n) & (kSectors - 1)) + 1];
+  }
   for (int sector = 0; sector < kSectors; ++sector) start[sector + 1] += start[sector];
   robots.resize(start[kSectors]);
-  std::vector<uint32_t> fill(start.begin(), start.end() - 1);  // small: kSectors
-  for (size_t k = 0; k < end; ++k) each_sector(k, [&](int sector) { robots[fill[sector]++] = static_cast<uint32_t>(k); });
+  std::vector<uint32_t>& fill = scratch.sector_fill;
+  fill.assign(start.begin(), start.end() - 1);
+  for (size_t k = 0; k < spans.size(); ++k) {
+    uint32_t first = spans[k] >> 8, more = spans[k] & 0xff;
+    for (uint32_t n = 0; n <= more; ++n) robots[fill[(first + n) & (kSectors - 1)]++] = static_cast<uint32_t>(k);
+  }
 }
 
 // Is anything (a wall, an object but `skip_object`, another robot, the target robot
@@ -842,9 +846,7 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   double hx = std::cos(at.yaw), hy = std::sin(at.yaw), edge = std::cos(std::min(s.fov / 2, std::numbers::pi));
   auto consider = [&](Pose2D target, int id, int skip_object) {
     if (id <= 0) return;  // nothing to see: no square root for each robot without a marker
-    double dx = target.x - at.x, dy = target.y - at.y, d2 = dx * dx + dy * dy;
-    if (d2 > s.range_max * s.range_max * (1 + 1e-9)) return;
-    double range = std::hypot(dx, dy);
+    double dx = target.x - at.x, dy = target.y - at.y, range = std::sqrt(dx * dx + dy * dy);
     if (range > s.range_max || range < 1e-9) return;
     double ahead = (dx * hx + dy * hy) / range;
     if (ahead < edge - 1e-6) return;
