@@ -774,8 +774,9 @@ int sector_of(double angle) {  // angle within a turn of [-pi, pi]: floor() of a
 
 // Files the nearby robots by the directions from `at` in which they may cross a ray: the
 // sectors their bounding circles cover (with a margin far wider than the approximate
-// arc tangent's error); a robot the sensor is within crosses every direction.
-void Simulator::file_by_direction(Point2D at, double farthest, Scratch& scratch) const {
+// arc tangent's error); a robot the sensor is within crosses every direction. Robots
+// wholly behind a field of view (`fov` about `ahead`) of at most half a turn are left out.
+void Simulator::file_by_direction(Point2D at, double farthest, Point2D ahead, double fov, Scratch& scratch) const {
   constexpr double kMargin = 1e-3;
   const std::vector<Nearby>& nearby = scratch.nearby_robots;
   std::vector<uint32_t>& start = scratch.sector_start;
@@ -786,6 +787,8 @@ void Simulator::file_by_direction(Point2D at, double farthest, Scratch& scratch)
   for (size_t k = 0; k < nearby.size() && nearby[k].distance <= farthest; ++k) {
     size_t j = nearby[k].index;
     double vx = bodies_[j].pose.x - at.x, vy = bodies_[j].pose.y - at.y, d2 = vx * vx + vy * vy, r = robot_radius_[j];
+    // Wholly behind a field of view of at most half a turn: it hides nothing in it.
+    if (fov <= std::numbers::pi && vx * ahead.x + vy * ahead.y < -r - 1e-9) continue;
     int first = 0, more = kSectors - 1;
     double x2 = r * r / d2;  // (r / d)^2
     if (x2 < 0.25) {  // else near enough to cross (almost) any direction
@@ -794,16 +797,16 @@ void Simulator::file_by_direction(Point2D at, double farthest, Scratch& scratch)
       first = sector_of(centre - half), more = sector_of(centre + half) - first;
       more &= kSectors - 1;
     }
-    spans.push_back(static_cast<uint32_t>(first) << 8 | static_cast<uint32_t>(more));
+    spans.push_back(static_cast<uint32_t>(k) << 16 | static_cast<uint32_t>(first) << 8 | static_cast<uint32_t>(more));
     for (int n = 0; n <= more; ++n) ++start[((first + n) & (kSectors - 1)) + 1];
   }
   for (int sector = 0; sector < kSectors; ++sector) start[sector + 1] += start[sector];
   robots.resize(start[kSectors]);
   std::vector<uint32_t>& fill = scratch.sector_fill;
   fill.assign(start.begin(), start.end() - 1);
-  for (size_t k = 0; k < spans.size(); ++k) {
-    uint32_t first = spans[k] >> 8, more = spans[k] & 0xff;
-    for (uint32_t n = 0; n <= more; ++n) robots[fill[(first + n) & (kSectors - 1)]++] = static_cast<uint32_t>(k);
+  for (uint32_t span : spans) {
+    uint32_t k = span >> 16, first = (span >> 8) & 0xff, more = span & 0xff;
+    for (uint32_t n = 0; n <= more; ++n) robots[fill[(first + n) & (kSectors - 1)]++] = k;
   }
 }
 
@@ -840,13 +843,17 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   Pose2D at = compose(bodies_[i].pose, s.mount);
   // From the robot's origin to the sensor, and on to any robot that could hide a marker.
   double beyond = std::hypot(s.mount.x, s.mount.y) + 1e-9 + largest_robot_radius_;
-  file_by_direction({at.x, at.y}, s.range_max + beyond, scratch);
   // Within the field of view for sure, or surely not, by a dot product with the heading
   // (a margin far wider than rounding); the arc tangent decides the few in between.
   double hx = std::cos(at.yaw), hy = std::sin(at.yaw), edge = std::cos(std::min(s.fov / 2, std::numbers::pi));
+  file_by_direction({at.x, at.y}, s.range_max + beyond, {hx, hy}, s.fov, scratch);
   auto consider = [&](Pose2D target, int id, int skip_object) {
     if (id <= 0) return;  // nothing to see: no square root for each robot without a marker
-    double dx = target.x - at.x, dy = target.y - at.y, range = std::sqrt(dx * dx + dy * dy);
+    double dx = target.x - at.x, dy = target.y - at.y;
+    // Surely behind a field of view of at most half a turn (a margin: a lattice puts
+    // robots at exactly 90 degrees, where rounding decides, as the arc tangent does).
+    if (edge >= 0 && dx * hx + dy * hy < -1e-9 * (std::abs(dx) + std::abs(dy))) return;
+    double range = std::sqrt(dx * dx + dy * dy);
     if (range > s.range_max || range < 1e-9) return;
     double ahead = (dx * hx + dy * hy) / range;
     if (ahead < edge - 1e-6) return;

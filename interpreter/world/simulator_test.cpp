@@ -774,12 +774,23 @@ std::vector<robot::FiducialDetection> reference_fiducials(const Simulator& sim, 
   return out;
 }
 
+// 25 Pioneers on a 0.7 m lattice, all heading 45 degrees, as the benchmark starts them:
+// many markers lie at exactly 90 degrees, on the edge of the field of view.
+World lattice(unsigned threads) {
+  World w = crowd(threads);
+  w.robots.resize(25);
+  for (size_t k = 0; k < w.robots.size(); ++k)
+    w.robots[k].start = {-2 + 0.7 * static_cast<double>(k % 5), -2 + 0.7 * static_cast<double>(k / 5), 45 * kDeg};
+  return w;
+}
+
 // The crowd's markers seen through the fast path (robots filed by direction, the field
-// of view by a dot product, walls walked last), on one thread and on three, against the
-// slow way: the same detections, every step.
+// of view by a dot product, walls walked last), on one thread and on three, and the
+// lattice's, against the slow way: the same detections, every step.
 TEST(Simulator, EveryFiducialOfACrowdIsWhatTheSlowWaySees) {
-  for (unsigned threads : {1u, 3u}) {
-    World w = crowd(threads);
+  for (int world = 0; world < 3; ++world) {
+    unsigned threads = world == 1 ? 3 : 1;
+    World w = world == 2 ? lattice(1) : crowd(threads);
     const World reference = w;
     RayCaster walls(reference.grid);
     Simulator sim(w, 5);
@@ -799,7 +810,7 @@ TEST(Simulator, EveryFiducialOfACrowdIsWhatTheSlowWaySees) {
       }
       sim.step();
     }
-    EXPECT_GT(seen, 3000u);            // many markers seen ...
+    EXPECT_GT(seen, 1000u);            // many markers seen ...
     EXPECT_GT(hidden_or_away, 10000u);  // ... and many more hidden, behind or too far
   }
 }
