@@ -96,16 +96,27 @@ double RayCaster::cast(double x, double y, double dx, double dy, double max_rang
 // (Not forced inline into cast(), nor advance(): that took a sixth of the instructions
 // of a move away but made the walk slower by CPU time, Dec 15 2026.)
 bool RayCaster::start(const RayQuery& ray, Walk& w) const {
-  const double inv = inv_resolution_;
-  w.gx = (ray.x - grid_->origin_x()) * inv, w.gy = (ray.y - grid_->origin_y()) * inv;
-  w.dx = ray.dx, w.dy = ray.dy, w.t_max = ray.max_range * inv;
-  bool inside = w.gx >= 0 && w.gy >= 0 && w.gx < width_ && w.gy < height_;
-  w.inv_dx = ray.dx != 0 ? 1 / ray.dx : kInfinity, w.inv_dy = ray.dy != 0 ? 1 / ray.dy : kInfinity;
-  w.step_x = ray.dx < 0 ? -1 : 1, w.step_y = ray.dy < 0 ? -1 : 1;
-  w.ahead_x = w.step_x > 0, w.ahead_y = w.step_y > 0;
-  w.t = 0, w.stepped = false, w.crossed_x = false;
-  if (!inside) {
-    double enter = 0, leave = w.t_max;
+  // Worked in locals and stored once (the walk and the ray might alias, for the compiler).
+  const double inv = inv_resolution_, dx = ray.dx, dy = ray.dy;
+  const double gx = (ray.x - grid_->origin_x()) * inv, gy = (ray.y - grid_->origin_y()) * inv, t_max = ray.max_range * inv;
+  const bool inside = gx >= 0 && gy >= 0 && gx < width_ && gy < height_;
+  double t = 0;
+  int cx, cy;
+  if (inside) {
+    cx = floor_to_int(gx), cy = floor_to_int(gy);
+    // advance()'s first move, here: the leap out of the origin's cell (the caller has
+    // made sure it ends short of t_max), unless that is a wall or beside one.
+    uint8_t c = cell(cx, cy);
+    if (c > 1) {
+      t = c - 1;
+      cx = floor_to_int(gx + dx * t), cy = floor_to_int(gy + dy * t);
+      // The grid is convex: a ray that leaves it never returns, and hits nothing.
+      if (static_cast<unsigned>(cx) >= static_cast<unsigned>(width_) ||
+          static_cast<unsigned>(cy) >= static_cast<unsigned>(height_))
+        return false;
+    }
+  } else {
+    double enter = 0, leave = t_max;
     auto slab = [&](double g, double d, double size) {
       if (d == 0) {
         if (g < 0 || g >= size) enter = kInfinity;
@@ -114,24 +125,20 @@ bool RayCaster::start(const RayQuery& ray, Walk& w) const {
       double t0 = (0 - g) / d, t1 = (size - g) / d;
       enter = std::max(enter, std::min(t0, t1)), leave = std::min(leave, std::max(t0, t1));
     };
-    slab(w.gx, w.dx, width_);
-    slab(w.gy, w.dy, height_);
+    slab(gx, dx, width_);
+    slab(gy, dy, height_);
     if (enter > leave) return false;
-    w.t = enter;
+    t = enter;
+    // Clamped: a ray entering from outside starts on the grid's edge.
+    cx = std::clamp(floor_to_int(gx + dx * t), 0, width_ - 1);
+    cy = std::clamp(floor_to_int(gy + dy * t), 0, height_ - 1);
   }
-  // Clamped: a ray entering from outside starts on the grid's edge.
-  w.cx = std::clamp(floor_to_int(w.gx + w.dx * w.t), 0, width_ - 1);
-  w.cy = std::clamp(floor_to_int(w.gy + w.dy * w.t), 0, height_ - 1);
-  if (!inside) return true;
-  // advance()'s first move, here: the leap out of the origin's cell (the caller has
-  // made sure it ends short of t_max), unless that is a wall or beside one.
-  uint8_t c = cell(w.cx, w.cy);
-  if (c <= 1) return true;
-  w.t = c - 1;
-  w.cx = floor_to_int(w.gx + w.dx * w.t), w.cy = floor_to_int(w.gy + w.dy * w.t);
-  // The grid is convex: a ray that leaves it never returns, and hits nothing.
-  return static_cast<unsigned>(w.cx) < static_cast<unsigned>(width_) &&
-         static_cast<unsigned>(w.cy) < static_cast<unsigned>(height_);
+  w.gx = gx, w.gy = gy, w.dx = dx, w.dy = dy, w.t_max = t_max;
+  w.inv_dx = dx != 0 ? 1 / dx : kInfinity, w.inv_dy = dy != 0 ? 1 / dy : kInfinity;
+  w.step_x = dx < 0 ? -1 : 1, w.step_y = dy < 0 ? -1 : 1;
+  w.ahead_x = dx >= 0, w.ahead_y = dy >= 0;
+  w.t = t, w.cx = cx, w.cy = cy, w.stepped = false, w.crossed_x = false;
+  return true;
 }
 
 // One move of a walk: a leap while the field allows, else a step into the cell beyond
