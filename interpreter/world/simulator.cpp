@@ -571,6 +571,10 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
   double ox = at.x - bodies_[beams.robot].pose.x, oy = at.y - bodies_[beams.robot].pose.y;
   double offset = std::sqrt(ox * ox + oy * oy) + 1e-9;  // a bound is all it needs to be
   double reach = longest(maxima, 0, n - 1) + offset + largest_robot_radius_;
+  // A scan of at most half a turn about the heading sees nothing wholly behind it.
+  double last = angle_min + static_cast<double>(n - 1) * increment;
+  bool ahead_only = angle_min >= -std::numbers::pi / 2 && last <= std::numbers::pi / 2;
+  double hx = ahead_only ? std::cos(at.yaw) : 0, hy = ahead_only ? std::sin(at.yaw) : 0;
   for (size_t k = begin; k < end; ++k) {
     const Nearby& near = nearby[k];
     if (near.distance > reach) break;
@@ -578,6 +582,7 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
     double r = robot_radius_[j];
     Point2D c{bodies_[j].pose.x, bodies_[j].pose.y};
     double vx = c.x - at.x, vy = c.y - at.y, d2 = vx * vx + vy * vy;
+    if (ahead_only && vx * hx + vy * hy < -r - 1e-9) continue;
     size_t runs[3][2] = {{0, n - 1}};
     int count = 1;
     double d = std::sqrt(d2), nearest = d - r;  // of the robot's circle from the sensor
