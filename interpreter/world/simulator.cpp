@@ -290,8 +290,8 @@ bool Simulator::blocked(size_t self, const std::vector<Point2D>& fp, std::string
       for (int x = g.cell_x(min_x); x <= g.cell_x(max_x); ++x) {
         if (!g.occupied(x, y)) continue;
         double r = g.resolution();
-        Point2D cell[4] = {{g.origin_x() + x * r, g.origin_y() + y * r}, {g.origin_x() + (x + 1) * r, g.origin_y() + y * r},
-                           {g.origin_x() + (x + 1) * r, g.origin_y() + (y + 1) * r}, {g.origin_x() + x * r, g.origin_y() + (y + 1) * r}};
+        double x0 = g.origin_x() + x * r, y0 = g.origin_y() + y * r;
+        Point2D cell[4] = {{x0, y0}, {x0 + r, y0}, {x0 + r, y0 + r}, {x0, y0 + r}};
         if (polygons_overlap(fp, cell)) {
           with = "wall";
           contact = {g.origin_x() + (x + 0.5) * r, g.origin_y() + (y + 0.5) * r};
@@ -396,10 +396,11 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
 }
 
 // The nearest hits of the robots near robot b.robot (those within kNear of it) along each
-// of its beams, and the rays cut short there (their max_range, until the walls are cast). A wall beyond such a hit is never seen, so
-// its range need not be found: the scan is min(walls, hits) whether the walk stops at the
-// hit or goes on to the wall, as long as the walk stops a margin past the hit (the margin
-// keeps a wall just before the hit from being taken for the hit by rounding).
+// of its beams, and the rays cut short there (their max_range, until the walls are
+// cast). A wall beyond such a hit is never seen, so its range need not be found: the
+// scan is min(walls, hits) whether the walk stops at the hit or goes on to the wall, as
+// long as the walk stops a margin past the hit (the margin keeps a wall just before the
+// hit from being taken for the hit by rounding).
 void Simulator::cut_at_near_robots(RangerBeams& b, Scratch& scratch) const {
   constexpr double kNear = 2.5;  // metres from the robot's origin to another's
   const std::vector<Nearby>& nearby = scratch.nearby_robots;
@@ -439,7 +440,8 @@ void sort_by_distance(Robots& robots) {
     for (; m > 0 && robots[m - 1].distance > robot.distance; --m, ++shifts) robots[m] = robots[m - 1];
     robots[m] = robot;
   }
-  if (shifts > most) std::sort(robots.begin(), robots.end(), [](const auto& a, const auto& b) { return a.distance < b.distance; });
+  if (shifts > most)
+    std::sort(robots.begin(), robots.end(), [](const auto& a, const auto& b) { return a.distance < b.distance; });
 }
 
 }  // namespace
@@ -606,8 +608,10 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
         const RayQuery& ray = beams.rays[first + b];
         double& best = ranges[b];
         if (nearest > best + 1e-9 || !ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, r)) continue;
-        if (edges == 0 && shape.size() <= kSeenEdges) edges = polygon_faces({at.x, at.y}, shape, robot_orientation_[j], seen);
-        auto t = edges > 0 ? ray_hits_segments(seen, edges, ray.dx, ray.dy) : ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape);
+        if (edges == 0 && shape.size() <= kSeenEdges)
+          edges = polygon_faces({at.x, at.y}, shape, robot_orientation_[j], seen);
+        auto t = edges > 0 ? ray_hits_segments(seen, edges, ray.dx, ray.dy)
+                           : ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape);
         if (t && *t < best) best = *t;
       }
     }
@@ -629,13 +633,13 @@ void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch
     double beyond = beams.lone_offset[m] + largest_robot_radius_;
     for (size_t k = begin; k < end && nearby[k].distance <= best + beyond; ++k) {
       size_t j = nearby[k].index;
-      if (!ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, {bodies_[j].pose.x, bodies_[j].pose.y}, robot_radius_[j]))
-        continue;
+      Point2D o{ray.x, ray.y}, c{bodies_[j].pose.x, bodies_[j].pose.y};
+      if (!ray_near_circle(o, ray.dx, ray.dy, best, c, robot_radius_[j])) continue;
       const std::vector<Point2D>& shape = robot_shapes_[j];
       SegmentSeen faces[kSeenEdges];
       auto t = shape.size() <= kSeenEdges
-                   ? ray_hits_segments(faces, polygon_faces({ray.x, ray.y}, shape, robot_orientation_[j], faces), ray.dx, ray.dy)
-                   : ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape);
+                   ? ray_hits_segments(faces, polygon_faces(o, shape, robot_orientation_[j], faces), ray.dx, ray.dy)
+                   : ray_hits_polygon(o, ray.dx, ray.dy, shape);
       if (t && *t < best) best = *t;
     }
   }
@@ -728,9 +732,9 @@ void Simulator::see_one(size_t i, Scratch& scratch) const {
   beams.seen_at = steps_;
 }
 
-// Every robot's ranges of this step, on the pool's threads: nothing else runs meanwhile
-// (sense() waits), and nothing a step changes is written, so each robot's are as if it
-// had sensed alone. to_see_ is written before the run and only read during it.
+// Every robot's readings and fiducials of this step, on the pool's threads: nothing else
+// runs meanwhile (sense() waits), and nothing a step changes is written, so each robot's
+// are as if it had sensed alone. to_see_ is written before the run and only read during it.
 void Simulator::see_all() const {
   to_see_.clear();
   for (size_t i = 0; i < ranger_beams_.size(); ++i)
@@ -740,9 +744,10 @@ void Simulator::see_all() const {
   pool_->run(to_see_.size(), [this](size_t item, unsigned worker) { see_one(to_see_[item], scratch_[worker]); });
 }
 
-// Robot i's ranges of this step: found once a step (the world does not change between
-// steps); with several threads, every robot's at its first sense() of the step.
-void Simulator::see_ranges(size_t i) const {
+// Robot i's readings and fiducials of this step: found once a step (the world does not
+// change between steps); with several threads, every robot's at its first sense() of
+// the step.
+void Simulator::see_this_step(size_t i) const {
   if (ranger_beams_[i].seen_at == steps_) return;
   if (pool_) see_all();
   else see_one(i, scratch_[0]);
@@ -888,7 +893,7 @@ robot::SensorFrame Simulator::sense(size_t i) const {
   f.stalled = b.stalled;
   const auto& sensors = world_.robots[i].description.sensors;
   const RangerBeams& beams = ranger_beams_[i];
-  if (beams.rangers > 0 || beams.finders > 0) see_ranges(i);
+  if (beams.rangers > 0 || beams.finders > 0) see_this_step(i);
   f.scans.reserve(beams.rangers);
   size_t ranger = 0;
   for (const auto& s : sensors)

@@ -64,7 +64,7 @@ class Simulator {
   struct Nearby;
   struct Scratch;
   robot::SensorFrame sense(size_t robot_index) const;
-  void see_ranges(size_t robot_index) const;
+  void see_this_step(size_t robot_index) const;
   void see_all() const;
   void see_one(size_t robot_index, Scratch& scratch) const;
   const RangerBeams& ranger_beams(size_t robot_index, Scratch& scratch) const;
