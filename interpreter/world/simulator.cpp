@@ -820,18 +820,19 @@ void Simulator::file_by_direction(Point2D at, double farthest, Point2D ahead, do
   }
 }
 
-// Is anything (a wall, an object but `skip_object`, another robot, the target robot
-// itself among them) along the ray from `o` in direction `angle` nearer than `limit`?
+// Is anything (a wall, an object but `skip_object`, a robot but `skip_robot`) along the
+// ray from `o` in direction `angle` nearer than `limit`?
 // Robots first, nearest first, only those filed in that direction (in a crowd most
 // targets hide behind one), then objects, then the walls.
 bool Simulator::occluded(Point2D o, double dx, double dy, double angle, double limit, double beyond, int skip_object,
-                         const Scratch& scratch) const {
+                         int skip_robot, const Scratch& scratch) const {
   if (limit <= 0) return false;
   int sector = sector_of(angle);
   for (uint32_t n = scratch.sector_start[sector]; n < scratch.sector_start[sector + 1]; ++n) {
     const Nearby& near = scratch.nearby_robots[scratch.sector_robots[n]];
     if (near.distance > limit + beyond) break;
     size_t j = near.index;
+    if (static_cast<int>(j) == skip_robot) continue;
     if (!ray_near_circle(o, dx, dy, limit, {bodies_[j].pose.x, bodies_[j].pose.y}, robot_radius_[j])) continue;
     if (auto t = ray_hits_polygon(o, dx, dy, robot_shapes_[j]); t && *t < limit) return true;
   }
@@ -845,8 +846,8 @@ bool Simulator::occluded(Point2D o, double dx, double dy, double angle, double l
 }
 
 // What fiducial finder s of robot i sees, nearest first: markers within its range and
-// field of view, not hidden by anything 0.3 m or more before them (the target's own
-// shape does not count, within that). find_nearby(i) has been called.
+// field of view, not hidden by anything but the target itself 0.3 m or more before them.
+// find_nearby(i) has been called.
 void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scratch& scratch,
                                std::vector<robot::FiducialDetection>& out) const {
   out.clear();
@@ -857,7 +858,7 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   // (a margin far wider than rounding); the arc tangent decides the few in between.
   double hx = std::cos(at.yaw), hy = std::sin(at.yaw), edge = std::cos(std::min(s.fov / 2, std::numbers::pi));
   file_by_direction({at.x, at.y}, s.range_max + beyond, {hx, hy}, s.fov, scratch);
-  auto consider = [&](Pose2D target, int id, int skip_object) {
+  auto consider = [&](Pose2D target, int id, int skip_object, int skip_robot) {
     if (id <= 0) return;  // nothing to see: no square root for each robot without a marker
     double dx = target.x - at.x, dy = target.y - at.y;
     // Surely behind a field of view of at most half a turn (a margin: a lattice puts
@@ -869,16 +870,17 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
     if (ahead < edge - 1e-6) return;
     double angle = approximate_atan2(dy, dx);
     if (ahead <= edge + 1e-6 && std::abs(normalize_angle(std::atan2(dy, dx) - at.yaw)) > s.fov / 2) return;
-    if (occluded({at.x, at.y}, dx / range, dy / range, angle, range - 0.3, beyond, skip_object, scratch)) return;
+    if (occluded({at.x, at.y}, dx / range, dy / range, angle, range - 0.3, beyond, skip_object, skip_robot, scratch))
+      return;
     Pose2D robot_pose = bodies_[i].pose;
     double rx = target.x - robot_pose.x, ry = target.y - robot_pose.y;
     double id_range = s.id_range_max > 0 ? s.id_range_max : s.range_max;
     out.push_back({range <= id_range ? id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - robot_pose.yaw)});
   };
   for (size_t k = 0; k < world_.objects.size(); ++k)
-    consider(object_poses_[k], world_.objects[k].fiducial_return, static_cast<int>(k));
+    consider(object_poses_[k], world_.objects[k].fiducial_return, static_cast<int>(k), -1);
   for (size_t j = 0; j < bodies_.size(); ++j)
-    if (j != i) consider(bodies_[j].pose, world_.robots[j].fiducial_return, -1);
+    if (j != i) consider(bodies_[j].pose, world_.robots[j].fiducial_return, -1, static_cast<int>(j));
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.range < b.range; });
 }
 

@@ -168,6 +168,27 @@ TEST(Simulator, FiducialsWithinRangeAndFieldOfViewAreSeenUnlessOccluded) {
   EXPECT_NEAR(seen[0].bearing, std::atan2(1, 3), 1e-9);
 }
 
+// A robot's own body does not hide its marker: seen from behind and to the side, along
+// the diagonal of a Pioneer's back corner (0.33 m from its centre, more than the 0.3 m
+// allowed before the marker), it used to hide it.
+TEST(Simulator, ARobotsOwnBodyDoesNotHideItsMarker) {
+  double corner = std::atan2(0.1905, -0.2675) / kDeg;  // 144.5 degrees, in the target's frame
+  for (double seen_from : {corner, -corner, corner - 2, corner + 2, 180.0, 0.0, 90.0}) {
+    World w = room();
+    w.robots.push_back(pioneer_at({0, 0, 0}));
+    // 3 m ahead of the viewer, turned so that the viewer lies `seen_from` degrees off its heading.
+    RobotSpec target = pioneer_at({3, 0, std::numbers::pi - seen_from * kDeg});
+    target.description.name = "target";
+    target.fiducial_return = 4;
+    w.robots.push_back(target);
+    Simulator sim(w, 1);
+    auto seen = sim.robot(0).sense().fiducials;
+    ASSERT_EQ(seen.size(), 1u) << "seen from " << seen_from << " degrees";
+    EXPECT_EQ(seen[0].id, 4);
+    EXPECT_NEAR(seen[0].range, 3, 1e-9);
+  }
+}
+
 TEST(Simulator, ObjectsMoveAlongTheirWaypoints) {
   World w = room();
   WorldObject o;
@@ -744,13 +765,13 @@ TEST(Simulator, EveryReadingOfACrowdIsWhatEachRayAloneSees) {
 }
 
 // What a fiducial finder sees, the slow way: every marker in range and view, hidden if a
-// wall, an object (not its own) or any other robot (the target's own shape included, as
-// the simulator has it) crosses the ray 0.3 m or more before it.
+// wall, an object or another robot (not the target itself) crosses the ray 0.3 m or
+// more before it.
 std::vector<robot::FiducialDetection> reference_fiducials(const Simulator& sim, const World& w, const RayCaster& walls,
                                                          size_t self, const robot::SensorDescription& s) {
   Pose2D at = compose(sim.true_pose(self), s.mount), me = sim.true_pose(self);
   std::vector<robot::FiducialDetection> out;
-  auto consider = [&](Pose2D target, int id, int skip_object) {
+  auto consider = [&](Pose2D target, int id, int skip_object, int skip_robot) {
     double dx = target.x - at.x, dy = target.y - at.y, range = std::hypot(dx, dy);
     if (id <= 0 || range > s.range_max || range < 1e-9) return;
     if (std::abs(normalize_angle(std::atan2(dy, dx) - at.yaw)) > s.fov / 2) return;
@@ -762,14 +783,16 @@ std::vector<robot::FiducialDetection> reference_fiducials(const Simulator& sim, 
       if (static_cast<int>(o) != skip_object && w.objects[o].ranger_return)
         for (const auto& shape : w.objects[o].shapes) nearer(transform(sim.object_pose(o), shape));
     for (size_t j = 0; j < sim.robot_count(); ++j)
-      if (j != self) nearer(transform(sim.true_pose(j), w.robots[j].description.footprint));
+      if (j != self && static_cast<int>(j) != skip_robot)
+        nearer(transform(sim.true_pose(j), w.robots[j].description.footprint));
     if (nearest < range - 0.3) return;
     double rx = target.x - me.x, ry = target.y - me.y;
     out.push_back({range <= s.id_range_max ? id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - me.yaw)});
   };
-  for (size_t o = 0; o < w.objects.size(); ++o) consider(sim.object_pose(o), w.objects[o].fiducial_return, static_cast<int>(o));
+  for (size_t o = 0; o < w.objects.size(); ++o)
+    consider(sim.object_pose(o), w.objects[o].fiducial_return, static_cast<int>(o), -1);
   for (size_t j = 0; j < sim.robot_count(); ++j)
-    if (j != self) consider(sim.true_pose(j), w.robots[j].fiducial_return, -1);
+    if (j != self) consider(sim.true_pose(j), w.robots[j].fiducial_return, -1, static_cast<int>(j));
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.range < b.range; });
   return out;
 }

@@ -84,7 +84,7 @@ class Simulator {
                       std::vector<robot::FiducialDetection>& out) const;
   void file_by_direction(Point2D at, double farthest, Point2D ahead, double fov, Scratch& scratch) const;
   bool occluded(Point2D from, double dx, double dy, double angle, double limit, double beyond, int skip_object,
-                const Scratch& scratch) const;
+                int skip_robot, const Scratch& scratch) const;
   double uniform();
   double noise_uniform(size_t robot_index, size_t beam, uint64_t draw) const;
 
