@@ -1,6 +1,6 @@
 // Benchmarks of the simulator: one Pioneer (simple.world's own: a 180-beam SICK laser
-// and 16 sonars, with a fiducial finder) wandering in Stage's cave, and 100 of them, at 100 ms steps: times
-// faster than real time. `--memory=N` instead runs N robots for a simulated minute and
+// and 16 sonars, with a fiducial finder) wandering in Stage's cave, and 100 of them, at
+// 100 ms steps: times faster than real time. `--memory=N` instead runs N robots for a simulated minute and
 // prints the process's peak memory (max RSS); `--digest=N STEPS` prints a digest of every
 // frame of N robots wandering for STEPS steps (to compare versions bit for bit).
 // `--threads=T` (before the others) senses on T threads (the world's `threads`; 1 by default).

@@ -125,7 +125,8 @@ inline size_t polygon_seen(Point2D o, const std::vector<Point2D>& poly, SegmentS
 }
 
 // +1 if the polygon is convex and counter-clockwise, -1 if convex and clockwise, 0 if it
-// is not convex (or has no area).
+// is not convex (or has no area). Only the turns are looked at: a star that winds twice,
+// all its turns one way, would pass (robots' footprints are boxes).
 inline double convex_orientation(const std::vector<Point2D>& poly) {
   size_t n = poly.size();
   if (n < 3) return 0;

@@ -91,14 +91,16 @@ double RayCaster::cast(double x, double y, double dx, double dy, double max_rang
 }
 
 // Sets up the walk of a ray, and takes its first leap; false if it misses the grid
-// (or leaves it by that leap). The caller has told rays shorter than that leap.
+// (or leaves it by that leap). Rays shorter than that leap are not started (cast()
+// tells them).
 // Outside the grid all is free: a ray from outside starts where it enters the grid.
 // (Not forced inline into cast(), nor advance(): that took a sixth of the instructions
 // of a move away but made the walk slower by CPU time, Dec 15 2026.)
 bool RayCaster::start(const RayQuery& ray, Walk& w) const {
   // Worked in locals and stored once (the walk and the ray might alias, for the compiler).
   const double inv = inv_resolution_, dx = ray.dx, dy = ray.dy;
-  const double gx = (ray.x - grid_->origin_x()) * inv, gy = (ray.y - grid_->origin_y()) * inv, t_max = ray.max_range * inv;
+  const double gx = (ray.x - grid_->origin_x()) * inv, gy = (ray.y - grid_->origin_y()) * inv;
+  const double t_max = ray.max_range * inv;
   const bool inside = gx >= 0 && gy >= 0 && gx < width_ && gy < height_;
   double t = 0;
   int cx, cy;

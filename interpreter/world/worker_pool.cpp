@@ -20,7 +20,9 @@ bool spin_until(Ready ready) {
   for (int k = 0;; ++k) {
     if (ready()) return true;
     if (k % 64 == 63 && std::chrono::steady_clock::now() >= until) return false;
-    __builtin_ia32_pause();
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();  // the core's hint that this is a spin
+#endif
   }
 }
 
