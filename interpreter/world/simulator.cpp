@@ -61,7 +61,12 @@ struct Simulator::Scratch {
   std::vector<double> range_maxima;
   // The nearby robots that may cross a ray in each of kSectors directions from a fiducial
   // finder, nearest first: positions in nearby_robots, sector k's from sector_start[k].
-  std::vector<uint32_t> sector_start, sector_robots, sector_spans, sector_fill;
+  struct Span {
+    uint32_t robot;  // its position in nearby_robots
+    int first, more;  // its first sector, and how many after it
+  };
+  std::vector<uint32_t> sector_start, sector_robots, sector_fill;
+  std::vector<Span> sector_spans;
 };
 
 namespace {
@@ -791,7 +796,7 @@ void Simulator::file_by_direction(Point2D at, double farthest, Point2D ahead, do
   const std::vector<Nearby>& nearby = scratch.nearby_robots;
   std::vector<uint32_t>& start = scratch.sector_start;
   std::vector<uint32_t>& robots = scratch.sector_robots;
-  std::vector<uint32_t>& spans = scratch.sector_spans;  // each robot's first sector and how many more
+  std::vector<Scratch::Span>& spans = scratch.sector_spans;
   start.assign(kSectors + 1, 0);
   spans.clear();
   for (size_t k = 0; k < nearby.size() && nearby[k].distance <= farthest; ++k) {
@@ -807,17 +812,15 @@ void Simulator::file_by_direction(Point2D at, double farthest, Point2D ahead, do
       first = sector_of(centre - half), more = sector_of(centre + half) - first;
       more &= kSectors - 1;
     }
-    spans.push_back(static_cast<uint32_t>(k) << 16 | static_cast<uint32_t>(first) << 8 | static_cast<uint32_t>(more));
+    spans.push_back({static_cast<uint32_t>(k), first, more});
     for (int n = 0; n <= more; ++n) ++start[((first + n) & (kSectors - 1)) + 1];
   }
   for (int sector = 0; sector < kSectors; ++sector) start[sector + 1] += start[sector];
   robots.resize(start[kSectors]);
   std::vector<uint32_t>& fill = scratch.sector_fill;
   fill.assign(start.begin(), start.end() - 1);
-  for (uint32_t span : spans) {
-    uint32_t k = span >> 16, first = (span >> 8) & 0xff, more = span & 0xff;
-    for (uint32_t n = 0; n <= more; ++n) robots[fill[(first + n) & (kSectors - 1)]++] = k;
-  }
+  for (const Scratch::Span& span : spans)
+    for (int n = 0; n <= span.more; ++n) robots[fill[(span.first + n) & (kSectors - 1)]++] = span.robot;
 }
 
 // Is anything (a wall, an object but `skip_object`, a robot but `skip_robot`) along the
