@@ -168,6 +168,29 @@ TEST(Simulator, FiducialsWithinRangeAndFieldOfViewAreSeenUnlessOccluded) {
   EXPECT_NEAR(seen[0].bearing, std::atan2(1, 3), 1e-9);
 }
 
+// A robot with a fiducial finder and no ranger at all still sees markers, on one thread
+// and on two (it is sensed like the others, without beams).
+TEST(Simulator, AFinderWithoutRangersSeesMarkers) {
+  for (unsigned threads : {1u, 2u}) {
+    World w = room();
+    w.threads = threads;
+    for (int k = 0; k < 2; ++k) {
+      RobotSpec r = pioneer_at({k * 2.0, 0, 0});
+      r.description.name = "r" + std::to_string(k);
+      r.description.sensors.erase(r.description.sensors.begin());  // the laser: only the finder is left
+      r.fiducial_return = 5 + k;
+      w.robots.push_back(r);
+    }
+    Simulator sim(w, 1);
+    robot::SensorFrame f = sim.robot(0).sense();
+    EXPECT_TRUE(f.scans.empty());
+    ASSERT_EQ(f.fiducials.size(), 1u) << threads;
+    EXPECT_EQ(f.fiducials[0].id, 6);
+    EXPECT_NEAR(f.fiducials[0].range, 2, 1e-9);
+    EXPECT_TRUE(sim.robot(1).sense().fiducials.empty());  // r0 is behind it
+  }
+}
+
 // A robot's own body does not hide its marker: seen from behind and to the side, along
 // the diagonal of a Pioneer's back corner (0.33 m from its centre, more than the 0.3 m
 // allowed before the marker), it used to hide it.
