@@ -8,6 +8,13 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define SPBD_VECTOR_WALK 1
+#else
+#define SPBD_VECTOR_WALK 0
+#endif
+
 namespace spbd::world {
 
 namespace {
@@ -74,13 +81,23 @@ double RayCaster::clearance(double x, double y) const {
   return c == 0 ? 0.0 : (c - 1) * grid_->resolution();
 }
 
-// The cells a ray from (x, y) surely leaps at its first move (advance()'s c - 1 where it
-// leaps), or -infinity if it does not leap (in or beside a wall, or off the grid).
-double RayCaster::leap_from(double x, double y) const {
-  double gx = (x - grid_->origin_x()) * inv_resolution_, gy = (y - grid_->origin_y()) * inv_resolution_;
-  if (!(gx >= 0 && gy >= 0 && gx < width_ && gy < height_)) return -kInfinity;
-  uint8_t c = cell(floor_to_int(gx), floor_to_int(gy));
-  return c > 1 ? c - 1 : -kInfinity;
+// Where rays from (x, y) start, in grid units: the same for every ray of a scan.
+struct RayCaster::Origin {
+  double x, y;    // as given
+  double gx, gy;  // in grid units
+  bool inside;    // on the grid
+  int cx, cy;     // its cell, if inside
+  uint8_t c;      // and that cell's field
+  // The cells every ray from here surely leaps at its first move (advance()'s c - 1
+  // where it leaps), or -infinity if it does not leap (in or beside a wall, off the grid).
+  double free_leap() const { return inside && c > 1 ? c - 1 : -kInfinity; }
+};
+
+RayCaster::Origin RayCaster::origin_of(double x, double y) const {
+  Origin o{x, y, (x - grid_->origin_x()) * inv_resolution_, (y - grid_->origin_y()) * inv_resolution_, false, 0, 0, 0};
+  o.inside = o.gx >= 0 && o.gy >= 0 && o.gx < width_ && o.gy < height_;
+  if (o.inside) o.cx = floor_to_int(o.gx), o.cy = floor_to_int(o.gy), o.c = cell(o.cx, o.cy);
+  return o;
 }
 
 double RayCaster::cast(double x, double y, double dx, double dy, double max_range) const {
@@ -96,21 +113,17 @@ double RayCaster::cast(double x, double y, double dx, double dy, double max_rang
 // Outside the grid all is free: a ray from outside starts where it enters the grid.
 // (Not forced inline into cast(), nor advance(): that took a sixth of the instructions
 // of a move away but made the walk slower by CPU time, Dec 15 2026.)
-bool RayCaster::start(const RayQuery& ray, Walk& w) const {
+bool RayCaster::start(const RayQuery& ray, const Origin& o, Walk& w) const {
   // Worked in locals and stored once (the walk and the ray might alias, for the compiler).
-  const double inv = inv_resolution_, dx = ray.dx, dy = ray.dy;
-  const double gx = (ray.x - grid_->origin_x()) * inv, gy = (ray.y - grid_->origin_y()) * inv;
-  const double t_max = ray.max_range * inv;
-  const bool inside = gx >= 0 && gy >= 0 && gx < width_ && gy < height_;
+  const double dx = ray.dx, dy = ray.dy, gx = o.gx, gy = o.gy;
+  const double t_max = ray.max_range * inv_resolution_;
   double t = 0;
-  int cx, cy;
-  if (inside) {
-    cx = floor_to_int(gx), cy = floor_to_int(gy);
+  int cx = o.cx, cy = o.cy;
+  if (o.inside) {
     // advance()'s first move, here: the leap out of the origin's cell (the caller has
     // made sure it ends short of t_max), unless that is a wall or beside one.
-    uint8_t c = cell(cx, cy);
-    if (c > 1) {
-      t = c - 1;
+    if (o.c > 1) {
+      t = o.c - 1;
       cx = floor_to_int(gx + dx * t), cy = floor_to_int(gy + dy * t);
       // The grid is convex: a ray that leaves it never returns, and hits nothing.
       if (static_cast<unsigned>(cx) >= static_cast<unsigned>(width_) ||
@@ -181,50 +194,173 @@ bool RayCaster::advance(Walk& w) const {
   return true;
 }
 
-// Walks kLanes rays at a time, a move of each in turn: their memory reads and
-// arithmetic overlap instead of waiting on each other.
-void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges) const {
-  if (!grid_ || field_.empty()) {
-    for (size_t i = 0; i < rays.size(); ++i) ranges[i] = rays[i].max_range;
-    return;
-  }
-  constexpr int kLanes = 8;
-  Walk lanes[kLanes];
-  int active = 0;
+// The rays of a cast, handed out in order to be walked; those that need no walk (shorter
+// than the free space round their origin, or missing the grid) are answered at once.
+struct RayCaster::Feed {
+  const RayCaster& caster;
+  std::span<const RayQuery> rays;
+  std::span<double> ranges;
   size_t next = 0;
-  auto finish = [&](const Walk& w) {
-    double t = w.t;
-    ranges[w.index] = t < w.t_max ? std::min(t * grid_->resolution(), rays[w.index].max_range) : rays[w.index].max_range;
-  };
+  // The rays of a scan share their origin: it is worked out once.
+  Origin from{std::numeric_limits<double>::quiet_NaN(), 0, 0, 0, false, 0, 0, 0};
+  double free_leap = -kInfinity;
+
   // A ray shorter than the free space all round its origin hits nothing (advance()'s
   // first move would leap past its end, by the same comparison), so it is not walked.
-  // The rays of a scan share their origin: its leap is looked up once.
-  double from_x = std::numeric_limits<double>::quiet_NaN(), from_y = from_x, free_leap = -kInfinity;
-  auto short_of_walls = [&](const RayQuery& ray) {
-    if (ray.x != from_x || ray.y != from_y) from_x = ray.x, from_y = ray.y, free_leap = leap_from(ray.x, ray.y);
-    return free_leap >= ray.max_range * inv_resolution_;
-  };
-  // The next ray that enters the grid into lane l, true if there was one.
-  auto refill = [&](int l) {
+  bool short_of_walls(const RayQuery& ray) {
+    if (ray.x != from.x || ray.y != from.y) from = caster.origin_of(ray.x, ray.y), free_leap = from.free_leap();
+    return free_leap >= ray.max_range * caster.inv_resolution_;
+  }
+  // The next ray that needs a walk, started in w; false when there is none.
+  bool next_walk(Walk& w) {
     for (; next < rays.size(); ++next) {
-      if (!short_of_walls(rays[next]) && start(rays[next], lanes[l])) {
-        lanes[l].index = next++;
+      if (!short_of_walls(rays[next]) && caster.start(rays[next], from, w)) {
+        w.index = next++;
         return true;
       }
       ranges[next] = rays[next].max_range;
     }
     return false;
-  };
-  while (active < kLanes && refill(active)) ++active;
+  }
+  // The range of ray `index`, whose walk ended at t (infinite if it met no wall).
+  void finish(size_t index, double t, double t_max) {
+    ranges[index] = t < t_max ? std::min(t * caster.grid_->resolution(), rays[index].max_range) : rays[index].max_range;
+  }
+};
+
+bool RayCaster::vector_lanes_available() {
+#if SPBD_VECTOR_WALK
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+#else
+  return false;
+#endif
+}
+
+void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges) const {
+  // A ray or three are not worth filling the vector's lanes for.
+  cast(rays, ranges, rays.size() >= 4 && vector_lanes_available() ? Lanes::Vector : Lanes::Scalar);
+}
+
+void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges, Lanes lanes) const {
+  if (!grid_ || field_.empty()) {
+    for (size_t i = 0; i < rays.size(); ++i) ranges[i] = rays[i].max_range;
+    return;
+  }
+  Feed feed{*this, rays, ranges};
+  if (lanes == Lanes::Vector && vector_lanes_available()) cast_vector(feed);
+  else cast_scalar(feed);
+}
+
+// Walks kLanes rays at a time, a move of each in turn: their memory reads and
+// arithmetic overlap instead of waiting on each other.
+void RayCaster::cast_scalar(Feed& feed) const {
+  constexpr int kLanes = 8;
+  Walk lanes[kLanes];
+  int active = 0;
+  while (active < kLanes && feed.next_walk(lanes[active])) ++active;
   while (active > 0)
     for (int l = 0; l < active;) {
       if (advance(lanes[l])) {
         ++l;
         continue;
       }
-      finish(lanes[l]);
-      if (!refill(l)) lanes[l] = lanes[--active];
+      feed.finish(lanes[l].index, lanes[l].t, lanes[l].t_max);
+      if (!feed.next_walk(lanes[l])) lanes[l] = lanes[--active];
     }
 }
+
+#if SPBD_VECTOR_WALK
+// advance() on kGroups x 4 walks, four at a time in AVX2's four doubles: a move of each (a
+// leap, a step or the wall's crossing) by the same operations on the same operands as
+// advance(), in the same order (no fused multiply-add: the target is AVX2 alone), so the
+// same bits. A group's cells are read by one gather; the groups' moves are independent,
+// so the CPU overlaps one's wait for its cells with the others' arithmetic. A lane whose
+// walk ends is answered and refilled from the feed between moves, in plain code; a lane
+// with no ray left idles on cell (0, 0).
+__attribute__((target("avx2"))) void RayCaster::cast_vector(Feed& feed) const {
+  constexpr int kGroups = 3, kLanes = 4 * kGroups;
+  alignas(32) double gx[kLanes], gy[kLanes], dx[kLanes], dy[kLanes], inv_dx[kLanes], inv_dy[kLanes];
+  alignas(32) double t[kLanes], t_max[kLanes], cx[kLanes], cy[kLanes];
+  alignas(32) double step_x[kLanes], step_y[kLanes], ahead_x[kLanes], ahead_y[kLanes];
+  alignas(32) double stepped[kLanes], crossed_x[kLanes];  // all bits set for true, as compares give
+  size_t index[kLanes];
+  unsigned live = 0;  // a bit for each lane with a ray
+  auto fill = [&](int l) {
+    Walk w;
+    if (!feed.next_walk(w)) {
+      live &= ~(1u << l);
+      cx[l] = cy[l] = 0, t[l] = 0, t_max[l] = kInfinity, stepped[l] = crossed_x[l] = 0;
+      gx[l] = gy[l] = 0.5, dx[l] = 1, dy[l] = 0, inv_dx[l] = 1, inv_dy[l] = kInfinity;
+      step_x[l] = step_y[l] = 1, ahead_x[l] = ahead_y[l] = 1;
+      return;
+    }
+    live |= 1u << l;
+    gx[l] = w.gx, gy[l] = w.gy, dx[l] = w.dx, dy[l] = w.dy, inv_dx[l] = w.inv_dx, inv_dy[l] = w.inv_dy;
+    t[l] = w.t, t_max[l] = w.t_max, cx[l] = w.cx, cy[l] = w.cy;
+    step_x[l] = w.step_x, step_y[l] = w.step_y, ahead_x[l] = w.ahead_x, ahead_y[l] = w.ahead_y;
+    stepped[l] = crossed_x[l] = 0, index[l] = w.index;
+  };
+  for (int l = 0; l < kLanes; ++l) fill(l);
+  const __m256d one = _mm256_set1_pd(1), zero = _mm256_setzero_pd(), all = _mm256_cmp_pd(zero, zero, _CMP_EQ_OQ);
+  const __m256d width = _mm256_set1_pd(width_), height = _mm256_set1_pd(height_);
+  while (live != 0) {
+    // One move of each group of lanes [first, first + 4): a bit of `walls` for each lane
+    // now in a wall, of `ended` for each whose walk ended (in a wall, past its reach, off
+    // the grid).
+    unsigned walls = 0, ended = 0;
+    for (int first = 0; first < kLanes; first += 4) {
+    __m256d vcx = _mm256_load_pd(cx + first), vcy = _mm256_load_pd(cy + first), vt = _mm256_load_pd(t + first);
+    __m256d vgx = _mm256_load_pd(gx + first), vgy = _mm256_load_pd(gy + first);
+    alignas(16) int at[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(at), _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(vcy, width), vcx)));
+    __m256d c = _mm256_cvtepi32_pd(_mm_setr_epi32(field_[at[0]], field_[at[1]], field_[at[2]], field_[at[3]]));
+    __m256d wall = _mm256_cmp_pd(c, zero, _CMP_EQ_OQ), leap = _mm256_cmp_pd(c, one, _CMP_GT_OQ);
+    // A leap: t += c - 1, and the cell there.
+    __m256d t_leap = _mm256_add_pd(vt, _mm256_sub_pd(c, one));
+    __m256d cx_leap = _mm256_floor_pd(_mm256_add_pd(vgx, _mm256_mul_pd(_mm256_load_pd(dx + first), t_leap)));
+    __m256d cy_leap = _mm256_floor_pd(_mm256_add_pd(vgy, _mm256_mul_pd(_mm256_load_pd(dy + first), t_leap)));
+    // A step across the nearer boundary (a tie steps along y).
+    __m256d tx = _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(vcx, _mm256_load_pd(ahead_x + first)), vgx),
+                               _mm256_load_pd(inv_dx + first));
+    __m256d ty = _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(vcy, _mm256_load_pd(ahead_y + first)), vgy),
+                               _mm256_load_pd(inv_dy + first));
+    __m256d along_x = _mm256_cmp_pd(tx, ty, _CMP_LT_OQ);
+    __m256d t_step = _mm256_blendv_pd(ty, tx, along_x);
+    __m256d cx_step = _mm256_add_pd(vcx, _mm256_and_pd(along_x, _mm256_load_pd(step_x + first)));
+    __m256d cy_step = _mm256_add_pd(vcy, _mm256_andnot_pd(along_x, _mm256_load_pd(step_y + first)));
+    // The move, none in a wall: the lane ends where it stands.
+    __m256d nt = _mm256_blendv_pd(_mm256_blendv_pd(t_step, t_leap, leap), vt, wall);
+    __m256d ncx = _mm256_blendv_pd(_mm256_blendv_pd(cx_step, cx_leap, leap), vcx, wall);
+    __m256d ncy = _mm256_blendv_pd(_mm256_blendv_pd(cy_step, cy_leap, leap), vcy, wall);
+    __m256d nstepped = _mm256_blendv_pd(_mm256_andnot_pd(leap, all), _mm256_load_pd(stepped + first), wall);
+    _mm256_store_pd(t + first, nt), _mm256_store_pd(cx + first, ncx), _mm256_store_pd(cy + first, ncy);
+    _mm256_store_pd(stepped + first, nstepped);
+    _mm256_store_pd(crossed_x + first, _mm256_blendv_pd(along_x, _mm256_load_pd(crossed_x + first), wall));
+    __m256d outside = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(ncx, zero, _CMP_LT_OQ), _mm256_cmp_pd(ncx, width, _CMP_GE_OQ)),
+                                   _mm256_or_pd(_mm256_cmp_pd(ncy, zero, _CMP_LT_OQ), _mm256_cmp_pd(ncy, height, _CMP_GE_OQ)));
+    __m256d over = _mm256_or_pd(_mm256_cmp_pd(nt, _mm256_load_pd(t_max + first), _CMP_GE_OQ), outside);
+    unsigned in_wall = static_cast<unsigned>(_mm256_movemask_pd(wall));
+    walls |= in_wall << first;
+    ended |= (in_wall | static_cast<unsigned>(_mm256_movemask_pd(_mm256_andnot_pd(wall, over)))) << first;
+    }
+    for (unsigned done = ended; done != 0; done &= done - 1) {
+      int l = std::countr_zero(done);
+      if (live & (1u << l)) {
+        double end = kInfinity;  // past its reach, or off the grid
+        if (walls & (1u << l)) {  // the exact crossing into the wall, as advance() finds it
+          end = t[l];
+          if (stepped[l] != 0)
+            end = crossed_x[l] != 0 ? (cx[l] + 1 - ahead_x[l] - gx[l]) / dx[l] : (cy[l] + 1 - ahead_y[l] - gy[l]) / dy[l];
+        }
+        feed.finish(index[l], end, t_max[l]);
+      }
+      fill(l);
+    }
+  }
+}
+#else
+void RayCaster::cast_vector(Feed& feed) const { cast_scalar(feed); }
+#endif
 
 }  // namespace spbd::world

@@ -25,15 +25,25 @@ class RayCaster {
   double cast(double x, double y, double dx, double dy, double max_range) const;
   // The same for many rays (ranges.size() == rays.size()), several walked at once.
   void cast(std::span<const RayQuery> rays, std::span<double> ranges) const;
+  // How cast() walks many rays: a move of each of eight in turn (any CPU), or four at a
+  // time by vector instructions (x86-64 with AVX2: the default where there is one). The
+  // ranges are the same, bit for bit: the same operations on the same operands.
+  enum class Lanes { Scalar, Vector };
+  static bool vector_lanes_available();
+  void cast(std::span<const RayQuery> rays, std::span<double> ranges, Lanes lanes) const;
   // A lower bound of the distance from any point of the cell at (x, y) to the nearest
   // occupied cell (metres; large where the grid has no walls, 0 in a wall).
   double clearance(double x, double y) const;
 
  private:
   struct Walk;
-  bool start(const RayQuery& ray, Walk& walk) const;
+  struct Feed;
+  struct Origin;
+  Origin origin_of(double x, double y) const;
+  bool start(const RayQuery& ray, const Origin& from, Walk& walk) const;
+  void cast_scalar(Feed& feed) const;
+  void cast_vector(Feed& feed) const;
   bool advance(Walk& walk) const;
-  double leap_from(double x, double y) const;
   uint8_t cell(int cx, int cy) const { return field_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)]; }
 
   const OccupancyGrid* grid_ = nullptr;

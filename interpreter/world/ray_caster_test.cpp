@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -81,6 +82,49 @@ TEST(RayCaster, ManyRaysAtOnceGiveWhatEachGivesAlone) {
   caster.cast(rays, ranges);
   for (size_t k = 0; k < rays.size(); ++k)
     EXPECT_EQ(ranges[k], caster.cast(rays[k].x, rays[k].y, rays[k].dx, rays[k].dy, rays[k].max_range)) << "ray " << k;
+}
+
+// Scans as the simulator casts them (a fan of rays from one origin), from random origins
+// (some off the grid) on random grids, some along the axes: the vector lanes give the
+// scalar walk's ranges bit for bit, and both the plain cell walk's. (Where the CPU has no
+// AVX2, Lanes::Vector walks the scalar way: the test then checks that alone.)
+TEST(RayCaster, VectorLanesGiveTheScalarWalksRangesBitForBit) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> x(-6.5, 6.5), y(-5.5, 5.5), angle(-std::numbers::pi, std::numbers::pi),
+      range(0.05, 9);
+  RecordProperty("vector_lanes", RayCaster::vector_lanes_available() ? "AVX2" : "none: scalar only");
+  size_t rays_cast = 0, hits = 0;
+  for (int grid = 0; grid < 12; ++grid) {
+    OccupancyGrid g = random_walls(rng, 20 + 15 * grid);
+    RayCaster caster(g);
+    for (int scan = 0; scan < 40; ++scan) {
+      double ox = x(rng), oy = y(rng), heading = angle(rng), reach = range(rng);
+      std::vector<RayQuery> rays;
+      for (int k = 0; k < 37 + scan; ++k) {
+        double a = heading + k * std::numbers::pi / 36;
+        double dx = std::cos(a), dy = std::sin(a);
+        if (k % 9 == 0) dx = std::round(dx), dy = dx != 0 ? 0 : (dy < 0 ? -1 : 1);  // along an axis
+        rays.push_back({ox, oy, dx, dy, k % 5 == 0 ? range(rng) : reach});
+      }
+      if (scan % 4 == 0) {  // diagonals from a cell's centre: every crossing a tie of x and y
+        double cx = -5 + 0.05 * (20 + 4 * scan) + 0.025, cy = -4 + 0.05 * (30 + 2 * scan) + 0.025, d = std::sqrt(0.5);
+        for (double sx : {-d, d})
+          for (double sy : {-d, d}) rays.push_back({cx, cy, sx, sy, range(rng)});
+      }
+      std::vector<double> scalar(rays.size(), -1), vector(rays.size(), -2);
+      caster.cast(rays, scalar, RayCaster::Lanes::Scalar);
+      caster.cast(rays, vector, RayCaster::Lanes::Vector);
+      for (size_t k = 0; k < rays.size(); ++k) {
+        const RayQuery& r = rays[k];
+        ASSERT_EQ(std::bit_cast<uint64_t>(vector[k]), std::bit_cast<uint64_t>(scalar[k]))
+            << "grid " << grid << " scan " << scan << " ray " << k << ": " << vector[k] << " vs " << scalar[k];
+        ASSERT_EQ(scalar[k], walk_every_cell(g, r.x, r.y, r.dx, r.dy, r.max_range)) << "grid " << grid << " ray " << k;
+        hits += scalar[k] < r.max_range;
+      }
+      rays_cast += rays.size();
+    }
+  }
+  EXPECT_GT(hits, rays_cast / 3) << hits << " of " << rays_cast;  // walls were met, not only free space
 }
 
 TEST(RayCaster, AWallAheadIsHitWhereTheGeometrySays) {
