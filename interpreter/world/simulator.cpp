@@ -198,12 +198,12 @@ Pose2D integrate(const Pose2D& p, double v, double w, double dt) {
 }
 
 // Can a ray from o along unit (dx, dy), at most `range` long, come within `radius` of c?
+// Without a branch but the caller's: which robots a beam passes near is as good as random
+// (in a crowd, half of them are behind a sonar), so a branch on each test mispredicts.
 bool ray_near_circle(Point2D o, double dx, double dy, double range, Point2D c, double radius) {
   double vx = c.x - o.x, vy = c.y - o.y;
-  double along = vx * dx + vy * dy;
-  if (along < -radius || along > range + radius) return false;
-  double across = vx * dy - vy * dx;
-  return std::abs(across) <= radius;
+  double along = vx * dx + vy * dy, across = vx * dy - vy * dx;
+  return (along >= -radius) & (along <= range + radius) & (std::abs(across) <= radius);
 }
 
 robot::Bumpers bumper_at(const Pose2D& pose, Point2D contact) {
