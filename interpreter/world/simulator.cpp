@@ -35,12 +35,14 @@ struct Simulator::RangerBeams {
   std::vector<RayQuery> rays;    // in the world
   std::vector<double> walls;     // range to the walls along each (cut short: at least the near hit)
   size_t near = 0;               // the first `near` of the nearby robots are in near_hits
-  std::vector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max)
+  std::vector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max) ...
+  std::vector<int32_t> near_robots;  // ... and the robot hit (-1: none)
   std::vector<double> range_max; // each beam's ranger's
   size_t rangers = 0;            // how many lasers and sonars the robot has
   size_t finders = 0;            // and fiducial finders
   std::vector<robot::FiducialDetection> detections;  // its (last) finder's, at step seen_at
-  std::vector<double> seen;      // every beam's range, before noise, at step seen_at
+  std::vector<double> seen;      // every beam's range, before noise, at step seen_at ...
+  std::vector<int32_t> seen_robots;  // ... and the robot whose footprint it ends on (-1: a wall, an object, none)
   std::vector<float> readings;   // and its reading, with noise
   uint64_t seen_at = UINT64_MAX; // none yet
 };
@@ -413,6 +415,7 @@ void Simulator::cut_at_near_robots(RangerBeams& b, Scratch& scratch) const {
   if (b.near == 0) return;
   b.near_hits.resize(b.rays.size());
   for (size_t k = 0; k < b.rays.size(); ++k) b.near_hits[k] = b.rays[k].max_range;
+  b.near_robots.assign(b.rays.size(), -1);
   size_t ranger = 0;
   for (const auto& s : world_.robots[b.robot].description.sensors) {
     if (!is_ranger(s)) continue;
@@ -420,10 +423,10 @@ void Simulator::cut_at_near_robots(RangerBeams& b, Scratch& scratch) const {
     double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
     size_t first = b.first[ranger++];
     if (n > 1)
-      add_robots(b, scratch, b.sensor_at[ranger - 1], angle_min, increment, &b.near_hits[first], static_cast<size_t>(n),
-                 first, 0, b.near);
+      add_robots(b, scratch, b.sensor_at[ranger - 1], angle_min, increment, &b.near_hits[first], &b.near_robots[first],
+                 static_cast<size_t>(n), first, 0, b.near);
   }
-  add_robots_to_lone_beams(b, scratch, b.near_hits.data(), 0, b.near);
+  add_robots_to_lone_beams(b, scratch, b.near_hits.data(), b.near_robots.data(), 0, b.near);
   for (size_t k = 0; k < b.rays.size(); ++k) {
     double hit = b.near_hits[k];
     if (hit >= b.rays[k].max_range) continue;
@@ -495,7 +498,8 @@ void Simulator::add_objects(RangerBeams& beams, const Scratch& scratch, size_t f
       double& best = beams.seen[first + b];
       if (!ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, object_radius_[k])) continue;
       for (const auto& shape : object_shapes_[k])
-        if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape); t && *t < best) best = *t;
+        if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape); t && *t < best)
+          best = *t, beams.seen_robots[first + b] = -1;
     }
   }
 }
@@ -568,7 +572,7 @@ double longest(const std::vector<double>& maxima, size_t first, size_t last) {
 // [begin, end), nearest first, only the beams that its bounding circle covers, seen from
 // the sensor, and none once robots are farther than any of those beams reaches.
 void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at, double angle_min, double increment,
-                           double* ranges, size_t n, size_t first, size_t begin, size_t end) const {
+                           double* ranges, int32_t* hit_robots, size_t n, size_t first, size_t begin, size_t end) const {
   constexpr double kMargin = 1e-3;  // radians, against the approximate bearings
   double per_radian = increment > 0 ? 1 / increment : 0;
   std::vector<double>& maxima = scratch.range_maxima;
@@ -617,7 +621,7 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
           edges = polygon_faces({at.x, at.y}, shape, robot_orientation_[j], seen);
         auto t = edges > 0 ? ray_hits_segments(seen, edges, ray.dx, ray.dy)
                            : ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape);
-        if (t && *t < best) best = *t;
+        if (t && *t < best) best = *t, hit_robots[b] = static_cast<int32_t>(j);
       }
     }
   }
@@ -628,8 +632,8 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
 // as add_robots would give them, and the same tests decide (ray_near_circle, then the
 // polygon); it stops at the first robot beyond its reach (add_robots' bound, for this
 // beam alone), which shrinks as robots shorten the beam: a short beam meets a few.
-void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges, size_t begin,
-                                         size_t end) const {
+void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges,
+                                         int32_t* hit_robots, size_t begin, size_t end) const {
   const std::vector<Nearby>& nearby = scratch.nearby_robots;
   for (size_t m = 0; m < beams.lone.size(); ++m) {
     size_t beam = beams.lone[m];
@@ -645,7 +649,7 @@ void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch
       auto t = shape.size() <= kSeenEdges
                    ? ray_hits_segments(faces, polygon_faces(o, shape, robot_orientation_[j], faces), ray.dx, ray.dy)
                    : ray_hits_polygon(o, ray.dx, ray.dy, shape);
-      if (t && *t < best) best = *t;
+      if (t && *t < best) best = *t, hit_robots[beam] = static_cast<int32_t>(j);
     }
   }
 }
@@ -685,9 +689,12 @@ double Simulator::noisy(size_t i, const robot::SensorDescription& s, size_t beam
 void Simulator::see(size_t i, Scratch& scratch) const {
   RangerBeams& beams = ranger_beams_[i];
   std::vector<double>& ranges = beams.seen;
+  std::vector<int32_t>& robots = beams.seen_robots;
   ranges.assign(beams.walls.begin(), beams.walls.end());
+  robots.assign(ranges.size(), -1);
   if (beams.near > 0)
-    for (size_t k = 0; k < ranges.size(); ++k) ranges[k] = std::min(ranges[k], beams.near_hits[k]);
+    for (size_t k = 0; k < ranges.size(); ++k)
+      if (beams.near_hits[k] < ranges[k]) ranges[k] = beams.near_hits[k], robots[k] = beams.near_robots[k];
   size_t ranger = 0, nearby = scratch.nearby_robots.size();
   for (const auto& s : world_.robots[i].description.sensors) {
     if (!is_ranger(s)) continue;
@@ -695,10 +702,10 @@ void Simulator::see(size_t i, Scratch& scratch) const {
     size_t first = beams.first[ranger++], count = static_cast<size_t>(n);
     add_objects(beams, scratch, first, count);
     if (n > 1)
-      add_robots(beams, scratch, beams.sensor_at[ranger - 1], -s.fov / 2, s.fov / (n - 1), &ranges[first], count, first,
-                 beams.near, nearby);
+      add_robots(beams, scratch, beams.sensor_at[ranger - 1], -s.fov / 2, s.fov / (n - 1), &ranges[first], &robots[first],
+                 count, first, beams.near, nearby);
   }
-  add_robots_to_lone_beams(beams, scratch, ranges.data(), beams.near, nearby);
+  add_robots_to_lone_beams(beams, scratch, ranges.data(), robots.data(), beams.near, nearby);
 }
 
 // Robot i's readings of what see() found: the noise added (a hash of the seed, the
@@ -825,19 +832,29 @@ void Simulator::file_by_direction(Point2D at, double farthest, Point2D ahead, do
 
 // Is anything (a wall, an object but `skip_object`, a robot but `skip_robot`) along the
 // ray from `o` in direction `angle` nearer than `limit`?
-// Robots first, nearest first, only those filed in that direction (in a crowd most
-// targets hide behind one), then objects, then the walls.
+// Robots first, nearest first: those filed in that direction if `filed`
+// (file_by_direction()), else every nearby one; then objects, then the walls.
 bool Simulator::occluded(Point2D o, double dx, double dy, double angle, double limit, double beyond, int skip_object,
-                         int skip_robot, const Scratch& scratch) const {
+                         int skip_robot, bool filed, const Scratch& scratch) const {
   if (limit <= 0) return false;
-  int sector = sector_of(angle);
-  for (uint32_t n = scratch.sector_start[sector]; n < scratch.sector_start[sector + 1]; ++n) {
-    const Nearby& near = scratch.nearby_robots[scratch.sector_robots[n]];
-    if (near.distance > limit + beyond) break;
+  auto hides = [&](const Nearby& near) {
     size_t j = near.index;
-    if (static_cast<int>(j) == skip_robot) continue;
-    if (!ray_near_circle(o, dx, dy, limit, {bodies_[j].pose.x, bodies_[j].pose.y}, robot_radius_[j])) continue;
-    if (auto t = ray_hits_polygon(o, dx, dy, robot_shapes_[j]); t && *t < limit) return true;
+    if (static_cast<int>(j) == skip_robot) return false;
+    if (!ray_near_circle(o, dx, dy, limit, {bodies_[j].pose.x, bodies_[j].pose.y}, robot_radius_[j])) return false;
+    auto t = ray_hits_polygon(o, dx, dy, robot_shapes_[j]);
+    return t && *t < limit;
+  };
+  const std::vector<Nearby>& nearby = scratch.nearby_robots;
+  if (filed) {
+    int sector = sector_of(angle);
+    for (uint32_t n = scratch.sector_start[sector]; n < scratch.sector_start[sector + 1]; ++n) {
+      const Nearby& near = nearby[scratch.sector_robots[n]];
+      if (near.distance > limit + beyond) break;
+      if (hides(near)) return true;
+    }
+  } else {
+    for (size_t k = 0; k < nearby.size() && nearby[k].distance <= limit + beyond; ++k)
+      if (hides(nearby[k])) return true;
   }
   for (size_t k = 0; k < world_.objects.size(); ++k) {
     if (static_cast<int>(k) == skip_object || !world_.objects[k].ranger_return) continue;
@@ -846,6 +863,69 @@ bool Simulator::occluded(Point2D o, double dx, double dy, double angle, double l
       if (auto t = ray_hits_polygon(o, dx, dy, shape); t && *t < limit) return true;
   }
   return rays_->caster.cast(o.x, o.y, dx, dy, limit) < limit;  // walked no farther than needed
+}
+
+// A scan of this step (its rays, their ranges before noise and the robots they end on)
+// from where a fiducial finder sees, with the bearing of its first beam and its beams
+// per radian from there.
+struct Simulator::ScanView {
+  const RayQuery* rays = nullptr;
+  const double* seen = nullptr;
+  const int32_t* robots = nullptr;
+  size_t n = 0;
+  double from = 0, per_radian = 0;
+};
+
+// The scan of robot i's lasers and sonars from `at` (where a fiducial finder sees from),
+// of beams close enough together for hidden_in_scan(); n = 0 if none. see() has found
+// this step's ranges.
+Simulator::ScanView Simulator::scan_from(size_t i, Pose2D at) const {
+  const RangerBeams& beams = ranger_beams_[i];
+  ScanView view;
+  if (beams.seen_robots.empty()) return view;
+  size_t ranger = 0;
+  for (const auto& s : world_.robots[i].description.sensors) {
+    if (!is_ranger(s)) continue;
+    size_t r = ranger++;
+    if (s.samples < 2 || s.fov / (s.samples - 1) > std::numbers::pi / 4) continue;
+    if (beams.sensor_at[r].x != at.x || beams.sensor_at[r].y != at.y) continue;
+    size_t first = beams.first[r], n = static_cast<size_t>(s.samples);
+    view = {&beams.rays[first], &beams.seen[first], &beams.seen_robots[first], n};
+    // From the rays themselves (bearing noise moves them): the cross products decide.
+    const RayQuery &a = view.rays[0], &b = view.rays[n - 1];
+    double spread = approximate_atan2(b.dy, b.dx) - (view.from = approximate_atan2(a.dy, a.dx));
+    if (spread <= 0) spread += 2 * std::numbers::pi;
+    view.per_radian = static_cast<double>(n - 1) / spread;
+    return view;
+  }
+  return view;
+}
+
+// Is a marker in direction (ux, uy) (a unit vector, at arc tangent `angle`) from the
+// scan's point hidden by a robot other than `target` nearer than `limit`, as the scan
+// shows? Yes if the two beams either side of it both end on the same robot nearer than
+// `limit`: its footprint is convex, so the segment between the two hits lies within it;
+// the marker's ray crosses that segment, no farther away than the farther hit, so it has
+// entered the footprint by then. Else it does not say (false): the exact test decides.
+// occluded() would say the same: the margins are far wider than rounding.
+bool Simulator::hidden_in_scan(const ScanView& scan, double ux, double uy, double angle, double limit,
+                               int target) const {
+  double bearing = angle - scan.from;
+  if (bearing < 0) bearing += 2 * std::numbers::pi;
+  double index = bearing * scan.per_radian;  // the beam before the ray, near enough
+  if (!(index >= 0 && index < static_cast<double>(scan.n - 1))) return false;
+  size_t k = static_cast<size_t>(index);
+  const RayQuery &a = scan.rays[k], &b = scan.rays[k + 1];
+  // The ray strictly between the two beams, which turn less than half a turn apart.
+  constexpr double kMargin = 1e-9;
+  if (a.dx * b.dy - a.dy * b.dx <= kMargin || a.dx * uy - a.dy * ux <= kMargin || ux * b.dy - uy * b.dx <= kMargin)
+    return false;
+  int32_t m = scan.robots[k];
+  if (m < 0 || m != scan.robots[k + 1] || m == target || robot_orientation_[m] == 0) return false;
+  // The scan's point outside the robot's circle, so outside its footprint: hits are entries.
+  double cx = bodies_[m].pose.x - a.x, cy = bodies_[m].pose.y - a.y, r = robot_radius_[m];
+  if (cx * cx + cy * cy <= r * r * (1 + kMargin)) return false;
+  return std::max(scan.seen[k], scan.seen[k + 1]) < limit - kMargin * (1 + limit);
 }
 
 // What fiducial finder s of robot i sees, nearest first: markers within its range and
@@ -860,7 +940,14 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   // Within the field of view for sure, or surely not, by a dot product with the heading
   // (a margin far wider than rounding); the arc tangent decides the few in between.
   double hx = std::cos(at.yaw), hy = std::sin(at.yaw), edge = std::cos(std::min(s.fov / 2, std::numbers::pi));
-  file_by_direction({at.x, at.y}, s.range_max + beyond, {hx, hy}, s.fov, scratch);
+  // A laser's scan from the finder's own point tells most markers a robot hides (in the
+  // crowd of bench/, nine in ten of those a robot hides); the others are tried against
+  // every nearby robot, or, once there have been more than a few, against those filed in
+  // their direction (filing them costs as much as trying a dozen markers).
+  constexpr int kFileAfter = 16;
+  ScanView scan = scan_from(i, at);
+  int tried = 0;
+  bool filed = false;
   auto consider = [&](Pose2D target, int id, int skip_object, int skip_robot) {
     if (id <= 0) return;  // nothing to see: no square root for each robot without a marker
     double dx = target.x - at.x, dy = target.y - at.y;
@@ -873,8 +960,13 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
     if (ahead < edge - 1e-6) return;
     double angle = approximate_atan2(dy, dx);
     if (ahead <= edge + 1e-6 && std::abs(normalize_angle(std::atan2(dy, dx) - at.yaw)) > s.fov / 2) return;
-    if (occluded({at.x, at.y}, dx / range, dy / range, angle, range - 0.3, beyond, skip_object, skip_robot, scratch))
-      return;
+    double ux = dx / range, uy = dy / range, limit = range - 0.3;
+    if (scan.n > 0 && hidden_in_scan(scan, ux, uy, angle, limit, skip_robot)) return;
+    if (!filed && ++tried > kFileAfter) {
+      file_by_direction({at.x, at.y}, s.range_max + beyond, {hx, hy}, s.fov, scratch);
+      filed = true;
+    }
+    if (occluded({at.x, at.y}, ux, uy, angle, limit, beyond, skip_object, skip_robot, filed, scratch)) return;
     Pose2D robot_pose = bodies_[i].pose;
     double rx = target.x - robot_pose.x, ry = target.y - robot_pose.y;
     double id_range = s.id_range_max > 0 ? s.id_range_max : s.range_max;

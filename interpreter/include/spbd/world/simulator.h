@@ -76,15 +76,18 @@ class Simulator {
   void add_objects(RangerBeams& beams, const Scratch& scratch, size_t first_beam, size_t count) const;
   void cut_at_near_robots(RangerBeams& beams, Scratch& scratch) const;
   void add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D sensor_at, double angle_min, double increment,
-                  double* ranges, size_t count, size_t first_beam, size_t begin, size_t end) const;
-  void add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges, size_t begin,
-                                size_t end) const;
+                  double* ranges, int32_t* hit_robots, size_t count, size_t first_beam, size_t begin, size_t end) const;
+  void add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges, int32_t* hit_robots,
+                                size_t begin, size_t end) const;
   double noisy(size_t robot_index, const robot::SensorDescription& sensor, size_t beam, double range) const;
   void find_fiducials(size_t robot_index, const robot::SensorDescription& s, Scratch& scratch,
                       std::vector<robot::FiducialDetection>& out) const;
   void file_by_direction(Point2D at, double farthest, Point2D ahead, double fov, Scratch& scratch) const;
   bool occluded(Point2D from, double dx, double dy, double angle, double limit, double beyond, int skip_object,
-                int skip_robot, const Scratch& scratch) const;
+                int skip_robot, bool filed, const Scratch& scratch) const;
+  struct ScanView;
+  ScanView scan_from(size_t robot_index, Pose2D at) const;
+  bool hidden_in_scan(const ScanView& scan, double ux, double uy, double angle, double limit, int target) const;
   double uniform();
   double noise_uniform(size_t robot_index, size_t beam, uint64_t draw) const;
 
