@@ -78,6 +78,15 @@ inline bool polygons_overlap(std::span<const Point2D> p, std::span<const Point2D
   return inside(p, q[0]) || inside(q, p[0]);
 }
 
+// Can a ray from o along unit (dx, dy), at most `range` long, come within `radius` of c?
+// Without a branch but the caller's: which robots a beam passes near is as good as random
+// (in a crowd, half of them are behind a sonar), so a branch on each test mispredicts.
+inline bool ray_near_circle(Point2D o, double dx, double dy, double range, Point2D c, double radius) {
+  double vx = c.x - o.x, vy = c.y - o.y;
+  double along = vx * dx + vy * dy, across = vx * dy - vy * dx;
+  return (along >= -radius) & (along <= range + radius) & (std::abs(across) <= radius);
+}
+
 // A segment ab as a ray from `o` sees it, whatever the ray's direction: all that the
 // ray-segment test below computes from o, a and b alone. The beams of a scan share their
 // origin, so this is worked out once per segment and scan instead of once per beam; the

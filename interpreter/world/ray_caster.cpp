@@ -8,11 +8,8 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#if SPBD_VECTOR_LANES
 #include <immintrin.h>
-#define SPBD_VECTOR_WALK 1
-#else
-#define SPBD_VECTOR_WALK 0
 #endif
 
 namespace spbd::world {
@@ -228,15 +225,6 @@ struct RayCaster::Feed {
   }
 };
 
-bool RayCaster::vector_lanes_available() {
-#if SPBD_VECTOR_WALK
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2;
-#else
-  return false;
-#endif
-}
-
 void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges) const {
   // A ray or three are not worth filling the vector's lanes for.
   cast(rays, ranges, rays.size() >= 4 && vector_lanes_available() ? Lanes::Vector : Lanes::Scalar);
@@ -270,91 +258,109 @@ void RayCaster::cast_scalar(Feed& feed) const {
     }
 }
 
-#if SPBD_VECTOR_WALK
-// advance() on kGroups x 4 walks, four at a time in AVX2's four doubles: a move of each (a
-// leap, a step or the wall's crossing) by the same operations on the same operands as
-// advance(), in the same order (no fused multiply-add: the target is AVX2 alone), so the
-// same bits. A group's cells are read by one gather; the groups' moves are independent,
-// so the CPU overlaps one's wait for its cells with the others' arithmetic. A lane whose
-// walk ends is answered and refilled from the feed between moves, in plain code; a lane
-// with no ray left idles on cell (0, 0).
+#if SPBD_VECTOR_LANES
+namespace {
+
+constexpr int kGroups = 3, kVectorLanes = 4 * kGroups;
+
+// The walks of the vector lanes, an array for each of a walk's quantities, as the vectors
+// load them; a bit of `live` for each lane with a ray.
+struct VectorWalks {
+  alignas(32) double gx[kVectorLanes], gy[kVectorLanes], dx[kVectorLanes], dy[kVectorLanes];
+  alignas(32) double inv_dx[kVectorLanes], inv_dy[kVectorLanes], t[kVectorLanes], t_max[kVectorLanes];
+  alignas(32) double cx[kVectorLanes], cy[kVectorLanes], step_x[kVectorLanes], step_y[kVectorLanes];
+  alignas(32) double ahead_x[kVectorLanes], ahead_y[kVectorLanes];
+  alignas(32) double stepped[kVectorLanes], crossed_x[kVectorLanes];  // all bits set for true, as compares give
+  size_t index[kVectorLanes];
+  unsigned live = 0;
+};
+
+// advance() on the four walks of lanes [first, first + 4) at once, in AVX2's four doubles:
+// a move of each (a leap, a step, or none in a wall) by the same operations on the same
+// operands as advance(), in the same order (no fused multiply-add: the target is AVX2
+// alone), so the same bits. A lane with no ray reads the first cell; its move is unheeded.
+// Returns a bit for each lane whose walk ended (in a wall, past its reach, off the grid);
+// `walls` gets one for each in a wall.
+__attribute__((target("avx2"))) unsigned move_four(VectorWalks& w, int first, const uint8_t* field, int width, int height,
+                                                   unsigned& walls) {
+  const __m256d one = _mm256_set1_pd(1), zero = _mm256_setzero_pd(), all = _mm256_cmp_pd(zero, zero, _CMP_EQ_OQ);
+  const __m256d w_cells = _mm256_set1_pd(width), h_cells = _mm256_set1_pd(height);
+  unsigned group = w.live >> first;
+  __m256d cx = _mm256_load_pd(w.cx + first), cy = _mm256_load_pd(w.cy + first), t = _mm256_load_pd(w.t + first);
+  __m256d gx = _mm256_load_pd(w.gx + first), gy = _mm256_load_pd(w.gy + first);
+  // The cells, by four loads (a gather waits longer, Dec 15 2026).
+  alignas(16) int at[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(at), _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(cy, w_cells), cx)));
+  for (int l = 0; l < 4; ++l) at[l] = group & (1u << l) ? at[l] : 0;
+  __m256d c = _mm256_cvtepi32_pd(_mm_setr_epi32(field[at[0]], field[at[1]], field[at[2]], field[at[3]]));
+  __m256d wall = _mm256_cmp_pd(c, zero, _CMP_EQ_OQ), leap = _mm256_cmp_pd(c, one, _CMP_GT_OQ);
+  // A leap: t += c - 1, and the cell there.
+  __m256d t_leap = _mm256_add_pd(t, _mm256_sub_pd(c, one));
+  __m256d cx_leap = _mm256_floor_pd(_mm256_add_pd(gx, _mm256_mul_pd(_mm256_load_pd(w.dx + first), t_leap)));
+  __m256d cy_leap = _mm256_floor_pd(_mm256_add_pd(gy, _mm256_mul_pd(_mm256_load_pd(w.dy + first), t_leap)));
+  // A step across the nearer boundary (a tie steps along y).
+  __m256d tx = _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(cx, _mm256_load_pd(w.ahead_x + first)), gx),
+                             _mm256_load_pd(w.inv_dx + first));
+  __m256d ty = _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(cy, _mm256_load_pd(w.ahead_y + first)), gy),
+                             _mm256_load_pd(w.inv_dy + first));
+  __m256d along_x = _mm256_cmp_pd(tx, ty, _CMP_LT_OQ);
+  __m256d t_step = _mm256_blendv_pd(ty, tx, along_x);
+  __m256d cx_step = _mm256_add_pd(cx, _mm256_and_pd(along_x, _mm256_load_pd(w.step_x + first)));
+  __m256d cy_step = _mm256_add_pd(cy, _mm256_andnot_pd(along_x, _mm256_load_pd(w.step_y + first)));
+  // The move, none in a wall: the lane ends where it stands.
+  __m256d nt = _mm256_blendv_pd(_mm256_blendv_pd(t_step, t_leap, leap), t, wall);
+  __m256d ncx = _mm256_blendv_pd(_mm256_blendv_pd(cx_step, cx_leap, leap), cx, wall);
+  __m256d ncy = _mm256_blendv_pd(_mm256_blendv_pd(cy_step, cy_leap, leap), cy, wall);
+  __m256d stepped = _mm256_blendv_pd(_mm256_andnot_pd(leap, all), _mm256_load_pd(w.stepped + first), wall);
+  _mm256_store_pd(w.t + first, nt), _mm256_store_pd(w.cx + first, ncx), _mm256_store_pd(w.cy + first, ncy);
+  _mm256_store_pd(w.stepped + first, stepped);
+  _mm256_store_pd(w.crossed_x + first, _mm256_blendv_pd(along_x, _mm256_load_pd(w.crossed_x + first), wall));
+  __m256d outside = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(ncx, zero, _CMP_LT_OQ), _mm256_cmp_pd(ncx, w_cells, _CMP_GE_OQ)),
+                                 _mm256_or_pd(_mm256_cmp_pd(ncy, zero, _CMP_LT_OQ), _mm256_cmp_pd(ncy, h_cells, _CMP_GE_OQ)));
+  __m256d over = _mm256_or_pd(_mm256_cmp_pd(nt, _mm256_load_pd(w.t_max + first), _CMP_GE_OQ), outside);
+  unsigned in_wall = static_cast<unsigned>(_mm256_movemask_pd(wall));
+  walls |= in_wall << first;
+  return (in_wall | static_cast<unsigned>(_mm256_movemask_pd(_mm256_andnot_pd(wall, over)))) << first;
+}
+
+}  // namespace
+
+// The walks kVectorLanes at a time, four lanes a move (move_four()): the groups' moves
+// are independent, so the CPU overlaps one group's wait for its cells with the others'
+// arithmetic. A lane whose walk ends is answered and refilled from the feed between
+// moves, in plain code.
 __attribute__((target("avx2"))) void RayCaster::cast_vector(Feed& feed) const {
-  constexpr int kGroups = 3, kLanes = 4 * kGroups;
-  alignas(32) double gx[kLanes], gy[kLanes], dx[kLanes], dy[kLanes], inv_dx[kLanes], inv_dy[kLanes];
-  alignas(32) double t[kLanes], t_max[kLanes], cx[kLanes], cy[kLanes];
-  alignas(32) double step_x[kLanes], step_y[kLanes], ahead_x[kLanes], ahead_y[kLanes];
-  alignas(32) double stepped[kLanes], crossed_x[kLanes];  // all bits set for true, as compares give
-  size_t index[kLanes];
-  unsigned live = 0;  // a bit for each lane with a ray
+  VectorWalks w;
   auto fill = [&](int l) {
-    Walk w;
-    if (!feed.next_walk(w)) {
-      live &= ~(1u << l);
-      cx[l] = cy[l] = 0, t[l] = 0, t_max[l] = kInfinity, stepped[l] = crossed_x[l] = 0;
-      gx[l] = gy[l] = 0.5, dx[l] = 1, dy[l] = 0, inv_dx[l] = 1, inv_dy[l] = kInfinity;
-      step_x[l] = step_y[l] = 1, ahead_x[l] = ahead_y[l] = 1;
+    Walk r;
+    if (!feed.next_walk(r)) {
+      w.live &= ~(1u << l);
+      w.cx[l] = w.cy[l] = 0, w.t[l] = 0, w.t_max[l] = kInfinity, w.stepped[l] = w.crossed_x[l] = 0;  // unheeded
+      w.gx[l] = w.gy[l] = 0.5, w.dx[l] = 1, w.dy[l] = 0, w.inv_dx[l] = 1, w.inv_dy[l] = kInfinity;
+      w.step_x[l] = w.step_y[l] = 1, w.ahead_x[l] = w.ahead_y[l] = 1;
       return;
     }
-    live |= 1u << l;
-    gx[l] = w.gx, gy[l] = w.gy, dx[l] = w.dx, dy[l] = w.dy, inv_dx[l] = w.inv_dx, inv_dy[l] = w.inv_dy;
-    t[l] = w.t, t_max[l] = w.t_max, cx[l] = w.cx, cy[l] = w.cy;
-    step_x[l] = w.step_x, step_y[l] = w.step_y, ahead_x[l] = w.ahead_x, ahead_y[l] = w.ahead_y;
-    stepped[l] = crossed_x[l] = 0, index[l] = w.index;
+    w.live |= 1u << l;
+    w.gx[l] = r.gx, w.gy[l] = r.gy, w.dx[l] = r.dx, w.dy[l] = r.dy, w.inv_dx[l] = r.inv_dx, w.inv_dy[l] = r.inv_dy;
+    w.t[l] = r.t, w.t_max[l] = r.t_max, w.cx[l] = r.cx, w.cy[l] = r.cy;
+    w.step_x[l] = r.step_x, w.step_y[l] = r.step_y, w.ahead_x[l] = r.ahead_x, w.ahead_y[l] = r.ahead_y;
+    w.stepped[l] = w.crossed_x[l] = 0, w.index[l] = r.index;
   };
-  for (int l = 0; l < kLanes; ++l) fill(l);
-  const __m256d one = _mm256_set1_pd(1), zero = _mm256_setzero_pd(), all = _mm256_cmp_pd(zero, zero, _CMP_EQ_OQ);
-  const __m256d width = _mm256_set1_pd(width_), height = _mm256_set1_pd(height_);
-  while (live != 0) {
-    // One move of each group of lanes [first, first + 4): a bit of `walls` for each lane
-    // now in a wall, of `ended` for each whose walk ended (in a wall, past its reach, off
-    // the grid).
+  for (int l = 0; l < kVectorLanes; ++l) fill(l);
+  while (w.live != 0) {
     unsigned walls = 0, ended = 0;
-    for (int first = 0; first < kLanes; first += 4) {
-    __m256d vcx = _mm256_load_pd(cx + first), vcy = _mm256_load_pd(cy + first), vt = _mm256_load_pd(t + first);
-    __m256d vgx = _mm256_load_pd(gx + first), vgy = _mm256_load_pd(gy + first);
-    alignas(16) int at[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(at), _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(vcy, width), vcx)));
-    __m256d c = _mm256_cvtepi32_pd(_mm_setr_epi32(field_[at[0]], field_[at[1]], field_[at[2]], field_[at[3]]));
-    __m256d wall = _mm256_cmp_pd(c, zero, _CMP_EQ_OQ), leap = _mm256_cmp_pd(c, one, _CMP_GT_OQ);
-    // A leap: t += c - 1, and the cell there.
-    __m256d t_leap = _mm256_add_pd(vt, _mm256_sub_pd(c, one));
-    __m256d cx_leap = _mm256_floor_pd(_mm256_add_pd(vgx, _mm256_mul_pd(_mm256_load_pd(dx + first), t_leap)));
-    __m256d cy_leap = _mm256_floor_pd(_mm256_add_pd(vgy, _mm256_mul_pd(_mm256_load_pd(dy + first), t_leap)));
-    // A step across the nearer boundary (a tie steps along y).
-    __m256d tx = _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(vcx, _mm256_load_pd(ahead_x + first)), vgx),
-                               _mm256_load_pd(inv_dx + first));
-    __m256d ty = _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(vcy, _mm256_load_pd(ahead_y + first)), vgy),
-                               _mm256_load_pd(inv_dy + first));
-    __m256d along_x = _mm256_cmp_pd(tx, ty, _CMP_LT_OQ);
-    __m256d t_step = _mm256_blendv_pd(ty, tx, along_x);
-    __m256d cx_step = _mm256_add_pd(vcx, _mm256_and_pd(along_x, _mm256_load_pd(step_x + first)));
-    __m256d cy_step = _mm256_add_pd(vcy, _mm256_andnot_pd(along_x, _mm256_load_pd(step_y + first)));
-    // The move, none in a wall: the lane ends where it stands.
-    __m256d nt = _mm256_blendv_pd(_mm256_blendv_pd(t_step, t_leap, leap), vt, wall);
-    __m256d ncx = _mm256_blendv_pd(_mm256_blendv_pd(cx_step, cx_leap, leap), vcx, wall);
-    __m256d ncy = _mm256_blendv_pd(_mm256_blendv_pd(cy_step, cy_leap, leap), vcy, wall);
-    __m256d nstepped = _mm256_blendv_pd(_mm256_andnot_pd(leap, all), _mm256_load_pd(stepped + first), wall);
-    _mm256_store_pd(t + first, nt), _mm256_store_pd(cx + first, ncx), _mm256_store_pd(cy + first, ncy);
-    _mm256_store_pd(stepped + first, nstepped);
-    _mm256_store_pd(crossed_x + first, _mm256_blendv_pd(along_x, _mm256_load_pd(crossed_x + first), wall));
-    __m256d outside = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(ncx, zero, _CMP_LT_OQ), _mm256_cmp_pd(ncx, width, _CMP_GE_OQ)),
-                                   _mm256_or_pd(_mm256_cmp_pd(ncy, zero, _CMP_LT_OQ), _mm256_cmp_pd(ncy, height, _CMP_GE_OQ)));
-    __m256d over = _mm256_or_pd(_mm256_cmp_pd(nt, _mm256_load_pd(t_max + first), _CMP_GE_OQ), outside);
-    unsigned in_wall = static_cast<unsigned>(_mm256_movemask_pd(wall));
-    walls |= in_wall << first;
-    ended |= (in_wall | static_cast<unsigned>(_mm256_movemask_pd(_mm256_andnot_pd(wall, over)))) << first;
-    }
-    for (unsigned done = ended; done != 0; done &= done - 1) {
+    for (int first = 0; first < kVectorLanes; first += 4)
+      if ((w.live >> first) & 15) ended |= move_four(w, first, field_.data(), width_, height_, walls);
+    for (unsigned done = ended & w.live; done != 0; done &= done - 1) {
       int l = std::countr_zero(done);
-      if (live & (1u << l)) {
-        double end = kInfinity;  // past its reach, or off the grid
-        if (walls & (1u << l)) {  // the exact crossing into the wall, as advance() finds it
-          end = t[l];
-          if (stepped[l] != 0)
-            end = crossed_x[l] != 0 ? (cx[l] + 1 - ahead_x[l] - gx[l]) / dx[l] : (cy[l] + 1 - ahead_y[l] - gy[l]) / dy[l];
-        }
-        feed.finish(index[l], end, t_max[l]);
+      double end = kInfinity;  // past its reach, or off the grid
+      if (walls & (1u << l)) {  // the exact crossing into the wall, as advance() finds it
+        end = w.t[l];
+        if (w.stepped[l] != 0)
+          end = w.crossed_x[l] != 0 ? (w.cx[l] + 1 - w.ahead_x[l] - w.gx[l]) / w.dx[l]
+                                    : (w.cy[l] + 1 - w.ahead_y[l] - w.gy[l]) / w.dy[l];
       }
+      feed.finish(w.index[l], end, w.t_max[l]);
       fill(l);
     }
   }

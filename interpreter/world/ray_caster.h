@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "spbd/world/occupancy_grid.h"
+#include "world/lanes.h"
 
 namespace spbd::world {
 
@@ -25,11 +26,8 @@ class RayCaster {
   double cast(double x, double y, double dx, double dy, double max_range) const;
   // The same for many rays (ranges.size() == rays.size()), several walked at once.
   void cast(std::span<const RayQuery> rays, std::span<double> ranges) const;
-  // How cast() walks many rays: a move of each of eight in turn (any CPU), or four at a
-  // time by vector instructions (x86-64 with AVX2: the default where there is one). The
-  // ranges are the same, bit for bit: the same operations on the same operands.
-  enum class Lanes { Scalar, Vector };
-  static bool vector_lanes_available();
+  // How cast() walks many rays: a move of each of eight in turn (Lanes::Scalar), or four
+  // at a time by vector instructions (Lanes::Vector, the default where the CPU has them).
   void cast(std::span<const RayQuery> rays, std::span<double> ranges, Lanes lanes) const;
   // A lower bound of the distance from any point of the cell at (x, y) to the nearest
   // occupied cell (metres; large where the grid has no walls, 0 in a wall).

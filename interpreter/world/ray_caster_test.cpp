@@ -92,7 +92,7 @@ TEST(RayCaster, VectorLanesGiveTheScalarWalksRangesBitForBit) {
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> x(-6.5, 6.5), y(-5.5, 5.5), angle(-std::numbers::pi, std::numbers::pi),
       range(0.05, 9);
-  RecordProperty("vector_lanes", RayCaster::vector_lanes_available() ? "AVX2" : "none: scalar only");
+  RecordProperty("vector_lanes", vector_lanes_available() ? "AVX2" : "none: scalar only");
   size_t rays_cast = 0, hits = 0;
   for (int grid = 0; grid < 12; ++grid) {
     OccupancyGrid g = random_walls(rng, 20 + 15 * grid);
@@ -112,8 +112,8 @@ TEST(RayCaster, VectorLanesGiveTheScalarWalksRangesBitForBit) {
           for (double sy : {-d, d}) rays.push_back({cx, cy, sx, sy, range(rng)});
       }
       std::vector<double> scalar(rays.size(), -1), vector(rays.size(), -2);
-      caster.cast(rays, scalar, RayCaster::Lanes::Scalar);
-      caster.cast(rays, vector, RayCaster::Lanes::Vector);
+      caster.cast(rays, scalar, Lanes::Scalar);
+      caster.cast(rays, vector, Lanes::Vector);
       for (size_t k = 0; k < rays.size(); ++k) {
         const RayQuery& r = rays[k];
         ASSERT_EQ(std::bit_cast<uint64_t>(vector[k]), std::bit_cast<uint64_t>(scalar[k]))

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "world/fan.h"
 #include "world/geometry.h"
 #include "world/ray_caster.h"
 #include "world/worker_pool.h"
@@ -32,7 +33,8 @@ struct Simulator::RangerBeams {
   std::vector<size_t> first;     // each ranger's first beam
   std::vector<size_t> lone;      // the beams of the rangers of one beam each (sonars) ...
   std::vector<double> lone_offset;  // ... and a bound on their sensors' distance from the robot's origin
-  std::vector<RayQuery> rays;    // in the world
+  std::vector<RayQuery> rays;    // in the world ...
+  std::vector<double> dx, dy;    // ... and their directions, one array each
   std::vector<double> walls;     // range to the walls along each (cut short: at least the near hit)
   size_t near = 0;               // the first `near` of the nearby robots are in near_hits
   std::vector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max) ...
@@ -199,15 +201,6 @@ Pose2D integrate(const Pose2D& p, double v, double w, double dt) {
           normalize_angle(yaw)};
 }
 
-// Can a ray from o along unit (dx, dy), at most `range` long, come within `radius` of c?
-// Without a branch but the caller's: which robots a beam passes near is as good as random
-// (in a crowd, half of them are behind a sonar), so a branch on each test mispredicts.
-bool ray_near_circle(Point2D o, double dx, double dy, double range, Point2D c, double radius) {
-  double vx = c.x - o.x, vy = c.y - o.y;
-  double along = vx * dx + vy * dy, across = vx * dy - vy * dx;
-  return (along >= -radius) & (along <= range + radius) & (std::abs(across) <= radius);
-}
-
 robot::Bumpers bumper_at(const Pose2D& pose, Point2D contact) {
   double bearing = normalize_angle(std::atan2(contact.y - pose.y, contact.x - pose.x) - pose.yaw);
   robot::Bumpers b;
@@ -348,7 +341,7 @@ void Simulator::lay_out(RangerBeams& b, const robot::RobotDescription& d) {
     }
   }
   b.sensor_at.resize(b.first.size());
-  b.rays.resize(beam);
+  b.rays.resize(beam), b.dx.resize(beam), b.dy.resize(beam);
 }
 
 // Robot i's ranger beams with their ranges to the walls: cast again only if it has
@@ -382,11 +375,12 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
       if (s.noise.angular == 0) {
         Point2D u = b.heading[beam];
         ray.dx = robot_frame.c * u.x - robot_frame.s * u.y, ray.dy = robot_frame.s * u.x + robot_frame.c * u.y;
-        continue;
+      } else {
+        double a = at.yaw + angle_min + k * increment;
+        a += spacing * s.noise.angular * (2 * noise_uniform(i, beam, 0) - 1) * 0.5;
+        ray.dx = std::cos(a), ray.dy = std::sin(a);
       }
-      double a = at.yaw + angle_min + k * increment;
-      a += spacing * s.noise.angular * (2 * noise_uniform(i, beam, 0) - 1) * 0.5;
-      ray.dx = std::cos(a), ray.dy = std::sin(a);
+      b.dx[beam] = ray.dx, b.dy[beam] = ray.dy;
     }
     b.jittered = b.jittered || s.noise.angular != 0;
   }
@@ -551,9 +545,6 @@ namespace {
 // stays one while robots in front of the walls shorten the ranges.
 constexpr size_t kBeamBlock = 8;
 
-// Footprints of up to this many vertices are seen once per scan (robots' are boxes).
-constexpr size_t kSeenEdges = 8;
-
 void block_maxima(const double* ranges, size_t n, std::vector<double>& maxima) {
   maxima.assign((n + kBeamBlock - 1) / kBeamBlock, 0.0);
   for (size_t b = 0; b < n; ++b) maxima[b / kBeamBlock] = std::max(maxima[b / kBeamBlock], ranges[b]);
@@ -586,6 +577,8 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
   double last = angle_min + static_cast<double>(n - 1) * increment;
   bool ahead_only = angle_min >= -std::numbers::pi / 2 && last <= std::numbers::pi / 2;
   double hx = ahead_only ? std::cos(at.yaw) : 0, hy = ahead_only ? std::sin(at.yaw) : 0;
+  // The beams all start at the sensor (their rays' x and y): a fan.
+  const Fan fan{at.x, at.y, &beams.dx[first], &beams.dy[first], ranges, hit_robots};
   for (size_t k = begin; k < end; ++k) {
     const Nearby& near = nearby[k];
     if (near.distance > reach) break;
@@ -608,22 +601,10 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
     // The edges it turns toward the sensor, the origin of all these beams (a ray enters
     // before it leaves): found once, at the first beam that may hit it
     // (ray_hits_polygon for a shape of many vertices).
-    const std::vector<Point2D>& shape = robot_shapes_[j];
-    SegmentSeen seen[kSeenEdges];
-    size_t edges = 0;
-    for (int run = 0; run < count; ++run) {
-      if (nearest > longest(maxima, runs[run][0], runs[run][1])) continue;
-      for (size_t b = runs[run][0]; b <= runs[run][1]; ++b) {
-        const RayQuery& ray = beams.rays[first + b];
-        double& best = ranges[b];
-        if (nearest > best + 1e-9 || !ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, r)) continue;
-        if (edges == 0 && shape.size() <= kSeenEdges)
-          edges = polygon_faces({at.x, at.y}, shape, robot_orientation_[j], seen);
-        auto t = edges > 0 ? ray_hits_segments(seen, edges, ray.dx, ray.dy)
-                           : ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape);
-        if (t && *t < best) best = *t, hit_robots[b] = static_cast<int32_t>(j);
-      }
-    }
+    for (int run = 0; run < count; ++run)
+      if (nearest <= longest(maxima, runs[run][0], runs[run][1]))
+        hit_footprint(fan, runs[run][0], runs[run][1], c, r, nearest, robot_shapes_[j], robot_orientation_[j],
+                      static_cast<int32_t>(j));
   }
 }
 
@@ -645,8 +626,8 @@ void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch
       Point2D o{ray.x, ray.y}, c{bodies_[j].pose.x, bodies_[j].pose.y};
       if (!ray_near_circle(o, ray.dx, ray.dy, best, c, robot_radius_[j])) continue;
       const std::vector<Point2D>& shape = robot_shapes_[j];
-      SegmentSeen faces[kSeenEdges];
-      auto t = shape.size() <= kSeenEdges
+      SegmentSeen faces[kFaces];
+      auto t = shape.size() <= kFaces
                    ? ray_hits_segments(faces, polygon_faces(o, shape, robot_orientation_[j], faces), ray.dx, ray.dy)
                    : ray_hits_polygon(o, ray.dx, ray.dy, shape);
       if (t && *t < best) best = *t, hit_robots[beam] = static_cast<int32_t>(j);
