@@ -90,18 +90,24 @@ robot::Velocity wander(const robot::SensorFrame& f) {
   return {0.3, 0};
 }
 
-// One step: every robot senses (laser and sonars) and wanders, then the world steps.
-void sense_and_step(world::Simulator& sim) {
+// One step: every robot senses (laser and sonars) and wanders, then the world steps. The
+// frame is kept from robot to robot and step to step, as a playback keeps its own
+// (Robot::sense_into: its scans' storage reused).
+void sense_and_step(world::Simulator& sim, robot::SensorFrame& frame) {
   for (size_t i = 0; i < sim.robot_count(); ++i) {
     robot::Robot& r = sim.robot(i);
-    r.act(wander(r.sense()));
+    r.sense_into(frame);
+    r.act(wander(frame));
   }
   sim.step();
 }
 
 // One step with the commands unchanged: every robot senses, then the world steps.
-void sense_only_and_step(world::Simulator& sim) {
-  for (size_t i = 0; i < sim.robot_count(); ++i) benchmark::DoNotOptimize(sim.robot(i).sense());
+void sense_only_and_step(world::Simulator& sim, robot::SensorFrame& frame) {
+  for (size_t i = 0; i < sim.robot_count(); ++i) {
+    sim.robot(i).sense_into(frame);
+    benchmark::DoNotOptimize(frame);
+  }
   sim.step();
 }
 
@@ -114,9 +120,10 @@ void run_steps(benchmark::State& state, int robots, Driving driving) {
   world::Simulator sim(cave(robots), 1);
   for (size_t i = 0; i < sim.robot_count(); ++i) sim.robot(i).act({0.3, 0.2});
   uint64_t steps = 0;
+  robot::SensorFrame frame;
   for (auto _ : state) {
-    if (driving == Driving::Wander) sense_and_step(sim);
-    else sense_only_and_step(sim);
+    if (driving == Driving::Wander) sense_and_step(sim, frame);
+    else sense_only_and_step(sim, frame);
     ++steps;
   }
   double sim_seconds = static_cast<double>(steps) * sim.world().step;
@@ -140,7 +147,8 @@ BENCHMARK(BM_CaveHundredRobotsOnArcs)->Repetitions(5)->ReportAggregatesOnly(true
 // whole process (loading the world included), from getrusage.
 int report_peak_memory(int robots) {
   world::Simulator sim(cave(robots), 1);
-  for (int step = 0; step < 600; ++step) sense_and_step(sim);
+  robot::SensorFrame frame;
+  for (int step = 0; step < 600; ++step) sense_and_step(sim, frame);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   std::printf("cave, %d robot(s), 600 steps: max RSS %.1f MB\n", robots, static_cast<double>(usage.ru_maxrss) * 1024 / 1e6);
@@ -163,10 +171,11 @@ int report_digest(int robots, int steps) {
   uint64_t h = 1469598103934665603u;  // FNV-1a over 64-bit words
   auto mix = [&h](uint64_t v) { h = (h ^ v) * 1099511628211u; };
   auto mix_double = [&](double v) { mix(std::bit_cast<uint64_t>(v)); };
+  robot::SensorFrame f;
   for (int step = 0; step < steps; ++step)
     for (size_t i = 0; i < sim.robot_count(); ++i) {
       robot::Robot& r = sim.robot(i);
-      robot::SensorFrame f = r.sense();
+      r.sense_into(f);
       for (const auto& scan : f.scans)
         for (float range : scan.ranges) mix(std::bit_cast<uint32_t>(range));
       for (const auto& d : f.fiducials) mix(static_cast<uint64_t>(d.id)), mix_double(d.range), mix_double(d.bearing);

@@ -152,7 +152,7 @@ Outcome Playback::Impl::tick() {
 }
 
 void Playback::Impl::sense() {
-  frame_ = robot_.sense();
+  robot_.sense_into(frame_);  // its scans' storage reused, step after step
   now_ = frame_.time - start_time_;
   if (frame_.time > last_frame_time_) {
     last_frame_time_ = frame_.time;

@@ -109,6 +109,7 @@ class Simulator::SimRobot : public robot::Robot {
     return sim_.world_.robots[index_].description;
   }
   robot::SensorFrame sense() override { return sim_.sense(index_); }
+  void sense_into(robot::SensorFrame& frame) override { sim_.sense_into(index_, frame); }
   void act(robot::Velocity command) override { sim_.bodies_[index_].command = command; }
   // Steps the whole world: with several robots, one of them drives the clock.
   void wait(double seconds) override {
@@ -747,9 +748,8 @@ void Simulator::see_this_step(size_t i) const {
 }
 
 // Ranger `ranger` (the how-manyth of robot i's lasers and sonars) of robot i, whose
-// beams see() has followed.
-robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s, size_t ranger) const {
-  robot::RangeScan out;
+// beams see() has followed, into `out` (its storage reused).
+void Simulator::scan_into(size_t i, const robot::SensorDescription& s, size_t ranger, robot::RangeScan& out) const {
   out.sensor = s.name;
   out.mount = s.mount;
   out.range_min = s.range_min;
@@ -760,7 +760,6 @@ robot::RangeScan Simulator::scan(size_t i, const robot::SensorDescription& s, si
   const RangerBeams& beams = ranger_beams_[i];
   const float* readings = &beams.readings[beams.first[ranger]];
   out.ranges.assign(readings, readings + n);
-  return out;
 }
 
 namespace {
@@ -961,23 +960,28 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
 }
 
 robot::SensorFrame Simulator::sense(size_t i) const {
-  const Body& b = bodies_[i];
   robot::SensorFrame f;
+  sense_into(i, f);
+  return f;
+}
+
+void Simulator::sense_into(size_t i, robot::SensorFrame& f) const {
+  const Body& b = bodies_[i];
   f.time = time();
   f.odometry = b.odometry;
+  f.true_pose.reset();
   if (world_.robots[i].ground_truth) f.true_pose = b.pose;
   f.velocity = b.velocity;
   f.bumpers = b.bumpers;
   f.stalled = b.stalled;
-  const auto& sensors = world_.robots[i].description.sensors;
   const RangerBeams& beams = ranger_beams_[i];
   if (beams.rangers > 0 || beams.finders > 0) see_this_step(i);
-  f.scans.reserve(beams.rangers);
+  f.scans.resize(beams.rangers);
   size_t ranger = 0;
-  for (const auto& s : sensors)
-    if (is_ranger(s)) f.scans.push_back(scan(i, s, ranger++));
+  for (const auto& s : world_.robots[i].description.sensors)
+    if (is_ranger(s)) scan_into(i, s, ranger, f.scans[ranger]), ++ranger;
   if (beams.finders > 0) f.fiducials = beams.detections;
-  return f;
+  else f.fiducials.clear();
 }
 
 }  // namespace spbd::world

@@ -861,6 +861,40 @@ TEST(Simulator, EveryFiducialOfACrowdIsWhatTheSlowWaySees) {
   }
 }
 
+// A frame kept and sensed into again, robot after robot, is what a fresh sense() gives:
+// nothing of the robot before stays (its scans, its fiducials, its true pose).
+TEST(Simulator, AFrameSensedIntoAgainIsAFreshFrame) {
+  World w = room();
+  w.robots.push_back(pioneer_at({0, 0, 0}));
+  RobotSpec bare = pioneer_at({2, 0, std::numbers::pi});
+  bare.description.sensors.resize(1);  // the laser alone: no fiducial finder
+  bare.ground_truth = false;
+  bare.fiducial_return = 7;
+  w.robots.push_back(bare);
+  RobotSpec blind = pioneer_at({-2, 1, 0});
+  blind.description.sensors.clear();
+  w.robots.push_back(blind);
+  Simulator sim(w, 3);
+  robot::SensorFrame kept;
+  for (int step = 0; step < 3; ++step) {
+    for (size_t i : {0u, 1u, 2u, 0u}) {
+      sim.robot(i).sense_into(kept);
+      robot::SensorFrame fresh = sim.robot(i).sense();
+      EXPECT_EQ(kept.time, fresh.time);
+      EXPECT_EQ(kept.true_pose.has_value(), fresh.true_pose.has_value()) << "robot " << i;
+      ASSERT_EQ(kept.scans.size(), fresh.scans.size()) << "robot " << i;
+      for (size_t k = 0; k < kept.scans.size(); ++k) {
+        EXPECT_EQ(kept.scans[k].sensor, fresh.scans[k].sensor);
+        EXPECT_EQ(kept.scans[k].ranges, fresh.scans[k].ranges);
+      }
+      ASSERT_EQ(kept.fiducials.size(), fresh.fiducials.size()) << "robot " << i;
+      for (size_t k = 0; k < kept.fiducials.size(); ++k) EXPECT_EQ(kept.fiducials[k].id, fresh.fiducials[k].id);
+    }
+    EXPECT_FALSE(sim.robot(0).sense().fiducials.empty());  // robot 0 sees robot 1's marker: the check is not empty
+    sim.step();
+  }
+}
+
 TEST(SimulatorThreads, OneThreadUnlessTheWorldAsksForMore) {
   World w = room();
   w.robots.push_back(pioneer_at({0, 0, 0}));

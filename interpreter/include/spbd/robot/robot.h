@@ -110,6 +110,9 @@ class Robot {
   virtual const RobotDescription& description() const = 0;
   // The latest sensor frame.
   virtual SensorFrame sense() = 0;
+  // The same, into `frame`, whose storage a backend may reuse: a loop that senses every
+  // step keeps one frame instead of allocating its scans afresh (the simulator does).
+  virtual void sense_into(SensorFrame& frame) { frame = sense(); }
   // Commands a velocity; the backend holds it within the robot's limits until the next call.
   virtual void act(Velocity command) = 0;
   // Lets `seconds` of robot time pass: the simulator steps its world, a real robot sleeps.

@@ -64,6 +64,7 @@ class Simulator {
   struct Nearby;
   struct Scratch;
   robot::SensorFrame sense(size_t robot_index) const;
+  void sense_into(size_t robot_index, robot::SensorFrame& frame) const;
   void see_this_step(size_t robot_index) const;
   void see_all() const;
   void see_one(size_t robot_index, Scratch& scratch) const;
@@ -72,7 +73,7 @@ class Simulator {
   void find_nearby(size_t robot_index, Scratch& scratch) const;
   void see(size_t robot_index, Scratch& scratch) const;
   void read(size_t robot_index) const;
-  robot::RangeScan scan(size_t robot_index, const robot::SensorDescription& sensor, size_t ranger) const;
+  void scan_into(size_t robot_index, const robot::SensorDescription& sensor, size_t ranger, robot::RangeScan& out) const;
   void add_objects(RangerBeams& beams, const Scratch& scratch, size_t first_beam, size_t count) const;
   void cut_at_near_robots(RangerBeams& beams, Scratch& scratch) const;
   void add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D sensor_at, double angle_min, double increment,
