@@ -208,6 +208,21 @@ struct RayCaster::Feed {
     if (ray.x != from.x || ray.y != from.y) from = caster.origin_of(ray.x, ray.y), free_leap = from.free_leap();
     return free_leap >= ray.max_range * caster.inv_resolution_;
   }
+  // The next ray if it needs a walk from a point on the grid, not started (the walk's
+  // first move is its start's leap); nullptr if there is none or it is from elsewhere
+  // (next_walk() tells).
+  const RayQuery* next_from_grid() {
+    for (; next < rays.size(); ++next) {
+      const RayQuery& ray = rays[next];
+      if (!short_of_walls(ray)) {
+        if (!from.inside) return nullptr;
+        ++next;
+        return &ray;
+      }
+      ranges[next] = ray.max_range;
+    }
+    return nullptr;
+  }
   // The next ray that needs a walk, started in w; false when there is none.
   bool next_walk(Walk& w) {
     for (; next < rays.size(); ++next) {
@@ -328,10 +343,23 @@ __attribute__((target("avx2"))) unsigned move_four(VectorWalks& w, int first, co
 // The walks kVectorLanes at a time, four lanes a move (move_four()): the groups' moves
 // are independent, so the CPU overlaps one group's wait for its cells with the others'
 // arithmetic. A lane whose walk ends is answered and refilled from the feed between
-// moves, in plain code.
+// moves, in plain code. A ray from a point on the grid (nearly all) starts in its
+// origin's cell, and the lane takes start()'s first leap as its first move (advance()'s,
+// the same arithmetic): setting a lane up is then a few stores.
 __attribute__((target("avx2"))) void RayCaster::cast_vector(Feed& feed) const {
   VectorWalks w;
   auto fill = [&](int l) {
+    // From the grid: the origin's cell, nothing walked.
+    if (const RayQuery* ray = feed.next_from_grid()) {
+      const double dx = ray->dx, dy = ray->dy;
+      w.live |= 1u << l;
+      w.gx[l] = feed.from.gx, w.gy[l] = feed.from.gy, w.dx[l] = dx, w.dy[l] = dy;
+      w.inv_dx[l] = dx != 0 ? 1 / dx : kInfinity, w.inv_dy[l] = dy != 0 ? 1 / dy : kInfinity;
+      w.t[l] = 0, w.t_max[l] = ray->max_range * inv_resolution_, w.cx[l] = feed.from.cx, w.cy[l] = feed.from.cy;
+      w.step_x[l] = dx < 0 ? -1 : 1, w.step_y[l] = dy < 0 ? -1 : 1, w.ahead_x[l] = dx >= 0, w.ahead_y[l] = dy >= 0;
+      w.stepped[l] = w.crossed_x[l] = 0, w.index[l] = static_cast<size_t>(ray - feed.rays.data());
+      return;
+    }
     Walk r;
     if (!feed.next_walk(r)) {
       w.live &= ~(1u << l);
