@@ -356,7 +356,9 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Feed& feed) const {
       w.gx[l] = feed.from.gx, w.gy[l] = feed.from.gy, w.dx[l] = dx, w.dy[l] = dy;
       w.inv_dx[l] = dx != 0 ? 1 / dx : kInfinity, w.inv_dy[l] = dy != 0 ? 1 / dy : kInfinity;
       w.t[l] = 0, w.t_max[l] = ray->max_range * inv_resolution_, w.cx[l] = feed.from.cx, w.cy[l] = feed.from.cy;
-      w.step_x[l] = dx < 0 ? -1 : 1, w.step_y[l] = dy < 0 ? -1 : 1, w.ahead_x[l] = dx >= 0, w.ahead_y[l] = dy >= 0;
+      // Signs by arithmetic, not branches: the beams of a scan point every way.
+      int back_x = dx < 0, back_y = dy < 0;
+      w.step_x[l] = 1 - 2 * back_x, w.step_y[l] = 1 - 2 * back_y, w.ahead_x[l] = 1 - back_x, w.ahead_y[l] = 1 - back_y;
       w.stepped[l] = w.crossed_x[l] = 0, w.index[l] = static_cast<size_t>(ray - feed.rays.data());
       return;
     }
