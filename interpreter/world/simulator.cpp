@@ -181,8 +181,32 @@ robot::Robot* Simulator::find_robot(const std::string& name) {
 // Uniform in [0, 1), from the raw bits: the same on every standard library.
 double Simulator::uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
 
+// A robot's move of this step, planned before the robots move in turn: its velocities,
+// its pose and footprint if nothing stops it, and the wall or object that would (which
+// the other robots' moves do not change).
+struct Simulator::Move {
+  double v = 0, w = 0;
+  Pose2D next;
+  std::vector<Point2D> footprint;  // at `next` (kept: no allocation a move)
+  Point2D centre;                  // of the footprint's bounding box ...
+  double half_diagonal = 0;        // ... and half its diagonal
+  bool moving = false;
+  int blocker = kFree;             // kFree, kWall, or the object's index
+  size_t robot_hit = 0;            // the robot in the way, if none of those
+  Point2D contact;
+  static constexpr int kFree = -2, kWall = -1;
+};
+
+// The objects move, then the robots in turn, each stopped by walls, objects and the
+// robots as they stand (those before it have moved). Walls and objects are tried for all
+// robots first, on the pool's threads if there are several (they read the world as it
+// is and write only their own robot's move).
 void Simulator::step() {
   for (size_t i = 0; i < world_.objects.size(); ++i) move_object(i);
+  moves_.resize(bodies_.size());
+  if (pool_ && bodies_.size() > 1) pool_->run(bodies_.size(), [this](size_t i, unsigned) { plan_move(i); });
+  else
+    for (size_t i = 0; i < bodies_.size(); ++i) plan_move(i);
   for (size_t i = 0; i < bodies_.size(); ++i) move_robot(i);
   ++steps_;
 }
@@ -215,36 +239,44 @@ robot::Bumpers bumper_at(const Pose2D& pose, Point2D contact) {
 
 }  // namespace
 
-void Simulator::move_robot(size_t i) {
-  Body& b = bodies_[i];
+// Robot i's move within its limits, and the wall or object in its way if any.
+void Simulator::plan_move(size_t i) {
+  const Body& b = bodies_[i];
+  Move& m = moves_[i];
   const robot::MotionLimits& lim = world_.robots[i].description.limits;
   double dt = world_.step;
   double v_target = std::clamp(b.command.linear, -lim.max_linear, lim.max_linear);
   double w_target = std::clamp(b.command.angular, -lim.max_angular, lim.max_angular);
-  double v = approach(b.velocity.linear, v_target, lim.max_linear_accel * dt);
-  double w = approach(b.velocity.angular, w_target, lim.max_angular_accel * dt);
-  Pose2D next = integrate(b.pose, v, w, dt);
-  std::string with;
-  Point2D contact;
+  m.v = approach(b.velocity.linear, v_target, lim.max_linear_accel * dt);
+  m.w = approach(b.velocity.angular, w_target, lim.max_angular_accel * dt);
+  m.next = integrate(b.pose, m.v, m.w, dt);
   const auto& footprint = world_.robots[i].description.footprint;
-  std::vector<Point2D>& moved = moved_shape_;  // where the footprint would be (kept: no allocation a move)
-  moved.resize(footprint.size());
-  for (size_t k = 0; k < footprint.size(); ++k) moved[k] = to_world(next, footprint[k]);
-  if ((v != 0 || w != 0) && blocked(i, moved, with, contact)) {
+  m.footprint.resize(footprint.size());
+  for (size_t k = 0; k < footprint.size(); ++k) m.footprint[k] = to_world(m.next, footprint[k]);
+  m.moving = m.v != 0 || m.w != 0;
+  m.blocker = Move::kFree;
+  if (m.moving) find_blocker(m);
+}
+
+void Simulator::move_robot(size_t i) {
+  Body& b = bodies_[i];
+  Move& m = moves_[i];
+  double dt = world_.step;
+  if (m.moving && (m.blocker != Move::kFree || blocked_by_robot(i, m))) {
     // A collision stops the robot where it was; the bumper on that side is pressed.
-    b.bumpers = bumper_at(b.pose, contact);
-    if (!b.stalled) collisions_.push_back({time() + dt, world_.robots[i].description.name, with, b.pose});
+    b.bumpers = bumper_at(b.pose, m.contact);
+    if (!b.stalled) collisions_.push_back({time() + dt, world_.robots[i].description.name, blocker_name(m), b.pose});
     b.stalled = true;
     b.velocity = {0, 0};
     return;
   }
-  if (v != 0 || w != 0) b.bumpers = {}, b.stalled = false;
-  b.pose = next;
-  robot_shapes_[i].swap(moved);
-  b.velocity = {v, w};
+  if (m.moving) b.bumpers = {}, b.stalled = false;
+  b.pose = m.next;
+  robot_shapes_[i].swap(m.footprint);
+  b.velocity = {m.v, m.w};
   // Stage's odometry: each motion integrated with a fixed error fraction per axis.
   const OdometryError& e = b.integration_error;
-  b.odometry = integrate(b.odometry, v * (1 + e.x), w * (1 + e.yaw), dt);
+  b.odometry = integrate(b.odometry, m.v * (1 + e.x), m.w * (1 + e.yaw), dt);
 }
 
 void Simulator::move_object(size_t i) {
@@ -279,14 +311,17 @@ void Simulator::move_object(size_t i) {
   for (const auto& s : o.shapes) object_shapes_[i].push_back(transform(p, s));
 }
 
-bool Simulator::blocked(size_t self, const std::vector<Point2D>& fp, std::string& with, Point2D& contact) const {
+// The wall or object (obstacle_return) that move m's footprint overlaps, if any, into
+// m.blocker and m.contact; and the footprint's bounding box, for blocked_by_robot().
+void Simulator::find_blocker(Move& m) const {
   const OccupancyGrid& g = world_.grid;
+  const std::vector<Point2D>& fp = m.footprint;
   double min_x = fp[0].x, max_x = fp[0].x, min_y = fp[0].y, max_y = fp[0].y;
   for (Point2D p : fp) min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x), min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
-  double cx = (min_x + max_x) / 2, cy = (min_y + max_y) / 2;
-  double half_diag = std::hypot(max_x - min_x, max_y - min_y) / 2;
-  // The clearance holds from anywhere in the cell of (cx, cy); a cell's margin for rounding.
-  if (rays_->caster.clearance(cx, cy) <= half_diag + g.resolution()) {
+  m.centre = {(min_x + max_x) / 2, (min_y + max_y) / 2};
+  m.half_diagonal = std::hypot(max_x - min_x, max_y - min_y) / 2;
+  // The clearance holds from anywhere in the cell of the centre; a cell's margin for rounding.
+  if (rays_->caster.clearance(m.centre.x, m.centre.y) <= m.half_diagonal + g.resolution()) {
     for (int y = g.cell_y(min_y); y <= g.cell_y(max_y); ++y)
       for (int x = g.cell_x(min_x); x <= g.cell_x(max_x); ++x) {
         if (!g.occupied(x, y)) continue;
@@ -294,9 +329,9 @@ bool Simulator::blocked(size_t self, const std::vector<Point2D>& fp, std::string
         double x0 = g.origin_x() + x * r, y0 = g.origin_y() + y * r;
         Point2D cell[4] = {{x0, y0}, {x0 + r, y0}, {x0 + r, y0 + r}, {x0, y0 + r}};
         if (polygons_overlap(fp, cell)) {
-          with = "wall";
-          contact = {g.origin_x() + (x + 0.5) * r, g.origin_y() + (y + 0.5) * r};
-          return true;
+          m.blocker = Move::kWall;
+          m.contact = {g.origin_x() + (x + 0.5) * r, g.origin_y() + (y + 0.5) * r};
+          return;
         }
       }
   }
@@ -304,24 +339,35 @@ bool Simulator::blocked(size_t self, const std::vector<Point2D>& fp, std::string
     if (!world_.objects[i].obstacle_return) continue;
     for (const auto& shape : object_shapes_[i])
       if (polygons_overlap(fp, shape)) {
-        with = world_.objects[i].name;
-        contact = {object_poses_[i].x, object_poses_[i].y};
-        return true;
+        m.blocker = static_cast<int>(i);
+        m.contact = {object_poses_[i].x, object_poses_[i].y};
+        return;
       }
   }
-  Point2D centre{cx, cy};
+}
+
+// Does robot `self`'s move m overlap another robot where it stands now? If so, m.blocker
+// is kFree still, and m.contact is that robot's position (blocker_name() names it).
+bool Simulator::blocked_by_robot(size_t self, Move& m) const {
   for (size_t j = 0; j < bodies_.size(); ++j) {
     if (j == self) continue;
     const Pose2D& o = bodies_[j].pose;
-    double dx = o.x - centre.x, dy = o.y - centre.y, limit = half_diag + robot_radius_[j] + 1e-9;
+    double dx = o.x - m.centre.x, dy = o.y - m.centre.y, limit = m.half_diagonal + robot_radius_[j] + 1e-9;
     if (dx * dx + dy * dy > limit * limit) continue;
-    if (polygons_overlap(fp, robot_shapes_[j])) {
-      with = world_.robots[j].description.name;
-      contact = {bodies_[j].pose.x, bodies_[j].pose.y};
+    if (polygons_overlap(m.footprint, robot_shapes_[j])) {
+      m.contact = {bodies_[j].pose.x, bodies_[j].pose.y};
+      m.robot_hit = j;
       return true;
     }
   }
   return false;
+}
+
+// What stopped move m: "wall", an object's name or a robot's.
+std::string Simulator::blocker_name(const Move& m) const {
+  if (m.blocker == Move::kWall) return "wall";
+  if (m.blocker >= 0) return world_.objects[static_cast<size_t>(m.blocker)].name;
+  return world_.robots[m.robot_hit].description.name;
 }
 
 // What of a robot's beams never changes, found at its first scan: each ranger's first

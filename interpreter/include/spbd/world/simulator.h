@@ -56,10 +56,13 @@ class Simulator {
  private:
   class SimRobot;
   struct Body;
+  struct Move;
+  void plan_move(size_t i);
   void move_robot(size_t i);
   void move_object(size_t i);
-  bool blocked(size_t robot_index, const std::vector<Point2D>& footprint, std::string& with,
-               Point2D& contact) const;
+  void find_blocker(Move& move) const;
+  bool blocked_by_robot(size_t robot_index, Move& move) const;
+  std::string blocker_name(const Move& move) const;
   struct RangerBeams;
   struct Nearby;
   struct Scratch;
@@ -97,7 +100,7 @@ class Simulator {
   std::vector<std::unique_ptr<SimRobot>> robots_;
   std::vector<Body> bodies_;              // robots' moving state
   std::vector<std::vector<Point2D>> robot_shapes_;  // footprints in the world, this step
-  std::vector<Point2D> moved_shape_;                // a footprint where move_robot would put it
+  std::vector<Move> moves_;               // each robot's of this step, planned on any thread
   std::vector<double> robot_radius_;      // of a circle about each robot's origin holding it
   std::vector<double> robot_orientation_; // its footprint's: +1 or -1 if convex (either way round), else 0
   double largest_robot_radius_ = 0;
