@@ -71,6 +71,10 @@ struct Simulator::Scratch {
   };
   std::vector<uint32_t> sector_start, sector_robots, sector_fill;
   std::vector<Span> sector_spans;
+  // The markers a finder may see, nothing but walls known to hide them: the rays to them
+  // (to 0.3 m short) and the walls' ranges along them.
+  std::vector<RayQuery> marker_rays;
+  std::vector<double> marker_walls;
 };
 
 namespace {
@@ -856,10 +860,10 @@ void Simulator::file_by_direction(Point2D at, double farthest, Point2D ahead, do
     for (int n = 0; n <= span.more; ++n) robots[fill[(span.first + n) & (kSectors - 1)]++] = span.robot;
 }
 
-// Is anything (a wall, an object but `skip_object`, a robot but `skip_robot`) along the
-// ray from `o` in direction `angle` nearer than `limit`?
+// Is a robot but `skip_robot` or an object but `skip_object` along the ray from `o` in
+// direction `angle` nearer than `limit`? (The walls are the caller's to try.)
 // Robots first, nearest first: those filed in that direction if `filed`
-// (file_by_direction()), else every nearby one; then objects, then the walls.
+// (file_by_direction()), else every nearby one; then objects.
 bool Simulator::occluded(Point2D o, double dx, double dy, double angle, double limit, double beyond, int skip_object,
                          int skip_robot, bool filed, const Scratch& scratch) const {
   if (limit <= 0) return false;
@@ -888,7 +892,7 @@ bool Simulator::occluded(Point2D o, double dx, double dy, double angle, double l
     for (const auto& shape : object_shapes_[k])
       if (auto t = ray_hits_polygon(o, dx, dy, shape); t && *t < limit) return true;
   }
-  return rays_->caster.cast(o.x, o.y, dx, dy, limit) < limit;  // walked no farther than needed
+  return false;
 }
 
 // A scan of this step (its rays, their ranges before noise and the robots they end on)
@@ -974,6 +978,10 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   ScanView scan = scan_from(i, at);
   int tried = 0;
   bool filed = false;
+  // The walls are tried last, for all the markers nothing else hides at once: the rays
+  // walked together (RayCaster's lanes) rather than one by one.
+  std::vector<RayQuery>& walls_to = scratch.marker_rays;
+  walls_to.clear();
   auto consider = [&](Pose2D target, int id, int skip_object, int skip_robot) {
     if (id <= 0) return;  // nothing to see: no square root for each robot without a marker
     double dx = target.x - at.x, dy = target.y - at.y;
@@ -997,11 +1005,19 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
     double rx = target.x - robot_pose.x, ry = target.y - robot_pose.y;
     double id_range = s.id_range_max > 0 ? s.id_range_max : s.range_max;
     out.push_back({range <= id_range ? id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - robot_pose.yaw)});
+    walls_to.push_back({at.x, at.y, ux, uy, std::max(limit, 0.0)});  // limit <= 0: nothing can hide it
   };
   for (size_t k = 0; k < world_.objects.size(); ++k)
     consider(object_poses_[k], world_.objects[k].fiducial_return, static_cast<int>(k), -1);
   for (size_t j = 0; j < bodies_.size(); ++j)
     if (j != i) consider(bodies_[j].pose, world_.robots[j].fiducial_return, -1, static_cast<int>(j));
+  std::vector<double>& walls = scratch.marker_walls;
+  walls.resize(walls_to.size());
+  rays_->caster.cast(walls_to, walls);
+  size_t seen = 0;
+  for (size_t k = 0; k < out.size(); ++k)  // walked no farther than needed: a wall nearer than the limit hides it
+    if (!(walls[k] < walls_to[k].max_range)) out[seen++] = out[k];
+  out.resize(seen);
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.range < b.range; });
 }
 
