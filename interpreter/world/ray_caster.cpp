@@ -283,8 +283,7 @@ constexpr int kGroups = 3, kVectorLanes = 4 * kGroups;
 struct VectorWalks {
   alignas(32) double gx[kVectorLanes], gy[kVectorLanes], dx[kVectorLanes], dy[kVectorLanes];
   alignas(32) double inv_dx[kVectorLanes], inv_dy[kVectorLanes], t[kVectorLanes], t_max[kVectorLanes];
-  alignas(32) double cx[kVectorLanes], cy[kVectorLanes], step_x[kVectorLanes], step_y[kVectorLanes];
-  alignas(32) double ahead_x[kVectorLanes], ahead_y[kVectorLanes];
+  alignas(32) double cx[kVectorLanes], cy[kVectorLanes];
   alignas(32) double stepped[kVectorLanes], crossed_x[kVectorLanes];  // all bits set for true, as compares give
   size_t index[kVectorLanes];
   unsigned live = 0;
@@ -303,25 +302,31 @@ __attribute__((target("avx2"))) unsigned move_four(VectorWalks& w, int first, co
   unsigned group = w.live >> first;
   __m256d cx = _mm256_load_pd(w.cx + first), cy = _mm256_load_pd(w.cy + first), t = _mm256_load_pd(w.t + first);
   __m256d gx = _mm256_load_pd(w.gx + first), gy = _mm256_load_pd(w.gy + first);
-  // The cells, by four loads (a gather waits longer, Dec 15 2026).
+  __m256d dx = _mm256_load_pd(w.dx + first), dy = _mm256_load_pd(w.dy + first);
+  // The cells, by four loads (a gather waits longer, Dec 15 2026); cell 0 for a lane
+  // without a ray.
   alignas(16) int at[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(at), _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(cy, w_cells), cx)));
-  for (int l = 0; l < 4; ++l) at[l] = group & (1u << l) ? at[l] : 0;
+  __m128i live = _mm_cmpgt_epi32(_mm_and_si128(_mm_set1_epi32(static_cast<int>(group)), _mm_setr_epi32(1, 2, 4, 8)),
+                                 _mm_setzero_si128());
+  __m128i index = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(cy, w_cells), cx));
+  _mm_store_si128(reinterpret_cast<__m128i*>(at), _mm_and_si128(index, live));
   __m256d c = _mm256_cvtepi32_pd(_mm_setr_epi32(field[at[0]], field[at[1]], field[at[2]], field[at[3]]));
   __m256d wall = _mm256_cmp_pd(c, zero, _CMP_EQ_OQ), leap = _mm256_cmp_pd(c, one, _CMP_GT_OQ);
   // A leap: t += c - 1, and the cell there.
   __m256d t_leap = _mm256_add_pd(t, _mm256_sub_pd(c, one));
-  __m256d cx_leap = _mm256_floor_pd(_mm256_add_pd(gx, _mm256_mul_pd(_mm256_load_pd(w.dx + first), t_leap)));
-  __m256d cy_leap = _mm256_floor_pd(_mm256_add_pd(gy, _mm256_mul_pd(_mm256_load_pd(w.dy + first), t_leap)));
-  // A step across the nearer boundary (a tie steps along y).
-  __m256d tx = _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(cx, _mm256_load_pd(w.ahead_x + first)), gx),
-                             _mm256_load_pd(w.inv_dx + first));
-  __m256d ty = _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(cy, _mm256_load_pd(w.ahead_y + first)), gy),
-                             _mm256_load_pd(w.inv_dy + first));
+  __m256d cx_leap = _mm256_floor_pd(_mm256_add_pd(gx, _mm256_mul_pd(dx, t_leap)));
+  __m256d cy_leap = _mm256_floor_pd(_mm256_add_pd(gy, _mm256_mul_pd(dy, t_leap)));
+  // A step across the nearer boundary (a tie steps along y): ahead 1 where the ray goes
+  // up an axis (or along none), else 0; the step 1 or -1 (advance()'s ahead and step).
+  __m256d ahead_x = _mm256_and_pd(_mm256_cmp_pd(dx, zero, _CMP_GE_OQ), one);
+  __m256d ahead_y = _mm256_and_pd(_mm256_cmp_pd(dy, zero, _CMP_GE_OQ), one);
+  __m256d tx = _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(cx, ahead_x), gx), _mm256_load_pd(w.inv_dx + first));
+  __m256d ty = _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(cy, ahead_y), gy), _mm256_load_pd(w.inv_dy + first));
   __m256d along_x = _mm256_cmp_pd(tx, ty, _CMP_LT_OQ);
   __m256d t_step = _mm256_blendv_pd(ty, tx, along_x);
-  __m256d cx_step = _mm256_add_pd(cx, _mm256_and_pd(along_x, _mm256_load_pd(w.step_x + first)));
-  __m256d cy_step = _mm256_add_pd(cy, _mm256_andnot_pd(along_x, _mm256_load_pd(w.step_y + first)));
+  __m256d step_x = _mm256_sub_pd(_mm256_add_pd(ahead_x, ahead_x), one), step_y = _mm256_sub_pd(_mm256_add_pd(ahead_y, ahead_y), one);
+  __m256d cx_step = _mm256_add_pd(cx, _mm256_and_pd(along_x, step_x));
+  __m256d cy_step = _mm256_add_pd(cy, _mm256_andnot_pd(along_x, step_y));
   // The move, none in a wall: the lane ends where it stands.
   __m256d nt = _mm256_blendv_pd(_mm256_blendv_pd(t_step, t_leap, leap), t, wall);
   __m256d ncx = _mm256_blendv_pd(_mm256_blendv_pd(cx_step, cx_leap, leap), cx, wall);
@@ -348,7 +353,7 @@ __attribute__((target("avx2"))) unsigned move_four(VectorWalks& w, int first, co
 // the same arithmetic): setting a lane up is then a few stores.
 __attribute__((target("avx2"))) void RayCaster::cast_vector(Feed& feed) const {
   VectorWalks w;
-  auto fill = [&](int l) {
+  auto fill = [&](int l) __attribute__((always_inline)) {
     // From the grid: the origin's cell, nothing walked.
     if (const RayQuery* ray = feed.next_from_grid()) {
       const double dx = ray->dx, dy = ray->dy;
@@ -356,9 +361,6 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Feed& feed) const {
       w.gx[l] = feed.from.gx, w.gy[l] = feed.from.gy, w.dx[l] = dx, w.dy[l] = dy;
       w.inv_dx[l] = dx != 0 ? 1 / dx : kInfinity, w.inv_dy[l] = dy != 0 ? 1 / dy : kInfinity;
       w.t[l] = 0, w.t_max[l] = ray->max_range * inv_resolution_, w.cx[l] = feed.from.cx, w.cy[l] = feed.from.cy;
-      // Signs by arithmetic, not branches: the beams of a scan point every way.
-      int back_x = dx < 0, back_y = dy < 0;
-      w.step_x[l] = 1 - 2 * back_x, w.step_y[l] = 1 - 2 * back_y, w.ahead_x[l] = 1 - back_x, w.ahead_y[l] = 1 - back_y;
       w.stepped[l] = w.crossed_x[l] = 0, w.index[l] = static_cast<size_t>(ray - feed.rays.data());
       return;
     }
@@ -367,13 +369,11 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Feed& feed) const {
       w.live &= ~(1u << l);
       w.cx[l] = w.cy[l] = 0, w.t[l] = 0, w.t_max[l] = kInfinity, w.stepped[l] = w.crossed_x[l] = 0;  // unheeded
       w.gx[l] = w.gy[l] = 0.5, w.dx[l] = 1, w.dy[l] = 0, w.inv_dx[l] = 1, w.inv_dy[l] = kInfinity;
-      w.step_x[l] = w.step_y[l] = 1, w.ahead_x[l] = w.ahead_y[l] = 1;
       return;
     }
     w.live |= 1u << l;
     w.gx[l] = r.gx, w.gy[l] = r.gy, w.dx[l] = r.dx, w.dy[l] = r.dy, w.inv_dx[l] = r.inv_dx, w.inv_dy[l] = r.inv_dy;
     w.t[l] = r.t, w.t_max[l] = r.t_max, w.cx[l] = r.cx, w.cy[l] = r.cy;
-    w.step_x[l] = r.step_x, w.step_y[l] = r.step_y, w.ahead_x[l] = r.ahead_x, w.ahead_y[l] = r.ahead_y;
     w.stepped[l] = w.crossed_x[l] = 0, w.index[l] = r.index;
   };
   for (int l = 0; l < kVectorLanes; ++l) fill(l);
@@ -387,8 +387,8 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Feed& feed) const {
       if (walls & (1u << l)) {  // the exact crossing into the wall, as advance() finds it
         end = w.t[l];
         if (w.stepped[l] != 0)
-          end = w.crossed_x[l] != 0 ? (w.cx[l] + 1 - w.ahead_x[l] - w.gx[l]) / w.dx[l]
-                                    : (w.cy[l] + 1 - w.ahead_y[l] - w.gy[l]) / w.dy[l];
+          end = w.crossed_x[l] != 0 ? (w.cx[l] + 1 - (w.dx[l] >= 0) - w.gx[l]) / w.dx[l]
+                                    : (w.cy[l] + 1 - (w.dy[l] >= 0) - w.gy[l]) / w.dy[l];
       }
       feed.finish(w.index[l], end, w.t_max[l]);
       fill(l);
