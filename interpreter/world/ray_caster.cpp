@@ -58,7 +58,7 @@ RayCaster::RayCaster(const OccupancyGrid& grid)
     : grid_(&grid), width_(grid.width()), height_(grid.height()), inv_resolution_(1.0 / grid.resolution()) {
   if (width_ == 0 || height_ == 0) return;
   cv::Mat distance = distance_to_walls(grid);
-  field_.resize(static_cast<size_t>(width_) * static_cast<size_t>(height_));
+  field_.resize(static_cast<size_t>(width_) * static_cast<size_t>(height_) + 3);
   bool any_wall = grid.occupied_count() > 0;
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x) {
@@ -303,14 +303,14 @@ __attribute__((target("avx2"))) unsigned move_four(VectorWalks& w, int first, co
   __m256d cx = _mm256_load_pd(w.cx + first), cy = _mm256_load_pd(w.cy + first), t = _mm256_load_pd(w.t + first);
   __m256d gx = _mm256_load_pd(w.gx + first), gy = _mm256_load_pd(w.gy + first);
   __m256d dx = _mm256_load_pd(w.dx + first), dy = _mm256_load_pd(w.dy + first);
-  // The cells, by four loads (a gather waits longer, Dec 15 2026); cell 0 for a lane
-  // without a ray.
-  alignas(16) int at[4];
+  // The cells, by one gather of four bytes each (the field has three bytes to spare at
+  // its end; as fast as four loads, in fewer instructions, Dec 15 2026); cell 0 for a
+  // lane without a ray.
   __m128i live = _mm_cmpgt_epi32(_mm_and_si128(_mm_set1_epi32(static_cast<int>(group)), _mm_setr_epi32(1, 2, 4, 8)),
                                  _mm_setzero_si128());
-  __m128i index = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(cy, w_cells), cx));
-  _mm_store_si128(reinterpret_cast<__m128i*>(at), _mm_and_si128(index, live));
-  __m256d c = _mm256_cvtepi32_pd(_mm_setr_epi32(field[at[0]], field[at[1]], field[at[2]], field[at[3]]));
+  __m128i index = _mm_and_si128(_mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(cy, w_cells), cx)), live);
+  __m128i cells = _mm_i32gather_epi32(reinterpret_cast<const int*>(field), index, 1);
+  __m256d c = _mm256_cvtepi32_pd(_mm_and_si128(cells, _mm_set1_epi32(0xff)));
   __m256d wall = _mm256_cmp_pd(c, zero, _CMP_EQ_OQ), leap = _mm256_cmp_pd(c, one, _CMP_GT_OQ);
   // A leap: t += c - 1, and the cell there.
   __m256d t_leap = _mm256_add_pd(t, _mm256_sub_pd(c, one));

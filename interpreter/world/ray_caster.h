@@ -48,7 +48,8 @@ class RayCaster {
   int width_ = 0, height_ = 0;
   double inv_resolution_ = 0;  // 1 / the grid's resolution, divided once
   // Per cell: 0 in a wall, else 1 + the whole cells a ray may leap from anywhere in the
-  // cell without entering a wall (at most 254): one byte a cell, to stay in cache.
+  // cell without entering a wall (at most 254): one byte a cell, to stay in cache; and
+  // three bytes more, for the vector walk's four-byte reads of the last cell.
   std::vector<uint8_t> field_;
 };
 
