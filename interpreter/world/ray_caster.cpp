@@ -324,7 +324,8 @@ __attribute__((target("avx2"))) unsigned move_four(VectorWalks& w, int first, co
   __m256d ty = _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(cy, ahead_y), gy), _mm256_load_pd(w.inv_dy + first));
   __m256d along_x = _mm256_cmp_pd(tx, ty, _CMP_LT_OQ);
   __m256d t_step = _mm256_blendv_pd(ty, tx, along_x);
-  __m256d step_x = _mm256_sub_pd(_mm256_add_pd(ahead_x, ahead_x), one), step_y = _mm256_sub_pd(_mm256_add_pd(ahead_y, ahead_y), one);
+  __m256d step_x = _mm256_sub_pd(_mm256_add_pd(ahead_x, ahead_x), one);
+  __m256d step_y = _mm256_sub_pd(_mm256_add_pd(ahead_y, ahead_y), one);
   __m256d cx_step = _mm256_add_pd(cx, _mm256_and_pd(along_x, step_x));
   __m256d cy_step = _mm256_add_pd(cy, _mm256_andnot_pd(along_x, step_y));
   // The move, none in a wall: the lane ends where it stands.
