@@ -271,13 +271,15 @@ function showRobot(robot, mode, outcome) {
   const p = robot.pose;
   const where = `t=${robot.time.toFixed(1)} s  (${p.x.toFixed(2)}, ${p.y.toFixed(2)}, ${Math.round(p.a)}°)`;
   const said = running ? `${mode}: ${robot.task || ''}` : (outcome || '').trim();
-  showStatus(`${said}   ${where}`, /^(failed|error|timed)/.test(said));
+  showStatus(said, /^(failed|error|timed)/.test(said), where);
 }
 
-function showStatus(text, bad) {
-  $('status').textContent = text;
+function showStatus(said, bad, where = '') {
+  $('said').textContent = said;
+  $('where').textContent = where;
   $('status').classList.toggle('bad', !!bad);
 }
+$('status').addEventListener('click', () => $('status').classList.toggle('whole'));
 
 // The trace says which step plays: its place in the text (file:line:col).
 function follow(trace) {

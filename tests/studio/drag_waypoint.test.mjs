@@ -18,8 +18,19 @@ test('DragAWaypoint', { timeout: 60000 }, async () => {
   try {
     const page = await browser.page(studio.address);
     const cdp = await browser.context.newCDPSession(page);
+    const idle = await page.locator('#map').boundingBox();
     await page.locator('#demo').tap();
     await until(page, () => window.studio.mode === 'demonstrating');
+    // The status now says a long thing; the map must not move under the finger for it.
+    assert.deepEqual(await page.locator('#map').boundingBox(), idle, await page.locator('#status').textContent());
+    // Cut short, and whole while touched once, with where the robot is kept in view.
+    const cut = () => page.evaluate(() => { const e = document.getElementById('said'); return e.scrollWidth > e.clientWidth; });
+    assert.ok(await cut(), 'the long status is cut short');
+    await page.locator('#status').tap();
+    assert.ok(!await cut(), 'touched, the status shows all of it');
+    assert.match(await page.locator('#where').textContent(), /^t=/);
+    await page.locator('#status').tap();
+    assert.deepEqual(await page.locator('#map').boundingBox(), idle);
     for (const [x, y] of TAPPED) {
       const at = await onMap(page, x, y);
       await page.touchscreen.tap(at.x, at.y);
