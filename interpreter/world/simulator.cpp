@@ -150,6 +150,8 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
       ranger_beams_.back().finders += s.kind == robot::SensorDescription::Kind::Fiducial;
     }
     largest_robot_radius_ = std::max(largest_robot_radius_, radius);
+    // A move's chord is no longer than its arc, |v| dt; and a little for rounding.
+    farthest_move_ = std::max(farthest_move_, spec.description.limits.max_linear * world_.step * (1 + 1e-9));
   }
   for (const WorldObject& o : world_.objects) {
     double radius = 0;
@@ -196,7 +198,8 @@ struct Simulator::Move {
   double half_diagonal = 0;        // ... and half its diagonal
   bool moving = false;
   int blocker = kFree;             // kFree, kWall, or the object's index
-  size_t robot_hit = 0;            // the robot in the way, if none of those
+  std::vector<uint32_t> near;      // if none: the robots that may be in the way, in order
+  size_t robot_hit = 0;            // the robot in the way, if any
   Point2D contact;
   static constexpr int kFree = -2, kWall = -1;
 };
@@ -208,6 +211,8 @@ struct Simulator::Move {
 void Simulator::step() {
   for (size_t i = 0; i < world_.objects.size(); ++i) move_object(i);
   moves_.resize(bodies_.size());
+  starts_.resize(bodies_.size());
+  for (size_t i = 0; i < bodies_.size(); ++i) starts_[i] = {bodies_[i].pose.x, bodies_[i].pose.y};
   if (pool_ && bodies_.size() > 1) pool_->run(bodies_.size(), [this](size_t i, unsigned) { plan_move(i); });
   else
     for (size_t i = 0; i < bodies_.size(); ++i) plan_move(i);
@@ -259,14 +264,28 @@ void Simulator::plan_move(size_t i) {
   for (size_t k = 0; k < footprint.size(); ++k) m.footprint[k] = to_world(m.next, footprint[k]);
   m.moving = m.v != 0 || m.w != 0;
   m.blocker = Move::kFree;
+  m.near.clear();
   if (m.moving) find_blocker(m);
+  if (m.moving && m.blocker == Move::kFree) find_robots_near(i, m);
+}
+
+// The robots that move m of robot `self` might overlap when it is made (those before it
+// having moved by then), in order: every robot whose origin is near enough as the step
+// began, allowing for the farthest a robot moves in a step. blocked_by_robot() tries
+// these alone, and finds what trying every robot would.
+void Simulator::find_robots_near(size_t self, Move& m) const {
+  double reach = m.half_diagonal + largest_robot_radius_ + farthest_move_ + 1e-6, limit = reach * reach;
+  for (size_t j = 0; j < starts_.size(); ++j) {
+    double dx = starts_[j].x - m.centre.x, dy = starts_[j].y - m.centre.y;
+    if (dx * dx + dy * dy <= limit && j != self) m.near.push_back(static_cast<uint32_t>(j));
+  }
 }
 
 void Simulator::move_robot(size_t i) {
   Body& b = bodies_[i];
   Move& m = moves_[i];
   double dt = world_.step;
-  if (m.moving && (m.blocker != Move::kFree || blocked_by_robot(i, m))) {
+  if (m.moving && (m.blocker != Move::kFree || blocked_by_robot(m))) {
     // A collision stops the robot where it was; the bumper on that side is pressed.
     b.bumpers = bumper_at(b.pose, m.contact);
     if (!b.stalled) collisions_.push_back({time() + dt, world_.robots[i].description.name, blocker_name(m), b.pose});
@@ -350,11 +369,11 @@ void Simulator::find_blocker(Move& m) const {
   }
 }
 
-// Does robot `self`'s move m overlap another robot where it stands now? If so, m.blocker
-// is kFree still, and m.contact is that robot's position (blocker_name() names it).
-bool Simulator::blocked_by_robot(size_t self, Move& m) const {
-  for (size_t j = 0; j < bodies_.size(); ++j) {
-    if (j == self) continue;
+// Does move m overlap another robot where it stands now (of those in m.near, the first)?
+// If so, m.blocker is kFree still, and m.contact is that robot's position (blocker_name()
+// names it).
+bool Simulator::blocked_by_robot(Move& m) const {
+  for (uint32_t j : m.near) {
     const Pose2D& o = bodies_[j].pose;
     double dx = o.x - m.centre.x, dy = o.y - m.centre.y, limit = m.half_diagonal + robot_radius_[j] + 1e-9;
     if (dx * dx + dy * dy > limit * limit) continue;

@@ -110,6 +110,33 @@ TEST(Simulator, ACollisionStopsTheRobotAndPressesTheFrontBumper) {
   EXPECT_FALSE(r.sense().bumpers.any());
 }
 
+// Robots driving at each other, each moving in turn: none moves into where another has
+// just gone, and each stops against the other, naming it. The first to move in a step
+// closes the gap before the second is tried, so the second must see it where it now is
+// (fast robots: each goes farther in a step than their bounding circles allow).
+TEST(Simulator, RobotsDrivingAtEachOtherStopWithoutOverlappingAndNameEachOther) {
+  for (double gap : {0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3}) {
+    World w = room();
+    RobotSpec a = instant(pioneer_at({-gap, 0, 0})), b = instant(pioneer_at({gap, 0.02, std::numbers::pi}));
+    a.description.name = "a", b.description.name = "b";
+    a.description.limits.max_linear = b.description.limits.max_linear = 4;
+    w.robots = {a, b};
+    Simulator sim(w, 1);
+    sim.robot(0).act({4, 0});
+    sim.robot(1).act({4, 0});
+    for (int step = 0; step < 40; ++step) {
+      sim.step();
+      auto at = [&](size_t i) { return transform(sim.true_pose(i), w.robots[i].description.footprint); };
+      ASSERT_FALSE(polygons_overlap(at(0), at(1))) << "gap " << gap << ", step " << step;
+    }
+    ASSERT_EQ(sim.collisions().size(), 2u) << gap;
+    EXPECT_EQ(sim.collisions()[0].with, sim.collisions()[0].robot == "a" ? "b" : "a");
+    EXPECT_EQ(sim.collisions()[1].with, sim.collisions()[1].robot == "a" ? "b" : "a");
+    EXPECT_TRUE(sim.robot(0).sense().bumpers.front);
+    EXPECT_TRUE(sim.robot(1).sense().bumpers.front);
+  }
+}
+
 TEST(Simulator, LaserRangesMatchTheGeometryOfTheRoom) {
   World w = room(0.02);
   w.robots.push_back(pioneer_at({0, 0, 0}));

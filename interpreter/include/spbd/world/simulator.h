@@ -61,7 +61,8 @@ class Simulator {
   void move_robot(size_t i);
   void move_object(size_t i);
   void find_blocker(Move& move) const;
-  bool blocked_by_robot(size_t robot_index, Move& move) const;
+  void find_robots_near(size_t robot_index, Move& move) const;
+  bool blocked_by_robot(Move& move) const;
   std::string blocker_name(const Move& move) const;
   struct RangerBeams;
   struct Nearby;
@@ -101,6 +102,8 @@ class Simulator {
   std::vector<Body> bodies_;              // robots' moving state
   std::vector<std::vector<Point2D>> robot_shapes_;  // footprints in the world, this step
   std::vector<Move> moves_;               // each robot's of this step, planned on any thread
+  std::vector<Point2D> starts_;           // each robot's origin as this step began
+  double farthest_move_ = 0;              // the farthest a robot's origin goes in a step
   std::vector<double> robot_radius_;      // of a circle about each robot's origin holding it
   std::vector<double> robot_orientation_; // its footprint's: +1 or -1 if convex (either way round), else 0
   double largest_robot_radius_ = 0;
