@@ -339,6 +339,15 @@ __attribute__((target("avx2"))) unsigned move_four(VectorWalks& w, int first, co
   __m256d outside = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(ncx, zero, _CMP_LT_OQ), _mm256_cmp_pd(ncx, w_cells, _CMP_GE_OQ)),
                                  _mm256_or_pd(_mm256_cmp_pd(ncy, zero, _CMP_LT_OQ), _mm256_cmp_pd(ncy, h_cells, _CMP_GE_OQ)));
   __m256d over = _mm256_or_pd(_mm256_cmp_pd(nt, _mm256_load_pd(w.t_max + first), _CMP_GE_OQ), outside);
+  // The cells of the next move, asked for now: by then the other groups have moved, and
+  // they are in cache (a lane that ended may ask for one off the grid: a prefetch of
+  // any address is harmless).
+  __m128i next = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(ncy, w_cells), ncx));
+  const char* cells_at = reinterpret_cast<const char*>(field);
+  _mm_prefetch(cells_at + _mm_cvtsi128_si32(next), _MM_HINT_T0);
+  _mm_prefetch(cells_at + _mm_extract_epi32(next, 1), _MM_HINT_T0);
+  _mm_prefetch(cells_at + _mm_extract_epi32(next, 2), _MM_HINT_T0);
+  _mm_prefetch(cells_at + _mm_extract_epi32(next, 3), _MM_HINT_T0);
   unsigned in_wall = static_cast<unsigned>(_mm256_movemask_pd(wall));
   walls |= in_wall << first;
   return (in_wall | static_cast<unsigned>(_mm256_movemask_pd(_mm256_andnot_pd(wall, over)))) << first;
