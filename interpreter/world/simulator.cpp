@@ -42,11 +42,10 @@ struct Simulator::RangerBeams {
   std::vector<double> range_max; // each beam's ranger's
   size_t rangers = 0;            // how many lasers and sonars the robot has
   size_t finders = 0;            // and fiducial finders
-  std::vector<robot::FiducialDetection> detections;  // its (last) finder's, at step seen_at
-  std::vector<double> seen;      // every beam's range, before noise, at step seen_at ...
+  std::vector<robot::FiducialDetection> detections;  // its (last) finder's, at step seen_at_[robot]
+  std::vector<double> seen;      // every beam's range, before noise, at that step ...
   std::vector<int32_t> seen_robots;  // ... and the robot whose footprint it ends on (-1: a wall, an object, none)
   std::vector<float> readings;   // and its reading, with noise
-  uint64_t seen_at = UINT64_MAX; // none yet
 };
 
 // Another robot within reach of the one sensing, and its distance from that robot.
@@ -164,12 +163,19 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
   }
   for (size_t i = 0; i < world_.objects.size(); ++i)
     for (const auto& s : world_.objects[i].shapes) object_shapes_[i].push_back(transform(object_poses_[i], s));
+  seen_at_ = std::make_unique<std::atomic<uint64_t>[]>(bodies_.size());
+  for (size_t i = 0; i < bodies_.size(); ++i) seen_at_[i].store(UINT64_MAX, std::memory_order_relaxed);  // none yet
   unsigned threads = std::max(1u, world_.threads);
   scratch_.resize(threads);
   if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
 }
 
-Simulator::~Simulator() = default;
+Simulator::~Simulator() {
+  try {
+    settle();
+  } catch (...) {  // a failure of sensing no one waits for any more
+  }
+}
 
 unsigned Simulator::threads() const { return pool_ ? pool_->threads() : 1; }
 
@@ -209,6 +215,7 @@ struct Simulator::Move {
 // robots first, on the pool's threads if there are several (they read the world as it
 // is and write only their own robot's move).
 void Simulator::step() {
+  settle();
   for (size_t i = 0; i < world_.objects.size(); ++i) move_object(i);
   moves_.resize(bodies_.size());
   starts_.resize(bodies_.size());
@@ -218,6 +225,7 @@ void Simulator::step() {
     for (size_t i = 0; i < bodies_.size(); ++i) plan_move(i);
   for (size_t i = 0; i < bodies_.size(); ++i) move_robot(i);
   ++steps_;
+  see_ahead();
 }
 
 namespace {
@@ -792,26 +800,63 @@ void Simulator::see_one(size_t i, Scratch& scratch) const {
   }
   for (const auto& s : world_.robots[i].description.sensors)  // the last finder's, as a frame has one list
     if (s.kind == robot::SensorDescription::Kind::Fiducial) find_fiducials(i, s, scratch, beams.detections);
-  beams.seen_at = steps_;
+  seen_at_[i].store(steps_, std::memory_order_release);  // all of it written before
 }
+
+// The robots with sensors whose readings of this step are not found yet, into to_see_.
+void Simulator::list_unseen() const {
+  to_see_.clear();
+  for (size_t i = 0; i < ranger_beams_.size(); ++i)
+    if ((ranger_beams_[i].rangers > 0 || ranger_beams_[i].finders > 0) && !seen_this_step(i)) to_see_.push_back(i);
+}
+
+bool Simulator::seen_this_step(size_t i) const { return seen_at_[i].load(std::memory_order_acquire) == steps_; }
 
 // Every robot's readings and fiducials of this step, on the pool's threads: nothing else
 // runs meanwhile (sense() waits), and nothing a step changes is written, so each robot's
 // are as if it had sensed alone. to_see_ is written before the run and only read during it.
 void Simulator::see_all() const {
-  to_see_.clear();
-  for (size_t i = 0; i < ranger_beams_.size(); ++i)
-    if ((ranger_beams_[i].rangers > 0 || ranger_beams_[i].finders > 0) && ranger_beams_[i].seen_at != steps_)
-      to_see_.push_back(i);
+  list_unseen();
   if (to_see_.size() == 1) return see_one(to_see_[0], scratch_[0]);  // not worth waking the pool
   pool_->run(to_see_.size(), [this](size_t item, unsigned worker) { see_one(to_see_[item], scratch_[worker]); });
 }
 
+// With several threads, once a step in which the robots sensed is over, the next step's
+// readings are found at once in the background, while the caller goes on (reads its
+// frames, decides, acts): each robot's sense() waits for its own alone. A step that was
+// not sensed starts none, so a world stepped without sensing does no sensing.
+void Simulator::see_ahead() {
+  if (!pool_ || sensed_at_ + 1 != steps_) return;
+  list_unseen();
+  if (to_see_.size() < 2) return;
+  pool_->post(to_see_.size(), [this](size_t item, unsigned worker) { see_one(to_see_[item], scratch_[worker]); });
+}
+
+// Waits for the readings found in the background, if any: before the world changes.
+void Simulator::settle() const {
+  if (pool_ && pool_->posted()) pool_->finish();
+}
+
 // Robot i's readings and fiducials of this step: found once a step (the world does not
-// change between steps); with several threads, every robot's at its first sense() of
-// the step.
+// change between steps); with several threads, every robot's at once, at its first
+// sense() of the step or in the background (see_ahead()). Waiting for robot i's there,
+// this thread does the robots not yet taken.
 void Simulator::see_this_step(size_t i) const {
-  if (ranger_beams_[i].seen_at == steps_) return;
+  sensed_at_ = steps_;
+  if (seen_this_step(i)) return;
+  if (pool_ && pool_->posted()) {
+    while (!seen_this_step(i)) {
+      if (pool_->take_one()) continue;
+      if (pool_->idle()) {  // done, and robot i's not among them: a job failed (finish() says)
+        pool_->finish();
+        break;
+      }
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();  // another thread has it in hand
+#endif
+    }
+    if (seen_this_step(i)) return;
+  }
   if (pool_) see_all();
   else see_one(i, scratch_[0]);
 }

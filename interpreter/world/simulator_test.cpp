@@ -704,13 +704,15 @@ robot::Velocity wander(const robot::SensorFrame& f) {
 }
 
 // Every frame of the crowd wandering for `steps` steps, as bits, and where each robot
-// ended; robots sense in `order` (each once a step, the ones in `twice` again after).
+// ended; robots sense in `order` (each once a step, the ones in `twice` again after), on
+// every step but those that `unsensed` picks (none sense then; the commands stay).
 struct CrowdRun {
   std::vector<uint64_t> bits;
   size_t collisions = 0;
 };
 
-CrowdRun run_crowd(unsigned threads, int steps, const std::vector<size_t>& order, const std::vector<size_t>& twice = {}) {
+CrowdRun run_crowd(unsigned threads, int steps, const std::vector<size_t>& order, const std::vector<size_t>& twice = {},
+                   bool (*unsensed)(int step) = nullptr) {
   Simulator sim(crowd(threads), 11);
   EXPECT_EQ(sim.threads(), threads);
   CrowdRun run;
@@ -723,6 +725,10 @@ CrowdRun run_crowd(unsigned threads, int steps, const std::vector<size_t>& order
                                      static_cast<uint64_t>(f.bumpers.front | f.bumpers.back << 1 | f.stalled << 2)});
   };
   for (int step = 0; step < steps; ++step) {
+    if (unsensed && unsensed(step)) {
+      sim.step();
+      continue;
+    }
     for (size_t i : order) {
       robot::SensorFrame f = sim.robot(i).sense();
       keep(f);
@@ -762,6 +768,19 @@ TEST(SimulatorThreads, ARobotSensesTheSameWhicheverAsksFirstAndHowOften) {
   EXPECT_TRUE(one.bits == three.bits);
   CrowdRun alone = run_crowd(1, 30, {12}), alone_on_two = run_crowd(2, 30, {12});
   EXPECT_TRUE(alone.bits == alone_on_two.bits);
+}
+
+// Once a step whose robots sensed is over, the next step's readings are found in the
+// background: steps stepped without sensing (whose readings are then found for nothing,
+// or not at all) leave every later frame as it is on one thread.
+TEST(SimulatorThreads, StepsWithoutSensingBetweenSensedOnesChangeNothing) {
+  auto unsensed = [](int step) { return step % 5 == 2 || step % 5 == 3 || step % 7 == 6; };
+  CrowdRun one = run_crowd(1, 60, all_robots(30), {}, unsensed);
+  EXPECT_GT(one.collisions, 0u);
+  for (unsigned threads : {2u, 3u}) {
+    CrowdRun many = run_crowd(threads, 60, all_robots(30), {}, unsensed);
+    EXPECT_TRUE(many.bits == one.bits) << threads << " threads sensed otherwise";
+  }
 }
 
 // Every beam of every robot, seen the slow way: each ray on its own against the walls

@@ -3,6 +3,7 @@
 #include "world/worker_pool.h"
 
 #include <chrono>
+#include <stdexcept>
 
 namespace spbd::world {
 
@@ -33,15 +34,34 @@ WorkerPool::WorkerPool(unsigned threads) {
     workers_.emplace_back([this, w](std::stop_token stop) { work(stop, w); });
 }
 
-// The jthreads are asked to stop and joined (start_ waits on their stop tokens).
-WorkerPool::~WorkerPool() = default;
+// A job posted is finished first (its exception, if any, goes nowhere); then the jthreads
+// are asked to stop and joined (start_ waits on their stop tokens).
+WorkerPool::~WorkerPool() {
+  if (!posted()) return;
+  try {
+    finish();
+  } catch (...) {
+  }
+}
 
 void WorkerPool::run(size_t items, const std::function<void(size_t, unsigned)>& job) {
+  start(items, &job);
+  finish();
+}
+
+void WorkerPool::post(size_t items, std::function<void(size_t, unsigned)> job) {
+  if (job_) throw std::logic_error("WorkerPool: a job was posted before the last one was finished");
+  posted_job_ = std::move(job);
+  start(items, &posted_job_);
+}
+
+void WorkerPool::start(size_t items, const std::function<void(size_t, unsigned)>* job) {
+  if (job_) throw std::logic_error("WorkerPool: a job was started before the last one was finished");
   {
     // The job is set under the lock the workers take to see the new generation, so
     // they read it, and the counter reset, after it was written.
     std::lock_guard lock(mutex_);
-    job_ = &job, items_ = items, error_ = nullptr;
+    job_ = job, items_ = items, error_ = nullptr;
     next_.store(0, std::memory_order_relaxed);
     busy_ = static_cast<unsigned>(workers_.size());
     working_.store(busy_, std::memory_order_relaxed);
@@ -49,6 +69,20 @@ void WorkerPool::run(size_t items, const std::function<void(size_t, unsigned)>& 
     posted_.store(generation_, std::memory_order_release);
   }
   start_.notify_all();
+}
+
+bool WorkerPool::take_one() {
+  size_t item = next_.fetch_add(1, std::memory_order_relaxed);
+  if (item >= items_) return false;
+  take(item, 0);
+  return true;
+}
+
+bool WorkerPool::idle() const {
+  return next_.load(std::memory_order_relaxed) >= items_ && working_.load(std::memory_order_acquire) == 0;
+}
+
+void WorkerPool::finish() {
   take_items(0);
   spin_until([this] { return working_.load(std::memory_order_acquire) == 0; });
   std::unique_lock lock(mutex_);
@@ -56,6 +90,7 @@ void WorkerPool::run(size_t items, const std::function<void(size_t, unsigned)>& 
   // happens before this wait returns.
   done_.wait(lock, [this] { return busy_ == 0; });
   job_ = nullptr;
+  posted_job_ = nullptr;
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
@@ -76,13 +111,15 @@ void WorkerPool::work(std::stop_token stop, unsigned worker) {
 }
 
 void WorkerPool::take_items(unsigned worker) {
-  for (size_t item; (item = next_.fetch_add(1, std::memory_order_relaxed)) < items_;) {
-    try {
-      (*job_)(item, worker);
-    } catch (...) {
-      std::lock_guard lock(mutex_);
-      if (!error_) error_ = std::current_exception();
-    }
+  for (size_t item; (item = next_.fetch_add(1, std::memory_order_relaxed)) < items_;) take(item, worker);
+}
+
+void WorkerPool::take(size_t item, unsigned worker) {
+  try {
+    (*job_)(item, worker);
+  } catch (...) {
+    std::lock_guard lock(mutex_);
+    if (!error_) error_ = std::current_exception();
   }
 }
 

@@ -1,5 +1,6 @@
 // A small pool of threads that run the items of one job at a time: the simulator's
-// sensing of many robots in parallel (Stage's worldfile `threads`).
+// sensing of many robots in parallel (Stage's worldfile `threads`), while the caller
+// waits or, for a job posted, goes on.
 #pragma once
 
 #include <atomic>
@@ -32,9 +33,22 @@ class WorkerPool {
   // exception a job throws is thrown here once all are done.
   void run(size_t items, const std::function<void(size_t item, unsigned worker)>& job);
 
+  // A job run in the background: post() hands its items to the pool's threads and
+  // returns at once; meanwhile the caller may take items too (take_one(), as worker 0),
+  // and it must finish() before it posts or runs another job (or the pool goes), which
+  // does the items left and waits for the rest, as run() does.
+  void post(size_t items, std::function<void(size_t item, unsigned worker)> job);
+  bool take_one();       // the next item not yet taken, done here; false if none is left
+  bool idle() const;     // every item is done (finish() may still throw a job's exception)
+  void finish();
+  bool posted() const { return job_ != nullptr; }
+
  private:
+  void start(size_t items, const std::function<void(size_t, unsigned)>* job);
+  void wait();
   void work(std::stop_token stop, unsigned worker);
   void take_items(unsigned worker);
+  void take(size_t item, unsigned worker);
 
   std::mutex mutex_;
   std::condition_variable_any start_;  // a new job (generation_ moved on), or stop
@@ -42,6 +56,7 @@ class WorkerPool {
   uint64_t generation_ = 0;
   unsigned busy_ = 0;                  // workers of the pool still on this job
   const std::function<void(size_t, unsigned)>* job_ = nullptr;
+  std::function<void(size_t, unsigned)> posted_job_;  // post()'s, kept until it is finished
   size_t items_ = 0;
   std::atomic<size_t> next_{0};        // the next item to take
   // Mirrors of generation_ and busy_ to spin on, briefly, before sleeping on the

@@ -2,6 +2,7 @@
 // Each simulated robot is a robot::Robot (the fake robot of playback's tests).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -23,8 +24,10 @@ struct CollisionEvent {
 };
 
 // Sensing may run on several threads (world.threads, Stage's `threads`): at a step's
-// first sense() every robot's ranges are found at once, each robot's by one thread; the
-// frames are the same bit for bit whatever the number of threads.
+// first sense() every robot's ranges are found at once, each robot's by one thread, and
+// once a step whose robots sensed is over, the next step's are found in the background
+// while the caller goes on; the frames are the same bit for bit whatever the number of
+// threads.
 class Simulator {
  public:
   Simulator(World world, uint64_t seed);
@@ -70,7 +73,11 @@ class Simulator {
   robot::SensorFrame sense(size_t robot_index) const;
   void sense_into(size_t robot_index, robot::SensorFrame& frame) const;
   void see_this_step(size_t robot_index) const;
+  bool seen_this_step(size_t robot_index) const;
+  void list_unseen() const;
   void see_all() const;
+  void see_ahead();
+  void settle() const;
   void see_one(size_t robot_index, Scratch& scratch) const;
   const RangerBeams& ranger_beams(size_t robot_index, Scratch& scratch) const;
   static void lay_out(RangerBeams& beams, const robot::RobotDescription& robot);
@@ -121,7 +128,11 @@ class Simulator {
   // scratch a thread (the robots and objects near the one it senses); the threads.
   mutable std::vector<RangerBeams> ranger_beams_;
   mutable std::vector<Scratch> scratch_;
-  mutable std::vector<size_t> to_see_;  // the robots see_all() hands out
+  mutable std::vector<size_t> to_see_;  // the robots see_all() or see_ahead() hands out
+  // The step of each robot's readings (UINT64_MAX: none yet), written by the thread that
+  // found them once they are; and the last step in which any robot sensed.
+  mutable std::unique_ptr<std::atomic<uint64_t>[]> seen_at_;
+  mutable uint64_t sensed_at_ = UINT64_MAX;
   std::unique_ptr<WorkerPool> pool_;    // none for one thread
 };
 
