@@ -135,6 +135,8 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
     b.integration_error = {(2 * uniform() - 1) * spec.odometry_error.x, (2 * uniform() - 1) * spec.odometry_error.y,
                            (2 * uniform() - 1) * spec.odometry_error.yaw};
     bodies_.push_back(b);
+    positions_.push_back({b.pose.x, b.pose.y});
+    marker_ids_.push_back(spec.fiducial_return);
     robot_shapes_.push_back(transform(b.pose, spec.description.footprint));
     double radius = 0;  // from the footprint itself: a description's radius may be unset
     for (Point2D p : spec.description.footprint) radius = std::max(radius, std::hypot(p.x, p.y));
@@ -218,8 +220,6 @@ void Simulator::step() {
   settle();
   for (size_t i = 0; i < world_.objects.size(); ++i) move_object(i);
   moves_.resize(bodies_.size());
-  starts_.resize(bodies_.size());
-  for (size_t i = 0; i < bodies_.size(); ++i) starts_[i] = {bodies_[i].pose.x, bodies_[i].pose.y};
   if (pool_ && bodies_.size() > 1) pool_->run(bodies_.size(), [this](size_t i, unsigned) { plan_move(i); });
   else
     for (size_t i = 0; i < bodies_.size(); ++i) plan_move(i);
@@ -283,8 +283,8 @@ void Simulator::plan_move(size_t i) {
 // these alone, and finds what trying every robot would.
 void Simulator::find_robots_near(size_t self, Move& m) const {
   double reach = m.half_diagonal + largest_robot_radius_ + farthest_move_ + 1e-6, limit = reach * reach;
-  for (size_t j = 0; j < starts_.size(); ++j) {
-    double dx = starts_[j].x - m.centre.x, dy = starts_[j].y - m.centre.y;
+  for (size_t j = 0; j < positions_.size(); ++j) {  // where the robots are before any moves
+    double dx = positions_[j].x - m.centre.x, dy = positions_[j].y - m.centre.y;
     if (dx * dx + dy * dy <= limit && j != self) m.near.push_back(static_cast<uint32_t>(j));
   }
 }
@@ -303,6 +303,7 @@ void Simulator::move_robot(size_t i) {
   }
   if (m.moving) b.bumpers = {}, b.stalled = false;
   b.pose = m.next;
+  positions_[i] = {b.pose.x, b.pose.y};
   robot_shapes_[i].swap(m.footprint);
   b.velocity = {m.v, m.w};
   // Stage's odometry: each motion integrated with a fixed error fraction per axis.
@@ -541,7 +542,7 @@ void Simulator::find_nearby(size_t i, Scratch& scratch) const {
   everyone.resize(order.size());
   for (size_t k = 0; k < order.size(); ++k) {
     uint32_t j = order[k];
-    double dx = bodies_[j].pose.x - at.x, dy = bodies_[j].pose.y - at.y;
+    double dx = positions_[j].x - at.x, dy = positions_[j].y - at.y;
     everyone[k] = {j, std::sqrt(dx * dx + dy * dy), dx * dx + dy * dy};
   }
   sort_by_distance(everyone);
@@ -662,7 +663,7 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
     if (near.distance > reach) break;
     size_t j = near.index;
     double r = robot_radius_[j];
-    Point2D c{bodies_[j].pose.x, bodies_[j].pose.y};
+    Point2D c = positions_[j];
     double vx = c.x - at.x, vy = c.y - at.y, d2 = vx * vx + vy * vy;
     if (ahead_only && vx * hx + vy * hy < -r - 1e-9) continue;
     size_t runs[3][2] = {{0, n - 1}};
@@ -701,7 +702,7 @@ void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch
     double beyond = beams.lone_offset[m] + largest_robot_radius_;
     for (size_t k = begin; k < end && nearby[k].distance <= best + beyond; ++k) {
       size_t j = nearby[k].index;
-      Point2D o{ray.x, ray.y}, c{bodies_[j].pose.x, bodies_[j].pose.y};
+      Point2D o{ray.x, ray.y}, c = positions_[j];
       if (!ray_near_circle(o, ray.dx, ray.dy, best, c, robot_radius_[j])) continue;
       const std::vector<Point2D>& shape = robot_shapes_[j];
       SegmentSeen faces[kFaces];
@@ -902,7 +903,7 @@ void Simulator::file_by_direction(Point2D at, double farthest, Point2D ahead, do
   spans.clear();
   for (size_t k = 0; k < nearby.size() && nearby[k].distance <= farthest; ++k) {
     size_t j = nearby[k].index;
-    double vx = bodies_[j].pose.x - at.x, vy = bodies_[j].pose.y - at.y, d2 = vx * vx + vy * vy, r = robot_radius_[j];
+    double vx = positions_[j].x - at.x, vy = positions_[j].y - at.y, d2 = vx * vx + vy * vy, r = robot_radius_[j];
     // Wholly behind a field of view of at most half a turn: it hides nothing in it.
     if (fov <= std::numbers::pi && vx * ahead.x + vy * ahead.y < -r - 1e-9) continue;
     int first = 0, more = kSectors - 1;
@@ -934,7 +935,7 @@ bool Simulator::occluded(Point2D o, double dx, double dy, double angle, double l
   auto hides = [&](const Nearby& near) {
     size_t j = near.index;
     if (static_cast<int>(j) == skip_robot) return false;
-    if (!ray_near_circle(o, dx, dy, limit, {bodies_[j].pose.x, bodies_[j].pose.y}, robot_radius_[j])) return false;
+    if (!ray_near_circle(o, dx, dy, limit, positions_[j], robot_radius_[j])) return false;
     auto t = ray_hits_polygon(o, dx, dy, robot_shapes_[j]);
     return t && *t < limit;
   };
@@ -1017,7 +1018,7 @@ bool Simulator::hidden_in_scan(const ScanView& scan, double ux, double uy, doubl
   int32_t m = scan.robots[k];
   if (m < 0 || m != scan.robots[k + 1] || m == target || robot_orientation_[m] == 0) return false;
   // The scan's point outside the robot's circle, so outside its footprint: hits are entries.
-  double cx = bodies_[m].pose.x - a.x, cy = bodies_[m].pose.y - a.y, r = robot_radius_[m];
+  double cx = positions_[m].x - a.x, cy = positions_[m].y - a.y, r = robot_radius_[m];
   if (cx * cx + cy * cy <= r * r * (1 + kMargin)) return false;
   return std::max(scan.seen[k], scan.seen[k + 1]) < limit - kMargin * (1 + limit);
 }
@@ -1046,7 +1047,7 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   // walked together (RayCaster's lanes) rather than one by one.
   std::vector<RayQuery>& walls_to = scratch.marker_rays;
   walls_to.clear();
-  auto consider = [&](Pose2D target, int id, int skip_object, int skip_robot) {
+  auto consider = [&](Point2D target, int id, int skip_object, int skip_robot) {
     if (id <= 0) return;  // nothing to see: no square root for each robot without a marker
     double dx = target.x - at.x, dy = target.y - at.y;
     // Surely behind a field of view of at most half a turn (a margin: a lattice puts
@@ -1072,9 +1073,17 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
     walls_to.push_back({at.x, at.y, ux, uy, std::max(limit, 0.0)});  // limit <= 0: nothing can hide it
   };
   for (size_t k = 0; k < world_.objects.size(); ++k)
-    consider(object_poses_[k], world_.objects[k].fiducial_return, static_cast<int>(k), -1);
-  for (size_t j = 0; j < bodies_.size(); ++j)
-    if (j != i) consider(bodies_[j].pose, world_.robots[j].fiducial_return, -1, static_cast<int>(j));
+    consider({object_poses_[k].x, object_poses_[k].y}, world_.objects[k].fiducial_return, static_cast<int>(k), -1);
+  // Robots without a marker, surely out of range (a margin far wider than rounding) or
+  // behind (consider()'s test) are passed over here, in a tight loop; consider() decides
+  // the rest.
+  double reach2 = s.range_max * s.range_max * (1 + 1e-9);
+  for (size_t j = 0; j < positions_.size(); ++j) {
+    double dx = positions_[j].x - at.x, dy = positions_[j].y - at.y;
+    bool behind = edge >= 0 && dx * hx + dy * hy < -1e-9 * (std::abs(dx) + std::abs(dy));
+    if (marker_ids_[j] > 0 && j != i && !behind && dx * dx + dy * dy <= reach2)
+      consider(positions_[j], marker_ids_[j], -1, static_cast<int>(j));
+  }
   std::vector<double>& walls = scratch.marker_walls;
   walls.resize(walls_to.size());
   rays_->caster.cast(walls_to, walls);

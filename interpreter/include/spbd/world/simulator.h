@@ -109,7 +109,8 @@ class Simulator {
   std::vector<Body> bodies_;              // robots' moving state
   std::vector<std::vector<Point2D>> robot_shapes_;  // footprints in the world, this step
   std::vector<Move> moves_;               // each robot's of this step, planned on any thread
-  std::vector<Point2D> starts_;           // each robot's origin as this step began
+  std::vector<Point2D> positions_;        // each robot's origin, as bodies_ has it (read more often)
+  std::vector<int> marker_ids_;           // each robot's fiducial_return
   double farthest_move_ = 0;              // the farthest a robot's origin goes in a step
   std::vector<double> robot_radius_;      // of a circle about each robot's origin holding it
   std::vector<double> robot_orientation_; // its footprint's: +1 or -1 if convex (either way round), else 0
