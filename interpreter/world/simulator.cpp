@@ -39,7 +39,6 @@ struct Simulator::RangerBeams {
   size_t near = 0;               // the first `near` of the nearby robots are in near_hits
   std::vector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max) ...
   std::vector<int32_t> near_robots;  // ... and the robot hit (-1: none)
-  std::vector<double> range_max; // each beam's ranger's
   size_t rangers = 0;            // how many lasers and sonars the robot has
   size_t finders = 0;            // and fiducial finders
   std::vector<robot::FiducialDetection> detections;  // its (last) finder's, at step seen_at_[robot]
@@ -416,7 +415,6 @@ void Simulator::lay_out(RangerBeams& b, const robot::RobotDescription& d) {
     for (int k = 0; k < n; ++k, ++beam) {
       double a = s.mount.yaw + angle_min + k * increment;
       b.heading.push_back({std::cos(a), std::sin(a)});
-      b.range_max.push_back(s.range_max);
     }
   }
   b.sensor_at.resize(b.first.size());
@@ -441,25 +439,29 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
   b.jittered = false;
   size_t beam = 0, ranger = 0;
   const Frame robot_frame(pose);
+  // Through plain pointers, so that the compiler knows the arrays apart.
+  RayQuery* rays = b.rays.data();
+  double *dx = b.dx.data(), *dy = b.dy.data();
+  const Point2D* heading = b.heading.data();
+  const double c = robot_frame.c, sn = robot_frame.s;
   for (const auto& s : world_.robots[i].description.sensors) {
     if (!is_ranger(s)) continue;
-    Pose2D at = robot_frame.compose(s.mount);
-    int n = std::max(1, s.samples);
-    double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
-    double spacing = s.fov / std::max(n - 1, 1);  // Stage's, for bearing noise
+    const Pose2D at = robot_frame.compose(s.mount);
+    const int n = std::max(1, s.samples);
+    const double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
+    const double spacing = s.fov / std::max(n - 1, 1);  // Stage's, for bearing noise
     b.sensor_at[ranger++] = at;
     for (int k = 0; k < n; ++k, ++beam) {
-      RayQuery& ray = b.rays[beam];
-      ray.x = at.x, ray.y = at.y, ray.max_range = s.range_max;
+      double ux, uy;
       if (s.noise.angular == 0) {
-        Point2D u = b.heading[beam];
-        ray.dx = robot_frame.c * u.x - robot_frame.s * u.y, ray.dy = robot_frame.s * u.x + robot_frame.c * u.y;
+        ux = c * heading[beam].x - sn * heading[beam].y, uy = sn * heading[beam].x + c * heading[beam].y;
       } else {
         double a = at.yaw + angle_min + k * increment;
         a += spacing * s.noise.angular * (2 * noise_uniform(i, beam, 0) - 1) * 0.5;
-        ray.dx = std::cos(a), ray.dy = std::sin(a);
+        ux = std::cos(a), uy = std::sin(a);
       }
-      b.dx[beam] = ray.dx, b.dy[beam] = ray.dy;
+      rays[beam] = {at.x, at.y, ux, uy, s.range_max};
+      dx[beam] = ux, dy[beam] = uy;
     }
     b.jittered = b.jittered || s.noise.angular != 0;
   }
@@ -468,16 +470,15 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
   // the nearest robots let each beam see.
   b.near = 0, b.cut_short = false;
   if (!still || b.jittered) cut_at_near_robots(b, scratch);
+  // Rays cut short keep their shorter reach: they are laid out afresh at the next scan.
   rays_->caster.cast(b.rays, b.walls);
-  if (b.cut_short)  // the rays' own reach again
-    for (size_t k = 0; k < b.rays.size(); ++k) b.rays[k].max_range = b.range_max[k];
   b.pose = pose, b.cast = true;
   return b;
 }
 
 // The nearest hits of the robots near robot b.robot (those within kNear of it) along each
-// of its beams, and the rays cut short there (their max_range, until the walls are
-// cast). A wall beyond such a hit is never seen, so its range need not be found: the
+// of its beams, and the rays cut short there (their max_range, until they are laid out
+// again). A wall beyond such a hit is never seen, so its range need not be found: the
 // scan is min(walls, hits) whether the walk stops at the hit or goes on to the wall, as
 // long as the walk stops a margin past the hit (the margin keeps a wall just before the
 // hit from being taken for the hit by rounding).
