@@ -51,7 +51,8 @@ struct RayCaster::Walk {
   int ahead_x, ahead_y;   // 1 if the next boundary is the cell's upper one, else 0
   bool stepped;           // entered (cx, cy) across a boundary (not by a leap) ...
   bool crossed_x;         // ... an x boundary
-  size_t index;           // of the ray
+  double* range;          // where the ray's range goes ...
+  double reach;           // ... and its max_range
 };
 
 RayCaster::RayCaster(const OccupancyGrid& grid)
@@ -191,6 +192,13 @@ bool RayCaster::advance(Walk& w) const {
   return true;
 }
 
+// A ray to walk from its origin's cell on the grid, not started (the walk's first move
+// is its start's leap): its direction, its reach and where its range goes.
+struct RayCaster::GridRay {
+  double dx, dy, reach;
+  double* range;
+};
+
 // The rays of a cast, handed out in order to be walked; those that need no walk (shorter
 // than the free space round their origin, or missing the grid) are answered at once.
 struct RayCaster::Feed {
@@ -208,37 +216,88 @@ struct RayCaster::Feed {
     if (ray.x != from.x || ray.y != from.y) from = caster.origin_of(ray.x, ray.y), free_leap = from.free_leap();
     return free_leap >= ray.max_range * caster.inv_resolution_;
   }
-  // The next ray if it needs a walk from a point on the grid, not started (the walk's
-  // first move is its start's leap); nullptr if there is none or it is from elsewhere
-  // (next_walk() tells).
-  const RayQuery* next_from_grid() {
+  // The next ray if it needs a walk from a point on the grid (its origin in `from`);
+  // false if there is none or it is from elsewhere (next_walk() tells).
+  bool next_from_grid(GridRay& out) {
     for (; next < rays.size(); ++next) {
       const RayQuery& ray = rays[next];
       if (!short_of_walls(ray)) {
-        if (!from.inside) return nullptr;
+        if (!from.inside) return false;
+        out = {ray.dx, ray.dy, ray.max_range, &ranges[next]};
         ++next;
-        return &ray;
+        return true;
       }
       ranges[next] = ray.max_range;
     }
-    return nullptr;
+    return false;
   }
   // The next ray that needs a walk, started in w; false when there is none.
   bool next_walk(Walk& w) {
     for (; next < rays.size(); ++next) {
       if (!short_of_walls(rays[next]) && caster.start(rays[next], from, w)) {
-        w.index = next++;
+        w.range = &ranges[next], w.reach = rays[next].max_range;
+        ++next;
         return true;
       }
       ranges[next] = rays[next].max_range;
     }
     return false;
   }
-  // The range of ray `index`, whose walk ended at t (infinite if it met no wall).
-  void finish(size_t index, double t, double t_max) {
-    ranges[index] = t < t_max ? std::min(t * caster.grid_->resolution(), rays[index].max_range) : rays[index].max_range;
+};
+
+// The rays of fans, handed out fan by fan, as Feed hands out rays: a fan's origin is
+// worked out once, and its rays read from its arrays.
+struct RayCaster::FanFeed {
+  const RayCaster& caster;
+  std::span<const RayFan> fans;
+  size_t fan = 0, next = 0;  // the next ray: fans[fan]'s ray `next`
+  bool found = false;        // fans[fan]'s origin is in `from`
+  Origin from{};
+  double free_leap = -kInfinity;
+
+  // The fan of the next ray, its origin found; nullptr when all are handed out.
+  const RayFan* current() {
+    for (; fan < fans.size(); ++fan, next = 0, found = false)
+      if (next < fans[fan].n) {
+        if (!found) from = caster.origin_of(fans[fan].x, fans[fan].y), free_leap = from.free_leap(), found = true;
+        return &fans[fan];
+      }
+    return nullptr;
+  }
+  bool next_from_grid(GridRay& out) {
+    for (const RayFan* f; (f = current()) != nullptr;) {
+      if (!from.inside) return false;
+      for (; next < f->n; ++next) {
+        if (free_leap >= f->reach[next] * caster.inv_resolution_) {  // Feed::short_of_walls()
+          f->ranges[next] = f->reach[next];
+          continue;
+        }
+        out = {f->dx[next], f->dy[next], f->reach[next], &f->ranges[next]};
+        ++next;
+        return true;
+      }
+    }
+    return false;
+  }
+  bool next_walk(Walk& w) {
+    for (const RayFan* f; (f = current()) != nullptr;)
+      for (; next < f->n; ++next) {
+        RayQuery ray{f->x, f->y, f->dx[next], f->dy[next], f->reach[next]};
+        if (!(free_leap >= ray.max_range * caster.inv_resolution_) && caster.start(ray, from, w)) {
+          w.range = &f->ranges[next], w.reach = ray.max_range;
+          ++next;
+          return true;
+        }
+        f->ranges[next] = ray.max_range;
+      }
+    return false;
   }
 };
+
+// A walk's range, from where it ended (t, infinite if it met no wall).
+void RayCaster::finish(double* range, double reach, double t, double t_max) const {
+  *range = t < t_max ? std::min(t * grid_->resolution(), reach) : reach;
+}
 
 void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges) const {
   // A ray or three are not worth filling the vector's lanes for.
@@ -255,9 +314,21 @@ void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges, L
   else cast_scalar(feed);
 }
 
+void RayCaster::cast(std::span<const RayFan> fans, Lanes lanes) const {
+  if (!grid_ || field_.empty()) {
+    for (const RayFan& f : fans)
+      for (size_t k = 0; k < f.n; ++k) f.ranges[k] = f.reach[k];
+    return;
+  }
+  FanFeed feed{*this, fans};
+  if (lanes == Lanes::Vector && vector_lanes_available()) cast_vector(feed);
+  else cast_scalar(feed);
+}
+
 // Walks kLanes rays at a time, a move of each in turn: their memory reads and
 // arithmetic overlap instead of waiting on each other.
-void RayCaster::cast_scalar(Feed& feed) const {
+template <class Rays>
+void RayCaster::cast_scalar(Rays& feed) const {
   constexpr int kLanes = 8;
   Walk lanes[kLanes];
   int active = 0;
@@ -268,7 +339,7 @@ void RayCaster::cast_scalar(Feed& feed) const {
         ++l;
         continue;
       }
-      feed.finish(lanes[l].index, lanes[l].t, lanes[l].t_max);
+      finish(lanes[l].range, lanes[l].reach, lanes[l].t, lanes[l].t_max);
       if (!feed.next_walk(lanes[l])) lanes[l] = lanes[--active];
     }
 }
@@ -285,7 +356,8 @@ struct VectorWalks {
   alignas(32) double inv_dx[kVectorLanes], inv_dy[kVectorLanes], t[kVectorLanes], t_max[kVectorLanes];
   alignas(32) double cx[kVectorLanes], cy[kVectorLanes];
   alignas(32) double stepped[kVectorLanes], crossed_x[kVectorLanes];  // all bits set for true, as compares give
-  size_t index[kVectorLanes];
+  double* range[kVectorLanes];  // where each lane's range goes ...
+  double reach[kVectorLanes];   // ... and its max_range
   unsigned live = 0;
 };
 
@@ -361,17 +433,18 @@ __attribute__((target("avx2"))) unsigned move_four(VectorWalks& w, int first, co
 // moves, in plain code. A ray from a point on the grid (nearly all) starts in its
 // origin's cell, and the lane takes start()'s first leap as its first move (advance()'s,
 // the same arithmetic): setting a lane up is then a few stores.
-__attribute__((target("avx2"))) void RayCaster::cast_vector(Feed& feed) const {
+template <class Rays>
+__attribute__((target("avx2"))) void RayCaster::cast_vector(Rays& feed) const {
   VectorWalks w;
   auto fill = [&](int l) __attribute__((always_inline)) {
     // From the grid: the origin's cell, nothing walked.
-    if (const RayQuery* ray = feed.next_from_grid()) {
-      const double dx = ray->dx, dy = ray->dy;
+    if (GridRay ray; feed.next_from_grid(ray)) {
+      const double dx = ray.dx, dy = ray.dy;
       w.live |= 1u << l;
       w.gx[l] = feed.from.gx, w.gy[l] = feed.from.gy, w.dx[l] = dx, w.dy[l] = dy;
       w.inv_dx[l] = dx != 0 ? 1 / dx : kInfinity, w.inv_dy[l] = dy != 0 ? 1 / dy : kInfinity;
-      w.t[l] = 0, w.t_max[l] = ray->max_range * inv_resolution_, w.cx[l] = feed.from.cx, w.cy[l] = feed.from.cy;
-      w.stepped[l] = w.crossed_x[l] = 0, w.index[l] = static_cast<size_t>(ray - feed.rays.data());
+      w.t[l] = 0, w.t_max[l] = ray.reach * inv_resolution_, w.cx[l] = feed.from.cx, w.cy[l] = feed.from.cy;
+      w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = ray.range, w.reach[l] = ray.reach;
       return;
     }
     Walk r;
@@ -384,7 +457,7 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Feed& feed) const {
     w.live |= 1u << l;
     w.gx[l] = r.gx, w.gy[l] = r.gy, w.dx[l] = r.dx, w.dy[l] = r.dy, w.inv_dx[l] = r.inv_dx, w.inv_dy[l] = r.inv_dy;
     w.t[l] = r.t, w.t_max[l] = r.t_max, w.cx[l] = r.cx, w.cy[l] = r.cy;
-    w.stepped[l] = w.crossed_x[l] = 0, w.index[l] = r.index;
+    w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = r.range, w.reach[l] = r.reach;
   };
   for (int l = 0; l < kVectorLanes; ++l) fill(l);
   while (w.live != 0) {
@@ -400,13 +473,16 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Feed& feed) const {
           end = w.crossed_x[l] != 0 ? (w.cx[l] + 1 - (w.dx[l] >= 0) - w.gx[l]) / w.dx[l]
                                     : (w.cy[l] + 1 - (w.dy[l] >= 0) - w.gy[l]) / w.dy[l];
       }
-      feed.finish(w.index[l], end, w.t_max[l]);
+      finish(w.range[l], w.reach[l], end, w.t_max[l]);
       fill(l);
     }
   }
 }
 #else
-void RayCaster::cast_vector(Feed& feed) const { cast_scalar(feed); }
+template <class Rays>
+void RayCaster::cast_vector(Rays& feed) const {
+  cast_scalar(feed);
+}
 #endif
 
 }  // namespace spbd::world

@@ -16,6 +16,17 @@ struct RayQuery {
   double x = 0, y = 0, dx = 1, dy = 0, max_range = 0;
 };
 
+// Rays from one point (x, y), a fan (a scan's): ray k goes along the unit direction
+// (dx[k], dy[k]), at most reach[k] long (metres), and its range goes to ranges[k].
+struct RayFan {
+  double x = 0, y = 0;
+  const double* dx = nullptr;
+  const double* dy = nullptr;
+  const double* reach = nullptr;
+  double* ranges = nullptr;
+  size_t n = 0;
+};
+
 class RayCaster {
  public:
   RayCaster() = default;
@@ -29,18 +40,24 @@ class RayCaster {
   // How cast() walks many rays: a move of each of eight in turn (Lanes::Scalar), or four
   // at a time by vector instructions (Lanes::Vector, the default where the CPU has them).
   void cast(std::span<const RayQuery> rays, std::span<double> ranges, Lanes lanes) const;
+  // The rays of fans (a robot's scans), walked together, each fan's origin worked out
+  // once: the ranges cast() gives each of them.
+  void cast(std::span<const RayFan> fans, Lanes lanes = best_lanes()) const;
   // A lower bound of the distance from any point of the cell at (x, y) to the nearest
   // occupied cell (metres; large where the grid has no walls, 0 in a wall).
   double clearance(double x, double y) const;
 
  private:
   struct Walk;
+  struct GridRay;
   struct Feed;
+  struct FanFeed;
   struct Origin;
   Origin origin_of(double x, double y) const;
   bool start(const RayQuery& ray, const Origin& from, Walk& walk) const;
-  void cast_scalar(Feed& feed) const;
-  void cast_vector(Feed& feed) const;
+  void finish(double* range, double reach, double t, double t_max) const;
+  template <class Rays> void cast_scalar(Rays& feed) const;
+  template <class Rays> void cast_vector(Rays& feed) const;
   bool advance(Walk& walk) const;
   uint8_t cell(int cx, int cy) const { return field_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)]; }
 

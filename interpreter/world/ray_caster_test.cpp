@@ -127,6 +127,50 @@ TEST(RayCaster, VectorLanesGiveTheScalarWalksRangesBitForBit) {
   EXPECT_GT(hits, rays_cast / 3) << hits << " of " << rays_cast;  // walls were met, not only free space
 }
 
+// Fans (a robot's scans: rays from one point, some cut short, a fan of one ray, an empty
+// one, some from off the grid) cast together give what cast() gives each ray alone, bit
+// for bit, with either lanes.
+TEST(RayCaster, FansGiveWhatEachOfTheirRaysGivesAlone) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> x(-6.5, 6.5), y(-5.5, 5.5), angle(-std::numbers::pi, std::numbers::pi),
+      range(0.05, 9);
+  size_t hits = 0, rays = 0;
+  for (int grid = 0; grid < 8; ++grid) {
+    OccupancyGrid g = random_walls(rng, 30 + 20 * grid);
+    RayCaster caster(g);
+    for (int robot = 0; robot < 30; ++robot) {
+      const int sizes[] = {1 + robot % 50, 1, 0, 7 + robot % 3, 1};
+      std::vector<std::vector<double>> dx(5), dy(5), reach(5), scalar(5), vector(5);
+      std::vector<RayFan> fans;
+      std::vector<RayQuery> alone;
+      for (int f = 0; f < 5; ++f) {
+        double ox = x(rng), oy = y(rng), heading = angle(rng), full = range(rng);
+        for (int k = 0; k < sizes[f]; ++k) {
+          double a = heading + k * 0.02;
+          dx[f].push_back(std::cos(a)), dy[f].push_back(std::sin(a)), reach[f].push_back(k % 4 == 0 ? range(rng) : full);
+          alone.push_back({ox, oy, dx[f].back(), dy[f].back(), reach[f].back()});
+        }
+        scalar[f].assign(dx[f].size(), -1), vector[f].assign(dx[f].size(), -2);
+        fans.push_back({ox, oy, dx[f].data(), dy[f].data(), reach[f].data(), scalar[f].data(), dx[f].size()});
+      }
+      caster.cast(fans, Lanes::Scalar);
+      for (int f = 0; f < 5; ++f) fans[f].ranges = vector[f].data();
+      caster.cast(fans, Lanes::Vector);
+      size_t n = 0;
+      for (int f = 0; f < 5; ++f)
+        for (size_t k = 0; k < dx[f].size(); ++k, ++n) {
+          const RayQuery& r = alone[n];
+          double expected = caster.cast(r.x, r.y, r.dx, r.dy, r.max_range);
+          ASSERT_EQ(std::bit_cast<uint64_t>(scalar[f][k]), std::bit_cast<uint64_t>(expected)) << "fan " << f << " ray " << k;
+          ASSERT_EQ(std::bit_cast<uint64_t>(vector[f][k]), std::bit_cast<uint64_t>(expected)) << "fan " << f << " ray " << k;
+          hits += expected < r.max_range;
+        }
+      rays += n;
+    }
+  }
+  EXPECT_GT(hits, rays / 4) << hits << " of " << rays;
+}
+
 TEST(RayCaster, AWallAheadIsHitWhereTheGeometrySays) {
   OccupancyGrid g(400, 400, 0.05, -10, -10);
   for (int y = 0; y < 400; ++y)

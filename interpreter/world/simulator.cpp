@@ -32,10 +32,12 @@ struct Simulator::RangerBeams {
   std::vector<uint32_t> order;   // the other robots, nearest first when it last sensed
   std::vector<size_t> first;     // each ranger's first beam
   std::vector<size_t> lone;      // the beams of the rangers of one beam each (sonars) ...
+  std::vector<size_t> lone_ranger;  // ... their rangers ...
   std::vector<double> lone_offset;  // ... and a bound on their sensors' distance from the robot's origin
-  std::vector<RayQuery> rays;    // in the world ...
-  std::vector<double> dx, dy;    // ... and their directions, one array each
-  std::vector<double> walls;     // range to the walls along each (cut short: at least the near hit)
+  std::vector<double> dx, dy;    // each beam's direction in the world (from its ranger's sensor_at) ...
+  std::vector<double> beam_reach;  // ... how far it reaches (less where a near robot cuts it short) ...
+  std::vector<double> walls;     // ... and its range to the walls (cut short: at least the near hit)
+  std::vector<RayFan> fans;      // each ranger's beams, as the caster takes them
   size_t near = 0;               // the first `near` of the nearby robots are in near_hits
   std::vector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max) ...
   std::vector<int32_t> near_robots;  // ... and the robot hit (-1: none)
@@ -70,9 +72,8 @@ struct Simulator::Scratch {
   std::vector<uint32_t> sector_start, sector_robots, sector_fill;
   std::vector<Span> sector_spans;
   // The markers a finder may see, nothing but walls known to hide them: the rays to them
-  // (to 0.3 m short) and the walls' ranges along them.
-  std::vector<RayQuery> marker_rays;
-  std::vector<double> marker_walls;
+  // (directions, and reaches to 0.3 m short) and the walls' ranges along them.
+  std::vector<double> marker_dx, marker_dy, marker_reach, marker_walls;
 };
 
 namespace {
@@ -411,14 +412,21 @@ void Simulator::lay_out(RangerBeams& b, const robot::RobotDescription& d) {
     int n = std::max(1, s.samples);
     double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
     b.first.push_back(beam);
-    if (n == 1) b.lone.push_back(beam), b.lone_offset.push_back(std::hypot(s.mount.x, s.mount.y) + 1e-9);
+    if (n == 1) {
+      b.lone.push_back(beam), b.lone_ranger.push_back(b.first.size() - 1);
+      b.lone_offset.push_back(std::hypot(s.mount.x, s.mount.y) + 1e-9);
+    }
     for (int k = 0; k < n; ++k, ++beam) {
       double a = s.mount.yaw + angle_min + k * increment;
       b.heading.push_back({std::cos(a), std::sin(a)});
     }
   }
   b.sensor_at.resize(b.first.size());
-  b.rays.resize(beam), b.dx.resize(beam), b.dy.resize(beam);
+  b.dx.resize(beam), b.dy.resize(beam), b.beam_reach.resize(beam), b.walls.resize(beam);
+  for (size_t r = 0; r < b.first.size(); ++r) {  // their origins are set at each scan
+    size_t first = b.first[r], n = (r + 1 < b.first.size() ? b.first[r + 1] : beam) - first;
+    b.fans.push_back({0, 0, &b.dx[first], &b.dy[first], &b.beam_reach[first], &b.walls[first], n});
+  }
 }
 
 // Robot i's ranger beams with their ranges to the walls: cast again only if it has
@@ -440,8 +448,7 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
   size_t beam = 0, ranger = 0;
   const Frame robot_frame(pose);
   // Through plain pointers, so that the compiler knows the arrays apart.
-  RayQuery* rays = b.rays.data();
-  double *dx = b.dx.data(), *dy = b.dy.data();
+  double *dx = b.dx.data(), *dy = b.dy.data(), *reach = b.beam_reach.data();
   const Point2D* heading = b.heading.data();
   const double c = robot_frame.c, sn = robot_frame.s;
   for (const auto& s : world_.robots[i].description.sensors) {
@@ -450,6 +457,7 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
     const int n = std::max(1, s.samples);
     const double angle_min = n > 1 ? -s.fov / 2 : 0, increment = n > 1 ? s.fov / (n - 1) : 0;
     const double spacing = s.fov / std::max(n - 1, 1);  // Stage's, for bearing noise
+    b.fans[ranger].x = at.x, b.fans[ranger].y = at.y;
     b.sensor_at[ranger++] = at;
     for (int k = 0; k < n; ++k, ++beam) {
       double ux, uy;
@@ -460,18 +468,16 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
         a += spacing * s.noise.angular * (2 * noise_uniform(i, beam, 0) - 1) * 0.5;
         ux = std::cos(a), uy = std::sin(a);
       }
-      rays[beam] = {at.x, at.y, ux, uy, s.range_max};
-      dx[beam] = ux, dy[beam] = uy;
+      dx[beam] = ux, dy[beam] = uy, reach[beam] = s.range_max;
     }
     b.jittered = b.jittered || s.noise.angular != 0;
   }
-  b.walls.resize(b.rays.size());
   // Standing still, the walls are cast in full once and kept; on the move, only as far as
   // the nearest robots let each beam see.
   b.near = 0, b.cut_short = false;
   if (!still || b.jittered) cut_at_near_robots(b, scratch);
   // Rays cut short keep their shorter reach: they are laid out afresh at the next scan.
-  rays_->caster.cast(b.rays, b.walls);
+  rays_->caster.cast(b.fans);
   b.pose = pose, b.cast = true;
   return b;
 }
@@ -487,9 +493,8 @@ void Simulator::cut_at_near_robots(RangerBeams& b, Scratch& scratch) const {
   const std::vector<Nearby>& nearby = scratch.nearby_robots;
   while (b.near < nearby.size() && nearby[b.near].distance <= kNear) ++b.near;
   if (b.near == 0) return;
-  b.near_hits.resize(b.rays.size());
-  for (size_t k = 0; k < b.rays.size(); ++k) b.near_hits[k] = b.rays[k].max_range;
-  b.near_robots.assign(b.rays.size(), -1);
+  b.near_hits.assign(b.beam_reach.begin(), b.beam_reach.end());
+  b.near_robots.assign(b.beam_reach.size(), -1);
   size_t ranger = 0;
   for (const auto& s : world_.robots[b.robot].description.sensors) {
     if (!is_ranger(s)) continue;
@@ -501,10 +506,10 @@ void Simulator::cut_at_near_robots(RangerBeams& b, Scratch& scratch) const {
                  static_cast<size_t>(n), first, 0, b.near);
   }
   add_robots_to_lone_beams(b, scratch, b.near_hits.data(), b.near_robots.data(), 0, b.near);
-  for (size_t k = 0; k < b.rays.size(); ++k) {
+  for (size_t k = 0; k < b.beam_reach.size(); ++k) {
     double hit = b.near_hits[k];
-    if (hit >= b.rays[k].max_range) continue;
-    b.rays[k].max_range = std::min(b.rays[k].max_range, hit + 1e-6 + hit * 1e-9);
+    if (hit >= b.beam_reach[k]) continue;
+    b.beam_reach[k] = std::min(b.beam_reach[k], hit + 1e-6 + hit * 1e-9);
     b.cut_short = true;
   }
 }
@@ -563,17 +568,17 @@ void Simulator::find_nearby(size_t i, Scratch& scratch) const {
   }
 }
 
-// Objects in front of the walls along the beams [first, first + n) (in beams.seen).
-void Simulator::add_objects(RangerBeams& beams, const Scratch& scratch, size_t first, size_t n) const {
+// Objects in front of the walls along the beams [first, first + n) from `from` (in
+// beams.seen).
+void Simulator::add_objects(RangerBeams& beams, const Scratch& scratch, Point2D from, size_t first, size_t n) const {
   for (uint32_t k : scratch.nearby_objects) {
     Point2D c{object_poses_[k].x, object_poses_[k].y};
-    for (size_t b = 0; b < n; ++b) {
-      const RayQuery& ray = beams.rays[first + b];
-      double& best = beams.seen[first + b];
-      if (!ray_near_circle({ray.x, ray.y}, ray.dx, ray.dy, best, c, object_radius_[k])) continue;
+    for (size_t b = first; b < first + n; ++b) {
+      double& best = beams.seen[b];
+      if (!ray_near_circle(from, beams.dx[b], beams.dy[b], best, c, object_radius_[k])) continue;
       for (const auto& shape : object_shapes_[k])
-        if (auto t = ray_hits_polygon({ray.x, ray.y}, ray.dx, ray.dy, shape); t && *t < best)
-          best = *t, beams.seen_robots[first + b] = -1;
+        if (auto t = ray_hits_polygon(from, beams.dx[b], beams.dy[b], shape); t && *t < best)
+          best = *t, beams.seen_robots[b] = -1;
     }
   }
 }
@@ -638,8 +643,8 @@ double longest(const std::vector<double>& maxima, size_t first, size_t last) {
 
 }  // namespace
 
-// Other robots in front of the walls and objects along a scan's n beams (the rays from
-// `first` of beams.rays, their ranges so far in `ranges`): for each of the nearby robots
+// Other robots in front of the walls and objects along a scan's n beams (from `first` of
+// beams.dx and dy, from `at`, their ranges so far in `ranges`): for each of the nearby robots
 // [begin, end), nearest first, only the beams that its bounding circle covers, seen from
 // the sensor, and none once robots are farther than any of those beams reaches.
 void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at, double angle_min, double increment,
@@ -657,7 +662,7 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
   double last = angle_min + static_cast<double>(n - 1) * increment;
   bool ahead_only = angle_min >= -std::numbers::pi / 2 && last <= std::numbers::pi / 2;
   double hx = ahead_only ? std::cos(at.yaw) : 0, hy = ahead_only ? std::sin(at.yaw) : 0;
-  // The beams all start at the sensor (their rays' x and y): a fan.
+  // The beams all start at the sensor: a fan.
   const Fan fan{at.x, at.y, &beams.dx[first], &beams.dy[first], ranges, hit_robots};
   for (size_t k = begin; k < end; ++k) {
     const Nearby& near = nearby[k];
@@ -698,18 +703,19 @@ void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch
   const std::vector<Nearby>& nearby = scratch.nearby_robots;
   for (size_t m = 0; m < beams.lone.size(); ++m) {
     size_t beam = beams.lone[m];
-    const RayQuery& ray = beams.rays[beam];
+    const Pose2D& from = beams.sensor_at[beams.lone_ranger[m]];
+    const double dx = beams.dx[beam], dy = beams.dy[beam];
     double& best = ranges[beam];
     double beyond = beams.lone_offset[m] + largest_robot_radius_;
     for (size_t k = begin; k < end && nearby[k].distance <= best + beyond; ++k) {
       size_t j = nearby[k].index;
-      Point2D o{ray.x, ray.y}, c = positions_[j];
-      if (!ray_near_circle(o, ray.dx, ray.dy, best, c, robot_radius_[j])) continue;
+      Point2D o{from.x, from.y}, c = positions_[j];
+      if (!ray_near_circle(o, dx, dy, best, c, robot_radius_[j])) continue;
       const std::vector<Point2D>& shape = robot_shapes_[j];
       SegmentSeen faces[kFaces];
       auto t = shape.size() <= kFaces
-                   ? ray_hits_segments(faces, polygon_faces(o, shape, robot_orientation_[j], faces), ray.dx, ray.dy)
-                   : ray_hits_polygon(o, ray.dx, ray.dy, shape);
+                   ? ray_hits_segments(faces, polygon_faces(o, shape, robot_orientation_[j], faces), dx, dy)
+                   : ray_hits_polygon(o, dx, dy, shape);
       if (t && *t < best) best = *t, hit_robots[beam] = static_cast<int32_t>(j);
     }
   }
@@ -761,7 +767,7 @@ void Simulator::see(size_t i, Scratch& scratch) const {
     if (!is_ranger(s)) continue;
     int n = std::max(1, s.samples);
     size_t first = beams.first[ranger++], count = static_cast<size_t>(n);
-    add_objects(beams, scratch, first, count);
+    add_objects(beams, scratch, {beams.sensor_at[ranger - 1].x, beams.sensor_at[ranger - 1].y}, first, count);
     if (n > 1)
       add_robots(beams, scratch, beams.sensor_at[ranger - 1], -s.fov / 2, s.fov / (n - 1), &ranges[first], &robots[first],
                  count, first, beams.near, nearby);
@@ -961,11 +967,13 @@ bool Simulator::occluded(Point2D o, double dx, double dy, double angle, double l
   return false;
 }
 
-// A scan of this step (its rays, their ranges before noise and the robots they end on)
-// from where a fiducial finder sees, with the bearing of its first beam and its beams
-// per radian from there.
+// A scan of this step (its point, its beams' directions, their ranges before noise and
+// the robots they end on) from where a fiducial finder sees, with the bearing of its
+// first beam and its beams per radian from there.
 struct Simulator::ScanView {
-  const RayQuery* rays = nullptr;
+  Point2D at;
+  const double* dx = nullptr;
+  const double* dy = nullptr;
   const double* seen = nullptr;
   const int32_t* robots = nullptr;
   size_t n = 0;
@@ -986,10 +994,9 @@ Simulator::ScanView Simulator::scan_from(size_t i, Pose2D at) const {
     if (s.samples < 2 || s.fov / (s.samples - 1) > std::numbers::pi / 4) continue;
     if (beams.sensor_at[r].x != at.x || beams.sensor_at[r].y != at.y) continue;
     size_t first = beams.first[r], n = static_cast<size_t>(s.samples);
-    view = {&beams.rays[first], &beams.seen[first], &beams.seen_robots[first], n};
-    // From the rays themselves (bearing noise moves them): the cross products decide.
-    const RayQuery &a = view.rays[0], &b = view.rays[n - 1];
-    double spread = approximate_atan2(b.dy, b.dx) - (view.from = approximate_atan2(a.dy, a.dx));
+    view = {{at.x, at.y}, &beams.dx[first], &beams.dy[first], &beams.seen[first], &beams.seen_robots[first], n};
+    // From the beams themselves (bearing noise moves them): the cross products decide.
+    double spread = approximate_atan2(view.dy[n - 1], view.dx[n - 1]) - (view.from = approximate_atan2(view.dy[0], view.dx[0]));
     if (spread <= 0) spread += 2 * std::numbers::pi;
     view.per_radian = static_cast<double>(n - 1) / spread;
     return view;
@@ -1011,15 +1018,14 @@ bool Simulator::hidden_in_scan(const ScanView& scan, double ux, double uy, doubl
   double index = bearing * scan.per_radian;  // the beam before the ray, near enough
   if (!(index >= 0 && index < static_cast<double>(scan.n - 1))) return false;
   size_t k = static_cast<size_t>(index);
-  const RayQuery &a = scan.rays[k], &b = scan.rays[k + 1];
+  const double ax = scan.dx[k], ay = scan.dy[k], bx = scan.dx[k + 1], by = scan.dy[k + 1];
   // The ray strictly between the two beams, which turn less than half a turn apart.
   constexpr double kMargin = 1e-9;
-  if (a.dx * b.dy - a.dy * b.dx <= kMargin || a.dx * uy - a.dy * ux <= kMargin || ux * b.dy - uy * b.dx <= kMargin)
-    return false;
+  if (ax * by - ay * bx <= kMargin || ax * uy - ay * ux <= kMargin || ux * by - uy * bx <= kMargin) return false;
   int32_t m = scan.robots[k];
   if (m < 0 || m != scan.robots[k + 1] || m == target || robot_orientation_[m] == 0) return false;
   // The scan's point outside the robot's circle, so outside its footprint: hits are entries.
-  double cx = positions_[m].x - a.x, cy = positions_[m].y - a.y, r = robot_radius_[m];
+  double cx = positions_[m].x - scan.at.x, cy = positions_[m].y - scan.at.y, r = robot_radius_[m];
   if (cx * cx + cy * cy <= r * r * (1 + kMargin)) return false;
   return std::max(scan.seen[k], scan.seen[k + 1]) < limit - kMargin * (1 + limit);
 }
@@ -1046,8 +1052,8 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   bool filed = false;
   // The walls are tried last, for all the markers nothing else hides at once: the rays
   // walked together (RayCaster's lanes) rather than one by one.
-  std::vector<RayQuery>& walls_to = scratch.marker_rays;
-  walls_to.clear();
+  std::vector<double>&marker_dx = scratch.marker_dx, &marker_dy = scratch.marker_dy, &reach = scratch.marker_reach;
+  marker_dx.clear(), marker_dy.clear(), reach.clear();
   auto consider = [&](Point2D target, int id, int skip_object, int skip_robot) {
     if (id <= 0) return;  // nothing to see: no square root for each robot without a marker
     double dx = target.x - at.x, dy = target.y - at.y;
@@ -1071,7 +1077,7 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
     double rx = target.x - robot_pose.x, ry = target.y - robot_pose.y;
     double id_range = s.id_range_max > 0 ? s.id_range_max : s.range_max;
     out.push_back({range <= id_range ? id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - robot_pose.yaw)});
-    walls_to.push_back({at.x, at.y, ux, uy, std::max(limit, 0.0)});  // limit <= 0: nothing can hide it
+    marker_dx.push_back(ux), marker_dy.push_back(uy), reach.push_back(std::max(limit, 0.0));  // limit <= 0: nothing can hide it
   };
   for (size_t k = 0; k < world_.objects.size(); ++k)
     consider({object_poses_[k].x, object_poses_[k].y}, world_.objects[k].fiducial_return, static_cast<int>(k), -1);
@@ -1086,11 +1092,12 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
       consider(positions_[j], marker_ids_[j], -1, static_cast<int>(j));
   }
   std::vector<double>& walls = scratch.marker_walls;
-  walls.resize(walls_to.size());
-  rays_->caster.cast(walls_to, walls);
+  walls.resize(reach.size());
+  const RayFan markers{at.x, at.y, marker_dx.data(), marker_dy.data(), reach.data(), walls.data(), reach.size()};
+  rays_->caster.cast({&markers, 1});
   size_t seen = 0;
   for (size_t k = 0; k < out.size(); ++k)  // walked no farther than needed: a wall nearer than the limit hides it
-    if (!(walls[k] < walls_to[k].max_range)) out[seen++] = out[k];
+    if (!(walls[k] < reach[k])) out[seen++] = out[k];
   out.resize(seen);
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.range < b.range; });
 }

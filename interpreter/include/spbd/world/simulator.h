@@ -85,7 +85,7 @@ class Simulator {
   void see(size_t robot_index, Scratch& scratch) const;
   void read(size_t robot_index) const;
   void scan_into(size_t robot_index, const robot::SensorDescription& sensor, size_t ranger, robot::RangeScan& out) const;
-  void add_objects(RangerBeams& beams, const Scratch& scratch, size_t first_beam, size_t count) const;
+  void add_objects(RangerBeams& beams, const Scratch& scratch, Point2D from, size_t first_beam, size_t count) const;
   void cut_at_near_robots(RangerBeams& beams, Scratch& scratch) const;
   void add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D sensor_at, double angle_min, double increment,
                   double* ranges, int32_t* hit_robots, size_t count, size_t first_beam, size_t begin, size_t end) const;
