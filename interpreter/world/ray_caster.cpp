@@ -299,32 +299,6 @@ void RayCaster::finish(double* range, double reach, double t, double t_max) cons
   *range = t < t_max ? std::min(t * grid_->resolution(), reach) : reach;
 }
 
-void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges) const {
-  // A ray or three are not worth filling the vector's lanes for.
-  cast(rays, ranges, rays.size() >= 4 && vector_lanes_available() ? Lanes::Vector : Lanes::Scalar);
-}
-
-void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges, Lanes lanes) const {
-  if (!grid_ || field_.empty()) {
-    for (size_t i = 0; i < rays.size(); ++i) ranges[i] = rays[i].max_range;
-    return;
-  }
-  Feed feed{*this, rays, ranges};
-  if (lanes == Lanes::Vector && vector_lanes_available()) cast_vector(feed);
-  else cast_scalar(feed);
-}
-
-void RayCaster::cast(std::span<const RayFan> fans, Lanes lanes) const {
-  if (!grid_ || field_.empty()) {
-    for (const RayFan& f : fans)
-      for (size_t k = 0; k < f.n; ++k) f.ranges[k] = f.reach[k];
-    return;
-  }
-  FanFeed feed{*this, fans};
-  if (lanes == Lanes::Vector && vector_lanes_available()) cast_vector(feed);
-  else cast_scalar(feed);
-}
-
 // Walks kLanes rays at a time, a move of each in turn: their memory reads and
 // arithmetic overlap instead of waiting on each other.
 template <class Rays>
@@ -484,5 +458,33 @@ void RayCaster::cast_vector(Rays& feed) const {
   cast_scalar(feed);
 }
 #endif
+
+// (After the walks: a template's target attribute holds only where it is defined before
+// its first use.)
+void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges) const {
+  // A ray or three are not worth filling the vector's lanes for.
+  cast(rays, ranges, rays.size() >= 4 && vector_lanes_available() ? Lanes::Vector : Lanes::Scalar);
+}
+
+void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges, Lanes lanes) const {
+  if (!grid_ || field_.empty()) {
+    for (size_t i = 0; i < rays.size(); ++i) ranges[i] = rays[i].max_range;
+    return;
+  }
+  Feed feed{*this, rays, ranges};
+  if (lanes == Lanes::Vector && vector_lanes_available()) cast_vector(feed);
+  else cast_scalar(feed);
+}
+
+void RayCaster::cast(std::span<const RayFan> fans, Lanes lanes) const {
+  if (!grid_ || field_.empty()) {
+    for (const RayFan& f : fans)
+      for (size_t k = 0; k < f.n; ++k) f.ranges[k] = f.reach[k];
+    return;
+  }
+  FanFeed feed{*this, fans};
+  if (lanes == Lanes::Vector && vector_lanes_available()) cast_vector(feed);
+  else cast_scalar(feed);
+}
 
 }  // namespace spbd::world
