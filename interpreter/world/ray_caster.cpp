@@ -483,7 +483,9 @@ void RayCaster::cast(std::span<const RayFan> fans, Lanes lanes) const {
     return;
   }
   FanFeed feed{*this, fans};
-  if (lanes == Lanes::Vector && vector_lanes_available()) cast_vector(feed);
+  size_t rays = 0;  // a ray or three are not worth filling the vector's lanes for
+  for (const RayFan& f : fans) rays += f.n;
+  if (lanes == Lanes::Vector && rays >= 4 && vector_lanes_available()) cast_vector(feed);
   else cast_scalar(feed);
 }
 

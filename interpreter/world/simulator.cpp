@@ -60,7 +60,11 @@ struct Simulator::Nearby {
 // the other robots and the objects near that robot, and the longest ranges by blocks.
 struct Simulator::Scratch {
   std::vector<Nearby> nearby_robots;
-  std::vector<Nearby> other_robots;  // every other robot, nearest first
+  struct Other {
+    uint32_t index;
+    double squared;  // its distance squared
+  };
+  std::vector<Other> other_robots;  // every other robot, nearest first
   std::vector<uint32_t> nearby_objects;
   std::vector<double> range_maxima;
   // The nearby robots that may cross a ray in each of kSectors directions from a fiducial
@@ -459,16 +463,18 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
     const double spacing = s.fov / std::max(n - 1, 1);  // Stage's, for bearing noise
     b.fans[ranger].x = at.x, b.fans[ranger].y = at.y;
     b.sensor_at[ranger++] = at;
-    for (int k = 0; k < n; ++k, ++beam) {
-      double ux, uy;
-      if (s.noise.angular == 0) {
-        ux = c * heading[beam].x - sn * heading[beam].y, uy = sn * heading[beam].x + c * heading[beam].y;
-      } else {
-        double a = at.yaw + angle_min + k * increment;
-        a += spacing * s.noise.angular * (2 * noise_uniform(i, beam, 0) - 1) * 0.5;
-        ux = std::cos(a), uy = std::sin(a);
+    const size_t from = beam;
+    beam += static_cast<size_t>(n);
+    for (size_t k = from; k < beam; ++k) reach[k] = s.range_max;
+    if (s.noise.angular == 0) {  // a loop the compiler does several beams at a time
+      for (size_t k = from; k < beam; ++k)
+        dx[k] = c * heading[k].x - sn * heading[k].y, dy[k] = sn * heading[k].x + c * heading[k].y;
+    } else {
+      for (size_t k = from; k < beam; ++k) {
+        double a = at.yaw + angle_min + static_cast<double>(k - from) * increment;
+        a += spacing * s.noise.angular * (2 * noise_uniform(i, k, 0) - 1) * 0.5;
+        dx[k] = std::cos(a), dy[k] = std::sin(a);
       }
-      dx[beam] = ux, dy[beam] = uy, reach[beam] = s.range_max;
     }
     b.jittered = b.jittered || s.noise.angular != 0;
   }
@@ -524,11 +530,11 @@ void sort_by_distance(Robots& robots) {
   for (size_t k = 1; k < robots.size() && shifts <= most; ++k) {
     auto robot = robots[k];
     size_t m = k;
-    for (; m > 0 && robots[m - 1].distance > robot.distance; --m, ++shifts) robots[m] = robots[m - 1];
+    for (; m > 0 && robots[m - 1].squared > robot.squared; --m, ++shifts) robots[m] = robots[m - 1];
     robots[m] = robot;
   }
   if (shifts > most)
-    std::sort(robots.begin(), robots.end(), [](const auto& a, const auto& b) { return a.distance < b.distance; });
+    std::sort(robots.begin(), robots.end(), [](const auto& a, const auto& b) { return a.squared < b.squared; });
 }
 
 }  // namespace
@@ -544,22 +550,22 @@ void Simulator::find_nearby(size_t i, Scratch& scratch) const {
   if (order.empty())
     for (size_t j = 0; j < bodies_.size(); ++j)
       if (j != i) order.push_back(static_cast<uint32_t>(j));
-  std::vector<Nearby>& everyone = scratch.other_robots;
+  std::vector<Scratch::Other>& everyone = scratch.other_robots;
   everyone.resize(order.size());
   for (size_t k = 0; k < order.size(); ++k) {
     uint32_t j = order[k];
     double dx = positions_[j].x - at.x, dy = positions_[j].y - at.y;
-    everyone[k] = {j, std::sqrt(dx * dx + dy * dy), dx * dx + dy * dy};
+    everyone[k] = {j, dx * dx + dy * dy};
   }
   sort_by_distance(everyone);
   std::vector<Nearby>& nearby = scratch.nearby_robots;
   std::vector<uint32_t>& objects_near = scratch.nearby_objects;
   nearby.clear();
   for (size_t k = 0; k < everyone.size(); ++k) {
-    const Nearby& other = everyone[k];
+    const Scratch::Other& other = everyone[k];
     order[k] = other.index;
     double limit = reach + robot_radius_[other.index];
-    if (other.squared <= limit * limit) nearby.push_back(other);
+    if (other.squared <= limit * limit) nearby.push_back({other.index, std::sqrt(other.squared), other.squared});
   }
   objects_near.clear();
   for (size_t k = 0; k < world_.objects.size(); ++k) {
