@@ -36,9 +36,10 @@ void try_beam(const Fan& fan, size_t b, Point2D centre, double radius, double ne
 #if SPBD_VECTOR_LANES
 // Four beams from b: try_beam()'s tests and arithmetic in AVX2's four doubles, in the
 // same order (no fused multiply-add: the target is AVX2 alone).
-__attribute__((target("avx2"))) void try_four_beams(const Fan& fan, size_t b, Point2D centre, double radius,
-                                                    double nearest, const std::vector<Point2D>& shape,
-                                                    double orientation, int32_t robot, Faces& faces) {
+__attribute__((target("avx2"), always_inline)) inline void try_four_beams(const Fan& fan, size_t b, Point2D centre,
+                                                                         double radius, double nearest,
+                                                                         const std::vector<Point2D>& shape,
+                                                                         double orientation, int32_t robot, Faces& faces) {
   const __m256d dx = _mm256_loadu_pd(fan.dx + b), dy = _mm256_loadu_pd(fan.dy + b);
   const __m256d best = _mm256_loadu_pd(fan.best + b);
   const __m256d r = _mm256_set1_pd(radius), minus_r = _mm256_set1_pd(-radius);
@@ -85,6 +86,16 @@ __attribute__((target("avx2"))) void try_four_beams(const Fan& fan, size_t b, Po
   _mm256_storeu_pd(fan.best + b, _mm256_blendv_pd(best, t_best, taken));
   for (; took != 0; took &= took - 1) fan.robots[b + std::countr_zero(took)] = robot;
 }
+
+// try_four_beams() on beams [b, b + 4), [b + 4, b + 8) ... while four are left of [b, to];
+// returns the first beam left. (One call for them all: a call for each four cost a
+// fifth of their instructions, Dec 15 2026.)
+__attribute__((target("avx2"))) size_t try_beams_by_four(const Fan& fan, size_t b, size_t to, Point2D centre,
+                                                         double radius, double nearest, const std::vector<Point2D>& shape,
+                                                         double orientation, int32_t robot, Faces& faces) {
+  for (; b + 3 <= to; b += 4) try_four_beams(fan, b, centre, radius, nearest, shape, orientation, robot, faces);
+  return b;
+}
 #endif
 
 }  // namespace
@@ -95,7 +106,7 @@ void hit_footprint(const Fan& fan, size_t from, size_t to, Point2D centre, doubl
   size_t b = from;
 #if SPBD_VECTOR_LANES
   if (lanes == Lanes::Vector && vector_lanes_available())
-    for (; b + 3 <= to; b += 4) try_four_beams(fan, b, centre, radius, nearest, shape, orientation, robot, faces);
+    b = try_beams_by_four(fan, b, to, centre, radius, nearest, shape, orientation, robot, faces);
 #else
   (void)lanes;
 #endif

@@ -341,8 +341,10 @@ struct VectorWalks {
 // alone), so the same bits. A lane with no ray reads the first cell; its move is unheeded.
 // Returns a bit for each lane whose walk ended (in a wall, past its reach, off the grid);
 // `walls` gets one for each in a wall.
-__attribute__((target("avx2"))) unsigned move_four(VectorWalks& w, int first, const uint8_t* field, int width, int height,
-                                                   unsigned& walls) {
+// Inlined into the walk (Dec 15 2026: a call for each move cost 3 % of a crowd's step).
+__attribute__((target("avx2"), always_inline)) inline unsigned move_four(VectorWalks& w, int first,
+                                                                         const uint8_t* field, int width, int height,
+                                                                         unsigned& walls) {
   const __m256d one = _mm256_set1_pd(1), zero = _mm256_setzero_pd(), all = _mm256_cmp_pd(zero, zero, _CMP_EQ_OQ);
   const __m256d w_cells = _mm256_set1_pd(width), h_cells = _mm256_set1_pd(height);
   unsigned group = w.live >> first;

@@ -637,8 +637,12 @@ namespace {
 constexpr size_t kBeamBlock = 8;
 
 void block_maxima(const double* ranges, size_t n, std::vector<double>& maxima) {
-  maxima.assign((n + kBeamBlock - 1) / kBeamBlock, 0.0);
-  for (size_t b = 0; b < n; ++b) maxima[b / kBeamBlock] = std::max(maxima[b / kBeamBlock], ranges[b]);
+  maxima.resize((n + kBeamBlock - 1) / kBeamBlock);
+  for (size_t block = 0, first = 0; first < n; ++block, first += kBeamBlock) {
+    double m = 0;
+    for (size_t b = first; b < std::min(n, first + kBeamBlock); ++b) m = std::max(m, ranges[b]);
+    maxima[block] = m;
+  }
 }
 
 double longest(const std::vector<double>& maxima, size_t first, size_t last) {
