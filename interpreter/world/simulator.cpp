@@ -1065,11 +1065,8 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   std::vector<double>&marker_dx = scratch.marker_dx, &marker_dy = scratch.marker_dy, &reach = scratch.marker_reach;
   marker_dx.clear(), marker_dy.clear(), reach.clear();
   auto consider = [&](Point2D target, int id, int skip_object, int skip_robot) {
-    if (id <= 0) return;  // nothing to see: no square root for each robot without a marker
+    // The caller has passed over those without a marker and those surely behind.
     double dx = target.x - at.x, dy = target.y - at.y;
-    // Surely behind a field of view of at most half a turn (a margin: a lattice puts
-    // robots at exactly 90 degrees, where rounding decides, as the arc tangent does).
-    if (edge >= 0 && dx * hx + dy * hy < -1e-9 * (std::abs(dx) + std::abs(dy))) return;
     double range = std::sqrt(dx * dx + dy * dy);
     if (range > s.range_max || range < 1e-9) return;
     double ahead = (dx * hx + dy * hy) / range;
@@ -1089,16 +1086,24 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
     out.push_back({range <= id_range ? id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - robot_pose.yaw)});
     marker_dx.push_back(ux), marker_dy.push_back(uy), reach.push_back(std::max(limit, 0.0));  // limit <= 0: nothing can hide it
   };
-  for (size_t k = 0; k < world_.objects.size(); ++k)
-    consider({object_poses_[k].x, object_poses_[k].y}, world_.objects[k].fiducial_return, static_cast<int>(k), -1);
-  // Robots without a marker, surely out of range (a margin far wider than rounding) or
-  // behind (consider()'s test) are passed over here, in a tight loop; consider() decides
-  // the rest.
+  // Surely behind a field of view of at most half a turn (a margin: a lattice puts robots
+  // at exactly 90 degrees, where rounding decides, as the arc tangent does).
+  auto behind = [&](Point2D target) {
+    double dx = target.x - at.x, dy = target.y - at.y;
+    return edge >= 0 && dx * hx + dy * hy < -1e-9 * (std::abs(dx) + std::abs(dy));
+  };
+  for (size_t k = 0; k < world_.objects.size(); ++k) {
+    Point2D target{object_poses_[k].x, object_poses_[k].y};
+    if (world_.objects[k].fiducial_return > 0 && !behind(target))
+      consider(target, world_.objects[k].fiducial_return, static_cast<int>(k), -1);
+  }
+  // Robots without a marker (nothing to see: no square root for them), behind or surely
+  // out of range (a margin far wider than rounding) are passed over here, in a tight
+  // loop; consider() decides the rest.
   double reach2 = s.range_max * s.range_max * (1 + 1e-9);
   for (size_t j = 0; j < positions_.size(); ++j) {
     double dx = positions_[j].x - at.x, dy = positions_[j].y - at.y;
-    bool behind = edge >= 0 && dx * hx + dy * hy < -1e-9 * (std::abs(dx) + std::abs(dy));
-    if (marker_ids_[j] > 0 && j != i && !behind && dx * dx + dy * dy <= reach2)
+    if (marker_ids_[j] > 0 && j != i && !behind(positions_[j]) && dx * dx + dy * dy <= reach2)
       consider(positions_[j], marker_ids_[j], -1, static_cast<int>(j));
   }
   std::vector<double>& walls = scratch.marker_walls;
