@@ -37,7 +37,7 @@ struct Simulator::RangerBeams {
   std::vector<double> dx, dy;    // each beam's direction in the world (from its ranger's sensor_at) ...
   std::vector<double> beam_reach;  // ... how far it reaches (less where a near robot cuts it short) ...
   std::vector<double> walls;     // ... and its range to the walls (cut short: at least the near hit)
-  std::vector<RayFan> fans;      // each ranger's beams, as the caster takes them
+  std::vector<RayFan> fans;      // each ranger's beams, as the caster takes them (into the arrays above, sized once)
   size_t near = 0;               // the first `near` of the nearby robots are in near_hits
   std::vector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max) ...
   std::vector<int32_t> near_robots;  // ... and the robot hit (-1: none)
@@ -1006,7 +1006,8 @@ Simulator::ScanView Simulator::scan_from(size_t i, Pose2D at) const {
     size_t first = beams.first[r], n = static_cast<size_t>(s.samples);
     view = {{at.x, at.y}, &beams.dx[first], &beams.dy[first], &beams.seen[first], &beams.seen_robots[first], n};
     // From the beams themselves (bearing noise moves them): the cross products decide.
-    double spread = approximate_atan2(view.dy[n - 1], view.dx[n - 1]) - (view.from = approximate_atan2(view.dy[0], view.dx[0]));
+    view.from = approximate_atan2(view.dy[0], view.dx[0]);
+    double spread = approximate_atan2(view.dy[n - 1], view.dx[n - 1]) - view.from;
     if (spread <= 0) spread += 2 * std::numbers::pi;
     view.per_radian = static_cast<double>(n - 1) / spread;
     return view;
@@ -1062,7 +1063,9 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   bool filed = false;
   // The walls are tried last, for all the markers nothing else hides at once: the rays
   // walked together (RayCaster's lanes) rather than one by one.
-  std::vector<double>&marker_dx = scratch.marker_dx, &marker_dy = scratch.marker_dy, &reach = scratch.marker_reach;
+  std::vector<double>& marker_dx = scratch.marker_dx;
+  std::vector<double>& marker_dy = scratch.marker_dy;
+  std::vector<double>& reach = scratch.marker_reach;
   marker_dx.clear(), marker_dy.clear(), reach.clear();
   auto consider = [&](Point2D target, int id, int skip_object, int skip_robot) {
     // The caller has passed over those without a marker and those surely behind.
@@ -1084,7 +1087,8 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
     double rx = target.x - robot_pose.x, ry = target.y - robot_pose.y;
     double id_range = s.id_range_max > 0 ? s.id_range_max : s.range_max;
     out.push_back({range <= id_range ? id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - robot_pose.yaw)});
-    marker_dx.push_back(ux), marker_dy.push_back(uy), reach.push_back(std::max(limit, 0.0));  // limit <= 0: nothing can hide it
+    marker_dx.push_back(ux), marker_dy.push_back(uy);
+    reach.push_back(std::max(limit, 0.0));  // limit <= 0: nothing can hide it
   };
   // Surely behind a field of view of at most half a turn (a margin: a lattice puts robots
   // at exactly 90 degrees, where rounding decides, as the arc tangent does).
