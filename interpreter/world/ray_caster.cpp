@@ -412,7 +412,18 @@ __attribute__((target("avx2"), always_inline)) inline unsigned move_four(VectorW
 template <class Rays>
 __attribute__((target("avx2"))) void RayCaster::cast_vector(Rays& feed) const {
   VectorWalks w;
+  // Every lane starts with defined values (a lane without a ray is moved, unheeded): the
+  // vector code never reads an uninitialised double. A lane whose ray is done keeps its.
+  for (int l = 0; l < kVectorLanes; ++l) {
+    w.cx[l] = w.cy[l] = 0, w.t[l] = 0, w.t_max[l] = kInfinity, w.stepped[l] = w.crossed_x[l] = 0;
+    w.gx[l] = w.gy[l] = 0.5, w.dx[l] = 1, w.dy[l] = 0, w.inv_dx[l] = 1, w.inv_dy[l] = kInfinity;
+  }
+  bool rays_left = true;  // the feed has not said it has none
   auto fill = [&](int l) __attribute__((always_inline)) {
+    if (!rays_left) {
+      w.live &= ~(1u << l);
+      return;
+    }
     // From the grid: the origin's cell, nothing walked.
     if (GridRay ray; feed.next_from_grid(ray)) {
       const double dx = ray.dx, dy = ray.dy;
@@ -426,8 +437,7 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Rays& feed) const {
     Walk r;
     if (!feed.next_walk(r)) {
       w.live &= ~(1u << l);
-      w.cx[l] = w.cy[l] = 0, w.t[l] = 0, w.t_max[l] = kInfinity, w.stepped[l] = w.crossed_x[l] = 0;  // unheeded
-      w.gx[l] = w.gy[l] = 0.5, w.dx[l] = 1, w.dy[l] = 0, w.inv_dx[l] = 1, w.inv_dy[l] = kInfinity;
+      rays_left = false;
       return;
     }
     w.live |= 1u << l;

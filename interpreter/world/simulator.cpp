@@ -767,11 +767,17 @@ void Simulator::see(size_t i, Scratch& scratch) const {
   RangerBeams& beams = ranger_beams_[i];
   std::vector<double>& ranges = beams.seen;
   std::vector<int32_t>& robots = beams.seen_robots;
-  ranges.assign(beams.walls.begin(), beams.walls.end());
-  robots.assign(ranges.size(), -1);
-  if (beams.near > 0)
-    for (size_t k = 0; k < ranges.size(); ++k)
-      if (beams.near_hits[k] < ranges[k]) ranges[k] = beams.near_hits[k], robots[k] = beams.near_robots[k];
+  const size_t beam_count = beams.walls.size();
+  ranges.resize(beam_count), robots.resize(beam_count);
+  if (beams.near > 0) {  // the nearer of the walls and the near robots, in one pass
+    for (size_t k = 0; k < beam_count; ++k) {
+      bool nearer = beams.near_hits[k] < beams.walls[k];
+      ranges[k] = nearer ? beams.near_hits[k] : beams.walls[k], robots[k] = nearer ? beams.near_robots[k] : -1;
+    }
+  } else {
+    std::copy(beams.walls.begin(), beams.walls.end(), ranges.begin());
+    std::fill(robots.begin(), robots.end(), -1);
+  }
   size_t ranger = 0, nearby = scratch.nearby_robots.size();
   for (const auto& s : world_.robots[i].description.sensors) {
     if (!is_ranger(s)) continue;
