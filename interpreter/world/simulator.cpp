@@ -53,7 +53,6 @@ struct Simulator::RangerBeams {
 struct Simulator::Nearby {
   uint32_t index;
   double distance;
-  double squared;  // the distance squared, as computed
 };
 
 // What one thread needs while it senses a robot, overwritten for each robot it senses:
@@ -565,7 +564,7 @@ void Simulator::find_nearby(size_t i, Scratch& scratch) const {
     const Scratch::Other& other = everyone[k];
     order[k] = other.index;
     double limit = reach + robot_radius_[other.index];
-    if (other.squared <= limit * limit) nearby.push_back({other.index, std::sqrt(other.squared), other.squared});
+    if (other.squared <= limit * limit) nearby.push_back({other.index, std::sqrt(other.squared)});
   }
   objects_near.clear();
   for (size_t k = 0; k < world_.objects.size(); ++k) {
@@ -868,19 +867,7 @@ void Simulator::settle() const {
 void Simulator::see_this_step(size_t i) const {
   sensed_at_ = steps_;
   if (seen_this_step(i)) return;
-  if (pool_ && pool_->posted()) {
-    while (!seen_this_step(i)) {
-      if (pool_->take_one()) continue;
-      if (pool_->idle()) {  // done, and robot i's not among them: a job failed (finish() says)
-        pool_->finish();
-        break;
-      }
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();  // another thread has it in hand
-#endif
-    }
-    if (seen_this_step(i)) return;
-  }
+  if (pool_ && pool_->posted() && pool_->help_until([&] { return seen_this_step(i); })) return;
   if (pool_) see_all();
   else see_one(i, scratch_[0]);
 }

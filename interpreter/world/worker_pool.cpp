@@ -14,6 +14,13 @@ namespace {
 // sleeping thread costs tens of microseconds (more on a virtual machine).
 constexpr auto kSpin = std::chrono::microseconds(500);
 
+// The core's hint that this is a spin.
+void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
 // Spins until ready() or kSpin has passed; true if ready.
 template <class Ready>
 bool spin_until(Ready ready) {
@@ -21,9 +28,7 @@ bool spin_until(Ready ready) {
   for (int k = 0;; ++k) {
     if (ready()) return true;
     if (k % 64 == 63 && std::chrono::steady_clock::now() >= until) return false;
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();  // the core's hint that this is a spin
-#endif
+    pause();
   }
 }
 
@@ -75,6 +80,18 @@ bool WorkerPool::take_one() {
   size_t item = next_.fetch_add(1, std::memory_order_relaxed);
   if (item >= items_) return false;
   take(item, 0);
+  return true;
+}
+
+bool WorkerPool::help_until(const std::function<bool()>& done) {
+  while (!done()) {
+    if (take_one()) continue;
+    if (idle()) {  // every item done, and still not: a job failed (finish() throws it)
+      finish();
+      return done();
+    }
+    pause();  // another thread has the item in hand
+  }
   return true;
 }
 

@@ -39,6 +39,9 @@ class WorkerPool {
   // does the items left and waits for the rest, as run() does.
   void post(size_t items, std::function<void(size_t item, unsigned worker)> job);
   bool take_one();       // the next item not yet taken, done here; false if none is left
+  // Takes items until done() holds, or every item is done (then finish(), which throws
+  // a job's exception); returns done().
+  bool help_until(const std::function<bool()>& done);
   bool idle() const;     // every item is done (finish() may still throw a job's exception)
   void finish();
   bool posted() const { return job_ != nullptr; }
