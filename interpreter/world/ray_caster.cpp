@@ -1,12 +1,14 @@
-// The ray caster: a distance field of whole cells (OpenCV's distance transform), then
-// leaps and an exact cell walk whose crossings are computed from the ray's origin.
+// The ray caster: distance fields of whole cells, one for each quadrant of directions
+// (leap_field.h), then leaps and an exact cell walk whose crossings are computed from the
+// ray's origin.
 #include "world/ray_caster.h"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
-#include <opencv2/imgproc.hpp>
+
+#include "world/leap_field.h"
 
 #if SPBD_VECTOR_LANES
 #include <immintrin.h>
@@ -18,26 +20,16 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// The distance from cell c (a unit square) to wall cell o is the distance between their
-// centres less one cell along each axis; so the distance from anywhere in c to the
-// nearest wall is the centre distance from c to the walls grown by one cell all round.
-cv::Mat distance_to_walls(const OccupancyGrid& grid) {
-  int w = grid.width(), h = grid.height();
-  cv::Mat walls(h, w, CV_8U);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) walls.at<uint8_t>(y, x) = grid.occupied(x, y) ? 255 : 0;
-  cv::Mat grown, free_cells, distance;
-  cv::dilate(walls, grown, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
-  cv::bitwise_not(grown, free_cells);
-  cv::distanceTransform(free_cells, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  return distance;
-}
-
 // floor() for the cell coordinates of points near the grid, without a library call.
 int floor_to_int(double v) {
   int i = static_cast<int>(v);
   return i - (v < i);
 }
+
+// Where a ray along (dx, dy) finds its leaps in a cell's four bytes.
+int shift_of(double dx, double dy) { return 8 * quadrant_of(dx, dy); }
+
+uint8_t leap_byte(uint32_t cell, int shift) { return static_cast<uint8_t>(cell >> shift); }
 
 }  // namespace
 
@@ -49,6 +41,7 @@ struct RayCaster::Walk {
   int cx, cy;
   int step_x, step_y;     // +1 along an axis it does not move on, so that crossings are +infinite
   int ahead_x, ahead_y;   // 1 if the next boundary is the cell's upper one, else 0
+  int shift;              // where its quadrant's leaps are in a cell's four bytes
   bool stepped;           // entered (cx, cy) across a boundary (not by a leap) ...
   bool crossed_x;         // ... an x boundary
   double* range;          // where the ray's range goes ...
@@ -58,24 +51,16 @@ struct RayCaster::Walk {
 RayCaster::RayCaster(const OccupancyGrid& grid)
     : grid_(&grid), width_(grid.width()), height_(grid.height()), inv_resolution_(1.0 / grid.resolution()) {
   if (width_ == 0 || height_ == 0) return;
-  cv::Mat distance = distance_to_walls(grid);
-  field_.resize(static_cast<size_t>(width_) * static_cast<size_t>(height_) + 3);
-  bool any_wall = grid.occupied_count() > 0;
-  for (int y = 0; y < height_; ++y)
-    for (int x = 0; x < width_; ++x) {
-      // floor() keeps the leap within the field; the field is exact to far better than
-      // the 1 / (2 * 254) by which a distance below an integer can approach it.
-      float leap = any_wall ? std::min(254.0f, std::floor(distance.at<float>(y, x))) : 254.0f;
-      field_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)] =
-          grid.occupied(x, y) ? 0 : static_cast<uint8_t>(1 + leap);
-    }
+  field_ = quadrant_leaps(grid);
 }
 
 double RayCaster::clearance(double x, double y) const {
   if (!grid_ || field_.empty()) return std::numeric_limits<double>::max();
   int cx = grid_->cell_x(x), cy = grid_->cell_y(y);
   if (!grid_->in_bounds(cx, cy)) return std::numeric_limits<double>::max();
-  uint8_t c = cell(cx, cy);
+  // The nearest wall of any quadrant: the least of the four.
+  uint32_t four = cell(cx, cy);
+  uint8_t c = std::min({leap_byte(four, 0), leap_byte(four, 8), leap_byte(four, 16), leap_byte(four, 24)});
   return c == 0 ? 0.0 : (c - 1) * grid_->resolution();
 }
 
@@ -85,10 +70,14 @@ struct RayCaster::Origin {
   double gx, gy;  // in grid units
   bool inside;    // on the grid
   int cx, cy;     // its cell, if inside
-  uint8_t c;      // and that cell's field
-  // The cells every ray from here surely leaps at its first move (advance()'s c - 1
-  // where it leaps), or -infinity if it does not leap (in or beside a wall, off the grid).
-  double free_leap() const { return inside && c > 1 ? c - 1 : -kInfinity; }
+  uint32_t c;     // and that cell's leaps
+  // The cells every ray from here of the quadrant at `shift` surely leaps at its first
+  // move (advance()'s c - 1 where it leaps), or -infinity if it does not leap (in or
+  // beside a wall that way, off the grid).
+  double free_leap(int shift) const {
+    uint8_t leap = leap_byte(c, shift);
+    return inside && leap > 1 ? leap - 1 : -kInfinity;
+  }
 };
 
 RayCaster::Origin RayCaster::origin_of(double x, double y) const {
@@ -115,13 +104,14 @@ bool RayCaster::start(const RayQuery& ray, const Origin& o, Walk& w) const {
   // Worked in locals and stored once (the walk and the ray might alias, for the compiler).
   const double dx = ray.dx, dy = ray.dy, gx = o.gx, gy = o.gy;
   const double t_max = ray.max_range * inv_resolution_;
+  const int shift = shift_of(dx, dy);
   double t = 0;
   int cx = o.cx, cy = o.cy;
   if (o.inside) {
     // advance()'s first move, here: the leap out of the origin's cell (the caller has
     // made sure it ends short of t_max), unless that is a wall or beside one.
-    if (o.c > 1) {
-      t = o.c - 1;
+    if (uint8_t c = leap_byte(o.c, shift); c > 1) {
+      t = c - 1;
       cx = floor_to_int(gx + dx * t), cy = floor_to_int(gy + dy * t);
       // The grid is convex: a ray that leaves it never returns, and hits nothing.
       if (static_cast<unsigned>(cx) >= static_cast<unsigned>(width_) ||
@@ -149,7 +139,7 @@ bool RayCaster::start(const RayQuery& ray, const Origin& o, Walk& w) const {
   w.gx = gx, w.gy = gy, w.dx = dx, w.dy = dy, w.t_max = t_max;
   w.inv_dx = dx != 0 ? 1 / dx : kInfinity, w.inv_dy = dy != 0 ? 1 / dy : kInfinity;
   w.step_x = dx < 0 ? -1 : 1, w.step_y = dy < 0 ? -1 : 1;
-  w.ahead_x = dx >= 0, w.ahead_y = dy >= 0;
+  w.ahead_x = dx >= 0, w.ahead_y = dy >= 0, w.shift = shift;
   w.t = t, w.cx = cx, w.cy = cy, w.stepped = false, w.crossed_x = false;
   return true;
 }
@@ -161,7 +151,7 @@ bool RayCaster::start(const RayQuery& ray, const Origin& o, Walk& w) const {
 // leap and step does less than computing both and choosing by masks (as the walk did
 // until Dec 15 2026), and measured faster (bench/README.md).
 bool RayCaster::advance(Walk& w) const {
-  uint8_t c = cell(w.cx, w.cy);
+  uint8_t c = leap_byte(cell(w.cx, w.cy), w.shift);
   if (c == 0) {
     // The exact crossing into the wall: one division from the origin.
     if (w.stepped) w.t = w.crossed_x ? (w.cx + 1 - w.ahead_x - w.gx) / w.dx : (w.cy + 1 - w.ahead_y - w.gy) / w.dy;
@@ -208,13 +198,12 @@ struct RayCaster::Feed {
   size_t next = 0;
   // The rays of a scan share their origin: it is worked out once.
   Origin from{std::numeric_limits<double>::quiet_NaN(), 0, 0, 0, false, 0, 0, 0};
-  double free_leap = -kInfinity;
 
-  // A ray shorter than the free space all round its origin hits nothing (advance()'s
+  // A ray shorter than the free space its way from its origin hits nothing (advance()'s
   // first move would leap past its end, by the same comparison), so it is not walked.
   bool short_of_walls(const RayQuery& ray) {
-    if (ray.x != from.x || ray.y != from.y) from = caster.origin_of(ray.x, ray.y), free_leap = from.free_leap();
-    return free_leap >= ray.max_range * caster.inv_resolution_;
+    if (ray.x != from.x || ray.y != from.y) from = caster.origin_of(ray.x, ray.y);
+    return from.free_leap(shift_of(ray.dx, ray.dy)) >= ray.max_range * caster.inv_resolution_;
   }
   // The next ray if it needs a walk from a point on the grid (its origin in `from`);
   // false if there is none or it is from elsewhere (next_walk() tells).
@@ -253,22 +242,29 @@ struct RayCaster::FanFeed {
   size_t fan = 0, next = 0;  // the next ray: fans[fan]'s ray `next`
   bool found = false;        // fans[fan]'s origin is in `from`
   Origin from{};
-  double free_leap = -kInfinity;
+  double free_leap[4] = {};  // from.free_leap() of each quadrant, in grid units
 
   // The fan of the next ray, its origin found; nullptr when all are handed out.
   const RayFan* current() {
     for (; fan < fans.size(); ++fan, next = 0, found = false)
       if (next < fans[fan].n) {
-        if (!found) from = caster.origin_of(fans[fan].x, fans[fan].y), free_leap = from.free_leap(), found = true;
+        if (!found) {
+          from = caster.origin_of(fans[fan].x, fans[fan].y), found = true;
+          for (int q = 0; q < 4; ++q) free_leap[q] = from.free_leap(8 * q);
+        }
         return &fans[fan];
       }
     return nullptr;
+  }
+  // Feed::short_of_walls(), for ray `next` of fan f.
+  bool short_of_walls(const RayFan& f) const {
+    return free_leap[quadrant_of(f.dx[next], f.dy[next])] >= f.reach[next] * caster.inv_resolution_;
   }
   bool next_from_grid(GridRay& out) {
     for (const RayFan* f; (f = current()) != nullptr;) {
       if (!from.inside) return false;
       for (; next < f->n; ++next) {
-        if (free_leap >= f->reach[next] * caster.inv_resolution_) {  // Feed::short_of_walls()
+        if (short_of_walls(*f)) {
           f->ranges[next] = f->reach[next];
           continue;
         }
@@ -283,7 +279,7 @@ struct RayCaster::FanFeed {
     for (const RayFan* f; (f = current()) != nullptr;)
       for (; next < f->n; ++next) {
         RayQuery ray{f->x, f->y, f->dx[next], f->dy[next], f->reach[next]};
-        if (!(free_leap >= ray.max_range * caster.inv_resolution_) && caster.start(ray, from, w)) {
+        if (!short_of_walls(*f) && caster.start(ray, from, w)) {
           w.range = &f->ranges[next], w.reach = ray.max_range;
           ++next;
           return true;
@@ -330,6 +326,7 @@ struct VectorWalks {
   alignas(32) double inv_dx[kVectorLanes], inv_dy[kVectorLanes], t[kVectorLanes], t_max[kVectorLanes];
   alignas(32) double cx[kVectorLanes], cy[kVectorLanes];
   alignas(32) double stepped[kVectorLanes], crossed_x[kVectorLanes];  // all bits set for true, as compares give
+  alignas(16) int32_t shift[kVectorLanes];  // where the lane's leaps are in a cell's four bytes
   double* range[kVectorLanes];  // where each lane's range goes ...
   double reach[kVectorLanes];   // ... and its max_range
   unsigned live = 0;
@@ -343,7 +340,7 @@ struct VectorWalks {
 // `walls` gets one for each in a wall.
 // Inlined into the walk (Dec 15 2026: a call for each move cost 3 % of a crowd's step).
 __attribute__((target("avx2"), always_inline)) inline unsigned move_four(VectorWalks& w, int first,
-                                                                         const uint8_t* field, int width, int height,
+                                                                         const uint32_t* field, int width, int height,
                                                                          unsigned& walls) {
   const __m256d one = _mm256_set1_pd(1), zero = _mm256_setzero_pd(), all = _mm256_cmp_pd(zero, zero, _CMP_EQ_OQ);
   const __m256d w_cells = _mm256_set1_pd(width), h_cells = _mm256_set1_pd(height);
@@ -351,13 +348,13 @@ __attribute__((target("avx2"), always_inline)) inline unsigned move_four(VectorW
   __m256d cx = _mm256_load_pd(w.cx + first), cy = _mm256_load_pd(w.cy + first), t = _mm256_load_pd(w.t + first);
   __m256d gx = _mm256_load_pd(w.gx + first), gy = _mm256_load_pd(w.gy + first);
   __m256d dx = _mm256_load_pd(w.dx + first), dy = _mm256_load_pd(w.dy + first);
-  // The cells, by one gather of four bytes each (the field has three bytes to spare at
-  // its end; as fast as four loads, in fewer instructions, Dec 15 2026); cell 0 for a
-  // lane without a ray.
+  // The cells, by one gather (as fast as four loads, in fewer instructions, Dec 15 2026),
+  // each lane's quadrant's byte of them; cell 0 for a lane without a ray.
   __m128i live = _mm_cmpgt_epi32(_mm_and_si128(_mm_set1_epi32(static_cast<int>(group)), _mm_setr_epi32(1, 2, 4, 8)),
                                  _mm_setzero_si128());
   __m128i index = _mm_and_si128(_mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(cy, w_cells), cx)), live);
-  __m128i cells = _mm_i32gather_epi32(reinterpret_cast<const int*>(field), index, 1);
+  __m128i cells = _mm_i32gather_epi32(reinterpret_cast<const int*>(field), index, 4);
+  cells = _mm_srlv_epi32(cells, _mm_load_si128(reinterpret_cast<const __m128i*>(w.shift + first)));
   __m256d c = _mm256_cvtepi32_pd(_mm_and_si128(cells, _mm_set1_epi32(0xff)));
   __m256d wall = _mm256_cmp_pd(c, zero, _CMP_EQ_OQ), leap = _mm256_cmp_pd(c, one, _CMP_GT_OQ);
   // A leap: t += c - 1, and the cell there.
@@ -391,11 +388,11 @@ __attribute__((target("avx2"), always_inline)) inline unsigned move_four(VectorW
   // they are in cache (a lane that ended may ask for one off the grid: a prefetch of
   // any address is harmless).
   __m128i next = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(ncy, w_cells), ncx));
-  const char* cells_at = reinterpret_cast<const char*>(field);
-  _mm_prefetch(cells_at + _mm_cvtsi128_si32(next), _MM_HINT_T0);
-  _mm_prefetch(cells_at + _mm_extract_epi32(next, 1), _MM_HINT_T0);
-  _mm_prefetch(cells_at + _mm_extract_epi32(next, 2), _MM_HINT_T0);
-  _mm_prefetch(cells_at + _mm_extract_epi32(next, 3), _MM_HINT_T0);
+  const uint32_t* cells_at = field;
+  _mm_prefetch(reinterpret_cast<const char*>(cells_at + _mm_cvtsi128_si32(next)), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(cells_at + _mm_extract_epi32(next, 1)), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(cells_at + _mm_extract_epi32(next, 2)), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(cells_at + _mm_extract_epi32(next, 3)), _MM_HINT_T0);
   unsigned in_wall = static_cast<unsigned>(_mm256_movemask_pd(wall));
   walls |= in_wall << first;
   return (in_wall | static_cast<unsigned>(_mm256_movemask_pd(_mm256_andnot_pd(wall, over)))) << first;
@@ -416,7 +413,7 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Rays& feed) const {
   // vector code never reads an uninitialised double. A lane whose ray is done keeps its.
   for (int l = 0; l < kVectorLanes; ++l) {
     w.cx[l] = w.cy[l] = 0, w.t[l] = 0, w.t_max[l] = kInfinity, w.stepped[l] = w.crossed_x[l] = 0;
-    w.gx[l] = w.gy[l] = 0.5, w.dx[l] = 1, w.dy[l] = 0, w.inv_dx[l] = 1, w.inv_dy[l] = kInfinity;
+    w.gx[l] = w.gy[l] = 0.5, w.dx[l] = 1, w.dy[l] = 0, w.inv_dx[l] = 1, w.inv_dy[l] = kInfinity, w.shift[l] = 0;
   }
   bool rays_left = true;  // the feed has not said it has none
   auto fill = [&](int l) __attribute__((always_inline)) {
@@ -431,7 +428,7 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Rays& feed) const {
       w.gx[l] = feed.from.gx, w.gy[l] = feed.from.gy, w.dx[l] = dx, w.dy[l] = dy;
       w.inv_dx[l] = dx != 0 ? 1 / dx : kInfinity, w.inv_dy[l] = dy != 0 ? 1 / dy : kInfinity;
       w.t[l] = 0, w.t_max[l] = ray.reach * inv_resolution_, w.cx[l] = feed.from.cx, w.cy[l] = feed.from.cy;
-      w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = ray.range, w.reach[l] = ray.reach;
+      w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = ray.range, w.reach[l] = ray.reach, w.shift[l] = shift_of(dx, dy);
       return;
     }
     Walk r;
@@ -443,7 +440,7 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Rays& feed) const {
     w.live |= 1u << l;
     w.gx[l] = r.gx, w.gy[l] = r.gy, w.dx[l] = r.dx, w.dy[l] = r.dy, w.inv_dx[l] = r.inv_dx, w.inv_dy[l] = r.inv_dy;
     w.t[l] = r.t, w.t_max[l] = r.t_max, w.cx[l] = r.cx, w.cy[l] = r.cy;
-    w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = r.range, w.reach[l] = r.reach;
+    w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = r.range, w.reach[l] = r.reach, w.shift[l] = r.shift;
   };
   for (int l = 0; l < kVectorLanes; ++l) fill(l);
   while (w.live != 0) {

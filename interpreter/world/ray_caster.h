@@ -1,5 +1,6 @@
-// Rays against the occupancy grid, fast: a distance field lets a ray leap across free
-// space, and an exact cell walk (Amanatides & Woo) finds where it enters a wall.
+// Rays against the occupancy grid, fast: a distance field for each quadrant of directions
+// lets a ray leap across free space, and an exact cell walk (Amanatides & Woo) finds
+// where it enters a wall.
 #pragma once
 
 #include <cstdint>
@@ -59,15 +60,17 @@ class RayCaster {
   template <class Rays> void cast_scalar(Rays& feed) const;
   template <class Rays> void cast_vector(Rays& feed) const;
   bool advance(Walk& walk) const;
-  uint8_t cell(int cx, int cy) const { return field_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)]; }
+  // Cell (cx, cy)'s leaps, a byte for each quadrant (leap_field.h).
+  uint32_t cell(int cx, int cy) const { return field_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)]; }
 
   const OccupancyGrid* grid_ = nullptr;
   int width_ = 0, height_ = 0;
   double inv_resolution_ = 0;  // 1 / the grid's resolution, divided once
-  // Per cell: 0 in a wall, else 1 + the whole cells a ray may leap from anywhere in the
-  // cell without entering a wall (at most 254): one byte a cell, to stay in cache; and
-  // three bytes more, for the vector walk's four-byte reads of the last cell.
-  std::vector<uint8_t> field_;
+  // Per cell, a byte for each quadrant of directions (quadrant_leaps()): 0 in a wall, else
+  // 1 + the whole cells a ray going that way may leap from anywhere in the cell without
+  // entering a wall (at most 254). A ray reads its quadrant's byte (its `shift`, 8 times
+  // its quadrant): the walls behind it do not shorten its leaps.
+  std::vector<uint32_t> field_;
 };
 
 }  // namespace spbd::world
