@@ -632,16 +632,22 @@ int beams_within(double centre, double half, double angle_min, double per_radian
 namespace {
 
 // The longest of ranges[b] over each block of kBeamBlock beams: an upper bound that
-// stays one while robots in front of the walls shorten the ranges.
+// stays one while robots in front of the walls shorten the ranges, and is renewed where
+// a robot was tried, so that the robots behind it are passed over.
 constexpr size_t kBeamBlock = 8;
 
-void block_maxima(const double* ranges, size_t n, std::vector<double>& maxima) {
-  maxima.resize((n + kBeamBlock - 1) / kBeamBlock);
-  for (size_t block = 0, first = 0; first < n; ++block, first += kBeamBlock) {
+// The maxima of the blocks that beams [from, to] are in.
+void renew_maxima(const double* ranges, size_t n, std::vector<double>& maxima, size_t from, size_t to) {
+  for (size_t block = from / kBeamBlock, first = block * kBeamBlock; first <= to; ++block, first += kBeamBlock) {
     double m = 0;
     for (size_t b = first; b < std::min(n, first + kBeamBlock); ++b) m = std::max(m, ranges[b]);
     maxima[block] = m;
   }
+}
+
+void block_maxima(const double* ranges, size_t n, std::vector<double>& maxima) {
+  maxima.resize((n + kBeamBlock - 1) / kBeamBlock);
+  renew_maxima(ranges, n, maxima, 0, n - 1);
 }
 
 double longest(const std::vector<double>& maxima, size_t first, size_t last) {
@@ -696,9 +702,11 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
     // before it leaves): found once, at the first beam that may hit it
     // (ray_hits_polygon for a shape of many vertices).
     for (int run = 0; run < count; ++run)
-      if (nearest <= longest(maxima, runs[run][0], runs[run][1]))
+      if (nearest <= longest(maxima, runs[run][0], runs[run][1])) {
         hit_footprint(fan, runs[run][0], runs[run][1], c, r, nearest, robot_shapes_[j], robot_orientation_[j],
                       static_cast<int32_t>(j));
+        renew_maxima(ranges, n, maxima, runs[run][0], runs[run][1]);
+      }
   }
 }
 
