@@ -74,9 +74,18 @@ struct Simulator::Scratch {
   };
   std::vector<uint32_t> sector_start, sector_robots, sector_fill;
   std::vector<Span> sector_spans;
-  // The markers a finder may see, nothing but walls known to hide them: the rays to them
-  // (directions, and reaches to 0.3 m short) and the walls' ranges along them.
+  // The markers a finder may see, nothing known to hide them yet: the rays to them
+  // (directions, and reaches to 0.3 m short), the walls' ranges along them, and what the
+  // robots and objects that may hide them need to be tried.
   std::vector<double> marker_dx, marker_dy, marker_reach, marker_walls;
+  struct Marker {
+    Point2D at;
+    int id;
+    double range;                 // from the finder
+    double angle;                 // of the ray to it (approximate_atan2)
+    int skip_object, skip_robot;  // its own object or robot
+  };
+  std::vector<Marker> markers;
 };
 
 namespace {
@@ -1060,14 +1069,14 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   // their direction (filing them costs as much as trying a dozen markers).
   constexpr int kFileAfter = 16;
   ScanView scan = scan_from(i, at);
-  int tried = 0;
-  bool filed = false;
-  // The walls are tried last, for all the markers nothing else hides at once: the rays
-  // walked together (RayCaster's lanes) rather than one by one.
+  // The walls are tried next, for all the markers the scan does not hide at once: the
+  // rays walked together (RayCaster's lanes) rather than one by one; then the robots and
+  // objects, for the markers the walls do not hide (in the cave of bench/, about half).
   std::vector<double>& marker_dx = scratch.marker_dx;
   std::vector<double>& marker_dy = scratch.marker_dy;
   std::vector<double>& reach = scratch.marker_reach;
-  marker_dx.clear(), marker_dy.clear(), reach.clear();
+  std::vector<Scratch::Marker>& markers = scratch.markers;
+  marker_dx.clear(), marker_dy.clear(), reach.clear(), markers.clear();
   auto consider = [&](Point2D target, int id, int skip_object, int skip_robot) {
     // The caller has passed over those without a marker and those surely behind.
     double dx = target.x - at.x, dy = target.y - at.y;
@@ -1079,15 +1088,7 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
     if (ahead <= edge + 1e-6 && std::abs(normalize_angle(std::atan2(dy, dx) - at.yaw)) > s.fov / 2) return;
     double ux = dx / range, uy = dy / range, limit = range - 0.3;
     if (scan.n > 0 && hidden_in_scan(scan, ux, uy, angle, limit, skip_robot)) return;
-    if (!filed && ++tried > kFileAfter) {
-      file_by_direction({at.x, at.y}, s.range_max + beyond, {hx, hy}, s.fov, scratch);
-      filed = true;
-    }
-    if (occluded({at.x, at.y}, ux, uy, angle, limit, beyond, skip_object, skip_robot, filed, scratch)) return;
-    Pose2D robot_pose = bodies_[i].pose;
-    double rx = target.x - robot_pose.x, ry = target.y - robot_pose.y;
-    double id_range = s.id_range_max > 0 ? s.id_range_max : s.range_max;
-    out.push_back({range <= id_range ? id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - robot_pose.yaw)});
+    markers.push_back({target, id, range, angle, skip_object, skip_robot});
     marker_dx.push_back(ux), marker_dy.push_back(uy);
     reach.push_back(std::max(limit, 0.0));  // limit <= 0: nothing can hide it
   };
@@ -1113,12 +1114,25 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   }
   std::vector<double>& walls = scratch.marker_walls;
   walls.resize(reach.size());
-  const RayFan markers{at.x, at.y, marker_dx.data(), marker_dy.data(), reach.data(), walls.data(), reach.size()};
-  rays_->caster.cast({&markers, 1});
-  size_t seen = 0;
-  for (size_t k = 0; k < out.size(); ++k)  // walked no farther than needed: a wall nearer than the limit hides it
-    if (!(walls[k] < reach[k])) out[seen++] = out[k];
-  out.resize(seen);
+  const RayFan rays{at.x, at.y, marker_dx.data(), marker_dy.data(), reach.data(), walls.data(), reach.size()};
+  rays_->caster.cast({&rays, 1});
+  int tried = 0;
+  bool filed = false;
+  const Pose2D& robot_pose = bodies_[i].pose;
+  const double id_range = s.id_range_max > 0 ? s.id_range_max : s.range_max;
+  for (size_t k = 0; k < markers.size(); ++k) {
+    if (walls[k] < reach[k]) continue;  // walked no farther than needed: a wall nearer than the limit hides it
+    const Scratch::Marker& m = markers[k];
+    if (!filed && ++tried > kFileAfter) {
+      file_by_direction({at.x, at.y}, s.range_max + beyond, {hx, hy}, s.fov, scratch);
+      filed = true;
+    }
+    if (occluded({at.x, at.y}, marker_dx[k], marker_dy[k], m.angle, reach[k], beyond, m.skip_object, m.skip_robot, filed,
+                 scratch))
+      continue;
+    double rx = m.at.x - robot_pose.x, ry = m.at.y - robot_pose.y;
+    out.push_back({m.range <= id_range ? m.id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - robot_pose.yaw)});
+  }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.range < b.range; });
 }
 
