@@ -721,9 +721,10 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
 
 // Other robots along the beams of the rangers that cast one beam each (sonars, their
 // ranges in ranges[beam]): each beam meets the nearby robots [begin, end) nearest first,
-// as add_robots would give them, and the same tests decide (ray_near_circle, then the
-// polygon); it stops at the first robot beyond its reach (add_robots' bound, for this
-// beam alone), which shrinks as robots shorten the beam: a short beam meets a few.
+// as add_robots would give them: ray_near_circle, then every edge of the footprint (for
+// a single beam, finding the faces turned to it costs more than the edges they spare,
+// Dec 15 2026); it stops at the first robot beyond its reach (add_robots' bound, for
+// this beam alone), which shrinks as robots shorten the beam: a short beam meets a few.
 void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges,
                                          int32_t* hit_robots, size_t begin, size_t end) const {
   const std::vector<Nearby>& nearby = scratch.nearby_robots;
@@ -738,10 +739,7 @@ void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch
       Point2D o{from.x, from.y}, c = positions_[j];
       if (!ray_near_circle(o, dx, dy, best, c, robot_radius_[j])) continue;
       const std::vector<Point2D>& shape = robot_shapes_[j];
-      SegmentSeen faces[kFaces];
-      auto t = shape.size() <= kFaces
-                   ? ray_hits_segments(faces, polygon_faces(o, shape, robot_orientation_[j], faces), dx, dy)
-                   : ray_hits_polygon(o, dx, dy, shape);
+      auto t = ray_hits_polygon(o, dx, dy, shape);
       if (t && *t < best) best = *t, hit_robots[beam] = static_cast<int32_t>(j);
     }
   }
