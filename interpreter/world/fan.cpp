@@ -11,11 +11,13 @@ namespace spbd::world {
 
 namespace {
 
-// The footprint as the fan's point sees it: its faces, found once.
+// The footprint as the fan's point sees it: its faces, found once; and whether a beam
+// has been found to hit it.
 struct Faces {
   SegmentSeen seen[kFaces];
   size_t count = 0;
   bool found = false;
+  bool hit = false;
   void find(const Fan& fan, const std::vector<Point2D>& shape, double orientation) {
     if (!found && shape.size() <= kFaces) count = polygon_faces({fan.x, fan.y}, shape, orientation, seen);
     found = true;
@@ -30,7 +32,7 @@ void try_beam(const Fan& fan, size_t b, Point2D centre, double radius, double ne
   faces.find(fan, shape, orientation);
   auto t = faces.count > 0 ? ray_hits_segments(faces.seen, faces.count, fan.dx[b], fan.dy[b])
                            : ray_hits_polygon({fan.x, fan.y}, fan.dx[b], fan.dy[b], shape);
-  if (t && *t < best) best = *t, fan.robots[b] = robot;
+  if (t && *t < best) best = *t, fan.robots[b] = robot, faces.hit = true;
 }
 
 #if SPBD_VECTOR_LANES
@@ -83,6 +85,7 @@ __attribute__((target("avx2"), always_inline)) inline void try_four_beams(const 
   __m256d taken = _mm256_and_pd(_mm256_and_pd(tried, found), _mm256_cmp_pd(t_best, best, _CMP_LT_OQ));
   unsigned took = static_cast<unsigned>(_mm256_movemask_pd(taken));
   if (took == 0) return;
+  faces.hit = true;
   _mm256_storeu_pd(fan.best + b, _mm256_blendv_pd(best, t_best, taken));
   for (; took != 0; took &= took - 1) fan.robots[b + std::countr_zero(took)] = robot;
 }
@@ -100,7 +103,7 @@ __attribute__((target("avx2"))) size_t try_beams_by_four(const Fan& fan, size_t 
 
 }  // namespace
 
-void hit_footprint(const Fan& fan, size_t from, size_t to, Point2D centre, double radius, double nearest,
+bool hit_footprint(const Fan& fan, size_t from, size_t to, Point2D centre, double radius, double nearest,
                    const std::vector<Point2D>& shape, double orientation, int32_t robot, Lanes lanes) {
   Faces faces;
   size_t b = from;
@@ -111,6 +114,7 @@ void hit_footprint(const Fan& fan, size_t from, size_t to, Point2D centre, doubl
   (void)lanes;
 #endif
   for (; b <= to; ++b) try_beam(fan, b, centre, radius, nearest, shape, orientation, robot, faces);
+  return faces.hit;
 }
 
 }  // namespace spbd::world

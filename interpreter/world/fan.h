@@ -27,8 +27,8 @@ struct Fan {
 // and that passes within the circle no farther than its best (ray_near_circle) is tried
 // against the footprint, by the faces it turns to the fan's point (found at the first
 // such beam; every edge for a shape of more than kFaces vertices); a hit nearer than
-// its best is its best, on `robot`. The same bits with either lanes.
-void hit_footprint(const Fan& fan, size_t from, size_t to, Point2D centre, double radius, double nearest,
+// its best is its best, on `robot`; true if any was. The same bits with either lanes.
+bool hit_footprint(const Fan& fan, size_t from, size_t to, Point2D centre, double radius, double nearest,
                    const std::vector<Point2D>& shape, double orientation, int32_t robot, Lanes lanes = best_lanes());
 
 constexpr size_t kFaces = 8;  // footprints of up to this many vertices are tried by their faces

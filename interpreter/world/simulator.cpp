@@ -645,11 +645,21 @@ namespace {
 // a robot was tried, so that the robots behind it are passed over.
 constexpr size_t kBeamBlock = 8;
 
-// The maxima of the blocks that beams [from, to] are in.
+static_assert(kBeamBlock == 8, "renew_maxima() takes a whole block's maximum as a tree of eight");
+
+// The maxima of the blocks that beams [from, to] are in. (A whole block's as a tree: its
+// maxima are independent of each other, where a loop's wait on each other.)
 void renew_maxima(const double* ranges, size_t n, std::vector<double>& maxima, size_t from, size_t to) {
   for (size_t block = from / kBeamBlock, first = block * kBeamBlock; first <= to; ++block, first += kBeamBlock) {
+    const double* r = ranges + first;
     double m = 0;
-    for (size_t b = first; b < std::min(n, first + kBeamBlock); ++b) m = std::max(m, ranges[b]);
+    if (first + kBeamBlock <= n) {
+      double low = std::max(std::max(r[0], r[1]), std::max(r[2], r[3]));
+      double high = std::max(std::max(r[4], r[5]), std::max(r[6], r[7]));
+      m = std::max(low, high);
+    } else {
+      for (size_t b = first; b < n; ++b) m = std::max(m, ranges[b]);
+    }
     maxima[block] = m;
   }
 }
@@ -712,9 +722,9 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
     // (ray_hits_polygon for a shape of many vertices).
     for (int run = 0; run < count; ++run)
       if (nearest <= longest(maxima, runs[run][0], runs[run][1])) {
-        hit_footprint(fan, runs[run][0], runs[run][1], c, r, nearest, robot_shapes_[j], robot_orientation_[j],
-                      static_cast<int32_t>(j));
-        renew_maxima(ranges, n, maxima, runs[run][0], runs[run][1]);
+        if (hit_footprint(fan, runs[run][0], runs[run][1], c, r, nearest, robot_shapes_[j], robot_orientation_[j],
+                          static_cast<int32_t>(j)))
+          renew_maxima(ranges, n, maxima, runs[run][0], runs[run][1]);
       }
   }
 }
