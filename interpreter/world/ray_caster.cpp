@@ -317,7 +317,12 @@ void RayCaster::cast_scalar(Rays& feed) const {
 #if SPBD_VECTOR_LANES
 namespace {
 
-constexpr int kGroups = 3, kVectorLanes = 4 * kGroups;
+// Six groups of four lanes: more walks in flight hide more of the wait for each walk's
+// next cell (which, with four bytes a cell, is seldom in the nearest caches): against
+// three groups, -2.5 % of a crowd's time a step on one thread, Dec 15 2026; eight were
+// no faster than six. A lane's bit is in a 32-bit mask.
+constexpr int kGroups = 6, kVectorLanes = 4 * kGroups;
+static_assert(kVectorLanes <= 32, "a lane's bit in an unsigned mask");
 
 // The walks of the vector lanes, an array for each of a walk's quantities, as the vectors
 // load them; a bit of `live` for each lane with a ray.
