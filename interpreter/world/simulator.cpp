@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "world/cache_lines.h"
 #include "world/fan.h"
 #include "world/geometry.h"
 #include "world/ray_caster.h"
@@ -21,32 +22,32 @@ struct RayCasterHolder {
 // A robot on the move has its walls cast only as far as the robots nearest to it let
 // each beam see (`near` of them, their hits in `near_hits`): the walls are then kept for
 // the next scan only if no beam was cut short.
-struct Simulator::RangerBeams {
+struct alignas(64) Simulator::RangerBeams {
   size_t robot = 0;
   double reach = 0;              // the farthest any of its rangers or fiducial finders sees from its origin
   bool cast = false, jittered = false;  // jittered: bearing noise, so cast afresh each time
   bool cut_short = false;        // some walls were cast only up to a near robot
   Pose2D pose;                   // where the robot was when they were cast
-  std::vector<Pose2D> sensor_at; // each ranger's pose in the world
-  std::vector<Point2D> heading;  // each beam's direction in the robot's frame
-  std::vector<uint32_t> order;   // the other robots, nearest first when it last sensed
-  std::vector<size_t> first;     // each ranger's first beam
-  std::vector<size_t> lone;      // the beams of the rangers of one beam each (sonars) ...
-  std::vector<size_t> lone_ranger;  // ... their rangers ...
-  std::vector<double> lone_offset;  // ... and a bound on their sensors' distance from the robot's origin
-  std::vector<double> dx, dy;    // each beam's direction in the world (from its ranger's sensor_at) ...
-  std::vector<double> beam_reach;  // ... how far it reaches (less where a near robot cuts it short) ...
-  std::vector<double> walls;     // ... and its range to the walls (cut short: at least the near hit)
-  std::vector<RayFan> fans;      // each ranger's beams, as the caster takes them (into the arrays above, sized once)
+  LineVector<Pose2D> sensor_at; // each ranger's pose in the world
+  LineVector<Point2D> heading;  // each beam's direction in the robot's frame
+  LineVector<uint32_t> order;   // the other robots, nearest first when it last sensed
+  LineVector<size_t> first;     // each ranger's first beam
+  LineVector<size_t> lone;      // the beams of the rangers of one beam each (sonars) ...
+  LineVector<size_t> lone_ranger;  // ... their rangers ...
+  LineVector<double> lone_offset;  // ... and a bound on their sensors' distance from the robot's origin
+  LineVector<double> dx, dy;    // each beam's direction in the world (from its ranger's sensor_at) ...
+  LineVector<double> beam_reach;  // ... how far it reaches (less where a near robot cuts it short) ...
+  LineVector<double> walls;     // ... and its range to the walls (cut short: at least the near hit)
+  LineVector<RayFan> fans;      // each ranger's beams, as the caster takes them (into the arrays above, sized once)
   size_t near = 0;               // the first `near` of the nearby robots are in near_hits
-  std::vector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max) ...
-  std::vector<int32_t> near_robots;  // ... and the robot hit (-1: none)
+  LineVector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max) ...
+  LineVector<int32_t> near_robots;  // ... and the robot hit (-1: none)
   size_t rangers = 0;            // how many lasers and sonars the robot has
   size_t finders = 0;            // and fiducial finders
-  std::vector<robot::FiducialDetection> detections;  // its (last) finder's, at step seen_at_[robot]
-  std::vector<double> seen;      // every beam's range, before noise, at that step ...
-  std::vector<int32_t> seen_robots;  // ... and the robot whose footprint it ends on (-1: a wall, an object, none)
-  std::vector<float> readings;   // and its reading, with noise
+  LineVector<robot::FiducialDetection> detections;  // its (last) finder's, at step seen_at_[robot]
+  LineVector<double> seen;      // every beam's range, before noise, at that step ...
+  LineVector<int32_t> seen_robots;  // ... and the robot whose footprint it ends on (-1: a wall, an object, none)
+  LineVector<float> readings;   // and its reading, with noise
 };
 
 // Another robot within reach of the one sensing, and its distance from that robot.
@@ -57,7 +58,7 @@ struct Simulator::Nearby {
 
 // What one thread needs while it senses a robot, overwritten for each robot it senses:
 // the other robots and the objects near that robot, and the longest ranges by blocks.
-struct Simulator::Scratch {
+struct alignas(64) Simulator::Scratch {
   std::vector<Nearby> nearby_robots;
   struct Other {
     uint32_t index;
@@ -210,15 +211,15 @@ double Simulator::uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-
 // A robot's move of this step, planned before the robots move in turn: its velocities,
 // its pose and footprint if nothing stops it, and the wall or object that would (which
 // the other robots' moves do not change).
-struct Simulator::Move {
+struct alignas(64) Simulator::Move {
   double v = 0, w = 0;
   Pose2D next;
-  std::vector<Point2D> footprint;  // at `next` (kept: no allocation a move)
+  std::vector<Point2D> footprint;  // at `next` (kept: no allocation a move; swapped into robot_shapes_)
   Point2D centre;                  // of the footprint's bounding box ...
   double half_diagonal = 0;        // ... and half its diagonal
   bool moving = false;
   int blocker = kFree;             // kFree, kWall, or the object's index
-  std::vector<uint32_t> near;      // if none: the robots that may be in the way, in order
+  LineVector<uint32_t> near;      // if none: the robots that may be in the way, in order
   size_t robot_hit = 0;            // the robot in the way, if any
   Point2D contact;
   static constexpr int kFree = -2, kWall = -1;
@@ -554,7 +555,7 @@ void sort_by_distance(Robots& robots) {
 void Simulator::find_nearby(size_t i, Scratch& scratch) const {
   const Pose2D& at = bodies_[i].pose;
   double reach = ranger_beams_[i].reach;
-  std::vector<uint32_t>& order = ranger_beams_[i].order;
+  LineVector<uint32_t>& order = ranger_beams_[i].order;
   if (order.empty())
     for (size_t j = 0; j < bodies_.size(); ++j)
       if (j != i) order.push_back(static_cast<uint32_t>(j));
@@ -789,8 +790,8 @@ double Simulator::noisy(size_t i, const robot::SensorDescription& s, size_t beam
 // it always has (walls, near robots, objects, the other robots nearest first).
 void Simulator::see(size_t i, Scratch& scratch) const {
   RangerBeams& beams = ranger_beams_[i];
-  std::vector<double>& ranges = beams.seen;
-  std::vector<int32_t>& robots = beams.seen_robots;
+  LineVector<double>& ranges = beams.seen;
+  LineVector<int32_t>& robots = beams.seen_robots;
   const size_t beam_count = beams.walls.size();
   ranges.resize(beam_count), robots.resize(beam_count);
   if (beams.near > 0) {  // the nearer of the walls and the near robots, in one pass
@@ -847,7 +848,7 @@ void Simulator::see_one(size_t i, Scratch& scratch) const {
     read(i);
   }
   for (const auto& s : world_.robots[i].description.sensors)  // the last finder's, as a frame has one list
-    if (s.kind == robot::SensorDescription::Kind::Fiducial) find_fiducials(i, s, scratch, beams.detections);
+    if (s.kind == robot::SensorDescription::Kind::Fiducial) find_fiducials(i, s, scratch, beams);
   seen_at_[i].store(steps_, std::memory_order_release);  // all of it written before
 }
 
@@ -1059,11 +1060,12 @@ bool Simulator::hidden_in_scan(const ScanView& scan, double ux, double uy, doubl
   return std::max(scan.seen[k], scan.seen[k + 1]) < limit - kMargin * (1 + limit);
 }
 
-// What fiducial finder s of robot i sees, nearest first: markers within its range and
-// field of view, not hidden by anything but the target itself 0.3 m or more before them.
-// find_nearby(i) has been called.
+// What fiducial finder s of robot i sees, nearest first, into beams.detections: markers
+// within its range and field of view, not hidden by anything but the target itself 0.3 m
+// or more before them. find_nearby(i) has been called.
 void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scratch& scratch,
-                               std::vector<robot::FiducialDetection>& out) const {
+                               RangerBeams& beams) const {
+  LineVector<robot::FiducialDetection>& out = beams.detections;
   out.clear();
   Pose2D at = compose(bodies_[i].pose, s.mount);
   // From the robot's origin to the sensor, and on to any robot that could hide a marker.
@@ -1139,7 +1141,8 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
                  scratch))
       continue;
     double rx = m.at.x - robot_pose.x, ry = m.at.y - robot_pose.y;
-    out.push_back({m.range <= id_range ? m.id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - robot_pose.yaw)});
+    out.push_back(
+        {m.range <= id_range ? m.id : 0, std::hypot(rx, ry), normalize_angle(std::atan2(ry, rx) - robot_pose.yaw)});
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.range < b.range; });
 }
@@ -1165,7 +1168,7 @@ void Simulator::sense_into(size_t i, robot::SensorFrame& f) const {
   size_t ranger = 0;
   for (const auto& s : world_.robots[i].description.sensors)
     if (is_ranger(s)) scan_into(i, s, ranger, f.scans[ranger]), ++ranger;
-  if (beams.finders > 0) f.fiducials = beams.detections;
+  if (beams.finders > 0) f.fiducials.assign(beams.detections.begin(), beams.detections.end());
   else f.fiducials.clear();
 }
 

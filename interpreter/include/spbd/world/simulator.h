@@ -93,7 +93,7 @@ class Simulator {
                                 size_t begin, size_t end) const;
   double noisy(size_t robot_index, const robot::SensorDescription& sensor, size_t beam, double range) const;
   void find_fiducials(size_t robot_index, const robot::SensorDescription& s, Scratch& scratch,
-                      std::vector<robot::FiducialDetection>& out) const;
+                      RangerBeams& beams) const;
   void file_by_direction(Point2D at, double farthest, Point2D ahead, double fov, Scratch& scratch) const;
   bool occluded(Point2D from, double dx, double dy, double angle, double limit, double beyond, int skip_object,
                 int skip_robot, bool filed, const Scratch& scratch) const;
