@@ -178,8 +178,7 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
   }
   for (size_t i = 0; i < world_.objects.size(); ++i)
     for (const auto& s : world_.objects[i].shapes) object_shapes_[i].push_back(transform(object_poses_[i], s));
-  seen_at_ = std::make_unique<std::atomic<uint64_t>[]>(bodies_.size());
-  for (size_t i = 0; i < bodies_.size(); ++i) seen_at_[i].store(UINT64_MAX, std::memory_order_relaxed);  // none yet
+  seen_at_ = std::make_unique<SeenAt[]>(bodies_.size());  // none seen yet
   unsigned threads = std::max(1u, world_.threads);
   scratch_.resize(threads);
   if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
@@ -849,7 +848,7 @@ void Simulator::see_one(size_t i, Scratch& scratch) const {
   }
   for (const auto& s : world_.robots[i].description.sensors)  // the last finder's, as a frame has one list
     if (s.kind == robot::SensorDescription::Kind::Fiducial) find_fiducials(i, s, scratch, beams);
-  seen_at_[i].store(steps_, std::memory_order_release);  // all of it written before
+  seen_at_[i].step.store(steps_, std::memory_order_release);  // all of it written before
 }
 
 // The robots with sensors whose readings of this step are not found yet, into to_see_.
@@ -859,7 +858,9 @@ void Simulator::list_unseen() const {
     if ((ranger_beams_[i].rangers > 0 || ranger_beams_[i].finders > 0) && !seen_this_step(i)) to_see_.push_back(i);
 }
 
-bool Simulator::seen_this_step(size_t i) const { return seen_at_[i].load(std::memory_order_acquire) == steps_; }
+bool Simulator::seen_this_step(size_t i) const {
+  return seen_at_[i].step.load(std::memory_order_acquire) == steps_;
+}
 
 // Every robot's readings and fiducials of this step, on the pool's threads: nothing else
 // runs meanwhile (sense() waits), and nothing a step changes is written, so each robot's

@@ -131,8 +131,13 @@ class Simulator {
   mutable std::vector<Scratch> scratch_;
   mutable std::vector<size_t> to_see_;  // the robots see_all() or see_ahead() hands out
   // The step of each robot's readings (UINT64_MAX: none yet), written by the thread that
-  // found them once they are; and the last step in which any robot sensed.
-  mutable std::unique_ptr<std::atomic<uint64_t>[]> seen_at_;
+  // found them once they are, a cache line each (the threads write them as they finish
+  // robots while the caller reads them as it waits for one); and the last step in which
+  // any robot sensed.
+  struct alignas(64) SeenAt {
+    std::atomic<uint64_t> step{UINT64_MAX};
+  };
+  mutable std::unique_ptr<SeenAt[]> seen_at_;
   mutable uint64_t sensed_at_ = UINT64_MAX;
   std::unique_ptr<WorkerPool> pool_;    // none for one thread
 };
