@@ -87,6 +87,15 @@ RayCaster::Origin RayCaster::origin_of(double x, double y) const {
   return o;
 }
 
+// The cell of a fan's origin, asked for before the fans are cast: origin_of() finds it in
+// cache then, instead of waiting on each fan's in turn (a robot's sonars are sixteen fans
+// of a ray each: the waits were a thirtieth of a crowd's time, Dec 15 2026).
+void RayCaster::ask_for_origin(double x, double y) const {
+  double gx = (x - grid_->origin_x()) * inv_resolution_, gy = (y - grid_->origin_y()) * inv_resolution_;
+  if (gx >= 0 && gy >= 0 && gx < width_ && gy < height_)
+    __builtin_prefetch(&field_[static_cast<size_t>(gy) * static_cast<size_t>(width_) + static_cast<size_t>(gx)]);
+}
+
 double RayCaster::cast(double x, double y, double dx, double dy, double max_range) const {
   RayQuery ray{x, y, dx, dy, max_range};
   double range = max_range;
@@ -498,7 +507,10 @@ void RayCaster::cast(std::span<const RayFan> fans, Lanes lanes) const {
   }
   FanFeed feed{*this, fans};
   size_t rays = 0;  // a ray or three are not worth filling the vector's lanes for
-  for (const RayFan& f : fans) rays += f.n;
+  for (const RayFan& f : fans) {
+    rays += f.n;
+    ask_for_origin(f.x, f.y);
+  }
   if (lanes == Lanes::Vector && rays >= 4 && vector_lanes_available()) cast_vector(feed);
   else cast_scalar(feed);
 }

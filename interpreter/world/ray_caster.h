@@ -55,6 +55,7 @@ class RayCaster {
   struct FanFeed;
   struct Origin;
   Origin origin_of(double x, double y) const;
+  void ask_for_origin(double x, double y) const;
   bool start(const RayQuery& ray, const Origin& from, Walk& walk) const;
   void finish(double* range, double reach, double t, double t_max) const;
   template <class Rays> void cast_scalar(Rays& feed) const;
