@@ -107,8 +107,9 @@ double sensing_reach(const robot::RobotDescription& d) {
 
 }  // namespace
 
-// A robot's moving state.
-struct Simulator::Body {
+// A robot's moving state; in cache lines of its own, as act() writes one robot's command
+// while the sensing threads read other robots' poses.
+struct alignas(64) Simulator::Body {
   Pose2D pose;
   Pose2D odometry;
   robot::Velocity command;
