@@ -402,11 +402,10 @@ __attribute__((target("avx2"), always_inline)) inline unsigned move_four(VectorW
   // they are in cache (a lane that ended may ask for one off the grid: a prefetch of
   // any address is harmless).
   __m128i next = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(ncy, w_cells), ncx));
-  const uint32_t* cells_at = field;
-  _mm_prefetch(reinterpret_cast<const char*>(cells_at + _mm_cvtsi128_si32(next)), _MM_HINT_T0);
-  _mm_prefetch(reinterpret_cast<const char*>(cells_at + _mm_extract_epi32(next, 1)), _MM_HINT_T0);
-  _mm_prefetch(reinterpret_cast<const char*>(cells_at + _mm_extract_epi32(next, 2)), _MM_HINT_T0);
-  _mm_prefetch(reinterpret_cast<const char*>(cells_at + _mm_extract_epi32(next, 3)), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(field + _mm_cvtsi128_si32(next)), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(field + _mm_extract_epi32(next, 1)), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(field + _mm_extract_epi32(next, 2)), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(field + _mm_extract_epi32(next, 3)), _MM_HINT_T0);
   unsigned in_wall = static_cast<unsigned>(_mm256_movemask_pd(wall));
   walls |= in_wall << first;
   return (in_wall | static_cast<unsigned>(_mm256_movemask_pd(_mm256_andnot_pd(wall, over)))) << first;

@@ -28,26 +28,26 @@ struct alignas(64) Simulator::RangerBeams {
   bool cast = false, jittered = false;  // jittered: bearing noise, so cast afresh each time
   bool cut_short = false;        // some walls were cast only up to a near robot
   Pose2D pose;                   // where the robot was when they were cast
-  LineVector<Pose2D> sensor_at; // each ranger's pose in the world
-  LineVector<Point2D> heading;  // each beam's direction in the robot's frame
-  LineVector<uint32_t> order;   // the other robots, nearest first when it last sensed
-  LineVector<size_t> first;     // each ranger's first beam
-  LineVector<size_t> lone;      // the beams of the rangers of one beam each (sonars) ...
+  LineVector<Pose2D> sensor_at;  // each ranger's pose in the world
+  LineVector<Point2D> heading;   // each beam's direction in the robot's frame
+  LineVector<uint32_t> order;    // the other robots, nearest first when it last sensed
+  LineVector<size_t> first;      // each ranger's first beam
+  LineVector<size_t> lone;       // the beams of the rangers of one beam each (sonars) ...
   LineVector<size_t> lone_ranger;  // ... their rangers ...
   LineVector<double> lone_offset;  // ... and a bound on their sensors' distance from the robot's origin
-  LineVector<double> dx, dy;    // each beam's direction in the world (from its ranger's sensor_at) ...
+  LineVector<double> dx, dy;     // each beam's direction in the world (from its ranger's sensor_at) ...
   LineVector<double> beam_reach;  // ... how far it reaches (less where a near robot cuts it short) ...
-  LineVector<double> walls;     // ... and its range to the walls (cut short: at least the near hit)
-  LineVector<RayFan> fans;      // each ranger's beams, as the caster takes them (into the arrays above, sized once)
+  LineVector<double> walls;      // ... and its range to the walls (cut short: at least the near hit)
+  LineVector<RayFan> fans;       // each ranger's beams, as the caster takes them (into the arrays above, sized once)
   size_t near = 0;               // the first `near` of the nearby robots are in near_hits
-  LineVector<double> near_hits; // the nearest hit of those robots along each beam (or its range_max) ...
+  LineVector<double> near_hits;  // the nearest hit of those robots along each beam (or its range_max) ...
   LineVector<int32_t> near_robots;  // ... and the robot hit (-1: none)
   size_t rangers = 0;            // how many lasers and sonars the robot has
   size_t finders = 0;            // and fiducial finders
   LineVector<robot::FiducialDetection> detections;  // its (last) finder's, at step seen_at_[robot]
-  LineVector<double> seen;      // every beam's range, before noise, at that step ...
+  LineVector<double> seen;       // every beam's range, before noise, at that step ...
   LineVector<int32_t> seen_robots;  // ... and the robot whose footprint it ends on (-1: a wall, an object, none)
-  LineVector<float> readings;   // and its reading, with noise
+  LineVector<float> readings;    // and its reading, with noise
 };
 
 // Another robot within reach of the one sensing, and its distance from that robot.
@@ -219,7 +219,7 @@ struct alignas(64) Simulator::Move {
   double half_diagonal = 0;        // ... and half its diagonal
   bool moving = false;
   int blocker = kFree;             // kFree, kWall, or the object's index
-  LineVector<uint32_t> near;      // if none: the robots that may be in the way, in order
+  LineVector<uint32_t> near;       // if none: the robots that may be in the way, in order
   size_t robot_hit = 0;            // the robot in the way, if any
   Point2D contact;
   static constexpr int kFree = -2, kWall = -1;
@@ -1083,7 +1083,8 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   ScanView scan = scan_from(i, at);
   // The walls are tried next, for all the markers the scan does not hide at once: the
   // rays walked together (RayCaster's lanes) rather than one by one; then the robots and
-  // objects, for the markers the walls do not hide (in the cave of bench/, about half).
+  // objects, for the markers the walls do not hide (in the crowd of bench/, a third of the
+  // time in robots' tests was for markers behind walls).
   std::vector<double>& marker_dx = scratch.marker_dx;
   std::vector<double>& marker_dy = scratch.marker_dy;
   std::vector<double>& reach = scratch.marker_reach;
