@@ -2,7 +2,6 @@
 // above (or below) it, a row pass the nearest of those ahead (or behind) it.
 #include "world/leap_field.h"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -77,11 +76,13 @@ struct PaddedWalls {
   size_t stride;
   std::vector<uint8_t> cells;
   explicit PaddedWalls(const OccupancyGrid& grid)
-      : w(grid.width()), h(grid.height()), stride(static_cast<size_t>(w) + 2), cells(stride * static_cast<size_t>(h + 2), 0) {
+      : w(grid.width()), h(grid.height()), stride(static_cast<size_t>(w) + 2),
+        cells(stride * static_cast<size_t>(h + 2), 0) {
     for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) cells[static_cast<size_t>(y + 1) * stride + static_cast<size_t>(x + 1)] = grid.occupied(x, y);
+      for (int x = 0; x < w; ++x) cells[start(y) + static_cast<size_t>(x)] = grid.occupied(x, y);
   }
-  const uint8_t* row(int y) const { return &cells[static_cast<size_t>(y + 1) * stride + 1]; }  // y in [-1, h]
+  const uint8_t* row(int y) const { return &cells[start(y)]; }  // y in [-1, h]
+  size_t start(int y) const { return static_cast<size_t>(y + 1) * stride + 1; }  // of row y's cell 0
 };
 
 // Byte q of every cell: quadrant q's leap. The quadrant's walls are grown by a cell

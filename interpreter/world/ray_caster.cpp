@@ -93,7 +93,7 @@ RayCaster::Origin RayCaster::origin_of(double x, double y) const {
 void RayCaster::ask_for_origin(double x, double y) const {
   double gx = (x - grid_->origin_x()) * inv_resolution_, gy = (y - grid_->origin_y()) * inv_resolution_;
   if (gx >= 0 && gy >= 0 && gx < width_ && gy < height_)
-    __builtin_prefetch(&field_[static_cast<size_t>(gy) * static_cast<size_t>(width_) + static_cast<size_t>(gx)]);
+    __builtin_prefetch(&field_[index(static_cast<int>(gx), static_cast<int>(gy))]);
 }
 
 double RayCaster::cast(double x, double y, double dx, double dy, double max_range) const {
@@ -187,7 +187,7 @@ bool RayCaster::advance(Walk& w) const {
   }
   // The next move of this walk comes after a move of every other lane: its cell is in
   // cache by then, instead of the walk waiting on it.
-  __builtin_prefetch(&field_[static_cast<size_t>(w.cy) * static_cast<size_t>(width_) + static_cast<size_t>(w.cx)]);
+  __builtin_prefetch(&field_[index(w.cx, w.cy)]);
   return true;
 }
 

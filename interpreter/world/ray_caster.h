@@ -62,7 +62,10 @@ class RayCaster {
   template <class Rays> void cast_vector(Rays& feed) const;
   bool advance(Walk& walk) const;
   // Cell (cx, cy)'s leaps, a byte for each quadrant (leap_field.h).
-  uint32_t cell(int cx, int cy) const { return field_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)]; }
+  uint32_t cell(int cx, int cy) const { return field_[index(cx, cy)]; }
+  size_t index(int cx, int cy) const {
+    return static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx);
+  }
 
   const OccupancyGrid* grid_ = nullptr;
   int width_ = 0, height_ = 0;
