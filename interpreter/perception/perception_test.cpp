@@ -241,7 +241,8 @@ TEST_P(Models, NearFromTheFinderOrFromWhereTheWorldSaysItIs) {
 }
 
 TEST_P(Models, ParameterOverridesFromAUserFileTakeEffect) {
-  std::string path = ::testing::TempDir() + "tuned.lua";
+  // A file of this instance's own: the native and Lua instances run at once under ctest -j.
+  std::string path = ::testing::TempDir() + (GetParam() ? "tuned_native.lua" : "tuned_lua.lua");
   FILE* f = std::fopen(path.c_str(), "w");
   std::fputs("tune(\"at\", { tolerance = 0.5 })\ntune(\"objectSpotted\", { center = deg(20) })\n", f);
   std::fclose(f);
