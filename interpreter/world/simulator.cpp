@@ -87,6 +87,16 @@ struct alignas(64) Simulator::Scratch {
     int skip_object, skip_robot;  // its own object or robot
   };
   std::vector<Marker> markers;
+  // Where the finder of the robot sensed is and looks, and the rays to its markers
+  // (aim_at_markers(), for detect_markers()).
+  struct Finder {
+    Pose2D at;
+    double hx, hy;  // its heading
+    double beyond;  // from the robot's origin to the sensor, and on to any robot that could hide a marker
+  } finder{};
+  RayFan marker_rays;
+  // The first scratch of a batch's (see_batch()): the fans of all its robots' scans.
+  LineVector<RayFan> fans;
 };
 
 namespace {
@@ -181,7 +191,7 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
     for (const auto& s : world_.objects[i].shapes) object_shapes_[i].push_back(transform(object_poses_[i], s));
   seen_at_ = std::make_unique<SeenAt[]>(bodies_.size());  // none seen yet
   unsigned threads = std::max(1u, world_.threads);
-  scratch_.resize(threads);
+  scratch_.resize(threads * kBatch);
   if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
 }
 
@@ -442,16 +452,17 @@ void Simulator::lay_out(RangerBeams& b, const robot::RobotDescription& d) {
   }
 }
 
-// Robot i's ranger beams with their ranges to the walls: cast again only if it has
-// moved since they were last cast (or its bearings are noisy, or they were cut short).
-// find_nearby(i) has been called.
-const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch) const {
+// Robot i's ranger beams laid out for this step's scan: true if their ranges to the
+// walls are to be cast (its fans, b.fans, then cast by the caller), false if those of
+// the last scan still hold: it has not moved since (and its bearings are not noisy, and
+// they were not cut short). find_nearby(i) has been called.
+bool Simulator::lay_out_scan(size_t i, Scratch& scratch) const {
   RangerBeams& b = ranger_beams_[i];
   const Pose2D& pose = bodies_[i].pose;
   bool still = b.cast && pose.x == b.pose.x && pose.y == b.pose.y && pose.yaw == b.pose.yaw;
   if (still && !b.jittered && !b.cut_short) {
     b.near = 0;  // the near robots may have moved: every robot is tried at the scan
-    return b;
+    return false;
   }
   // Each beam's direction in the robot's frame is fixed (its ranger's mount, its bearing):
   // found once; in the world it is that turned by the robot's heading, one cosine and
@@ -492,9 +503,8 @@ const Simulator::RangerBeams& Simulator::ranger_beams(size_t i, Scratch& scratch
   b.near = 0, b.cut_short = false;
   if (!still || b.jittered) cut_at_near_robots(b, scratch);
   // Rays cut short keep their shorter reach: they are laid out afresh at the next scan.
-  rays_->caster.cast(b.fans);
   b.pose = pose, b.cast = true;
-  return b;
+  return true;
 }
 
 // The nearest hits of the robots near robot b.robot (those within kNear of it) along each
@@ -836,27 +846,79 @@ void Simulator::read(size_t i) const {
   }
 }
 
-// Robot i's readings of this step, found with this thread's scratch. It reads the world
-// as the step left it and writes robot i's beams alone (and the scratch): so robots are
-// seen on several threads at once without a race.
-void Simulator::see_one(size_t i, Scratch& scratch) const {
-  find_nearby(i, scratch);
-  RangerBeams& beams = ranger_beams_[i];
-  if (beams.rangers > 0) {
-    ranger_beams(i, scratch);
-    see(i, scratch);
-    read(i);
+// The readings of this step of robots to_see_[first, first + kBatch) (those of them it
+// holds), found with a thread's kBatch scratches. Their scans' walls are cast together,
+// so that the ray caster's lanes stay full: one robot's scans are some forty rays to
+// walk, a cast's tail leaves lanes idle and its groups of lanes waiting on their cells.
+// It reads the world as the step left it and writes those robots' beams alone (and the
+// scratches): so robots are seen on several threads at once without a race, and each
+// robot's readings are the same whichever robots it is seen with.
+void Simulator::see_batch(size_t first, Scratch* scratch) const {
+  const size_t end = std::min(first + kBatch, to_see_.size());
+  LineVector<RayFan>& fans = scratch[0].fans;
+  fans.clear();
+  for (size_t k = first; k < end; ++k) {
+    const size_t i = to_see_[k];
+    find_nearby(i, scratch[k - first]);
+    const RangerBeams& beams = ranger_beams_[i];
+    if (beams.rangers > 0 && lay_out_scan(i, scratch[k - first]))
+      fans.insert(fans.end(), beams.fans.begin(), beams.fans.end());
   }
-  for (const auto& s : world_.robots[i].description.sensors)  // the last finder's, as a frame has one list
-    if (s.kind == robot::SensorDescription::Kind::Fiducial) find_fiducials(i, s, scratch, beams);
-  seen_at_[i].step.store(steps_, std::memory_order_release);  // all of it written before
+  rays_->caster.cast(fans);
+  // Then what they see, and the rays to the markers their finders may see, cast together.
+  fans.clear();
+  for (size_t k = first; k < end; ++k) {
+    const size_t i = to_see_[k];
+    if (ranger_beams_[i].rangers > 0) {
+      see(i, scratch[k - first]);
+      read(i);
+    }
+    if (const robot::SensorDescription* finder = last_finder(i)) {
+      aim_at_markers(i, *finder, scratch[k - first]);
+      fans.push_back(scratch[k - first].marker_rays);
+    }
+  }
+  rays_->caster.cast(fans);
+  for (size_t k = first; k < end; ++k) {
+    const size_t i = to_see_[k];
+    if (const robot::SensorDescription* finder = last_finder(i))
+      detect_markers(i, *finder, scratch[k - first], ranger_beams_[i]);
+    seen_at_[i].step.store(steps_, std::memory_order_release);  // all of it written before
+  }
 }
+
+// Robot i's last fiducial finder (a frame has one list of detections: the last
+// finder's), or nullptr.
+const robot::SensorDescription* Simulator::last_finder(size_t i) const {
+  const robot::SensorDescription* last = nullptr;
+  for (const auto& s : world_.robots[i].description.sensors)
+    if (s.kind == robot::SensorDescription::Kind::Fiducial) last = &s;
+  return last;
+}
+
+// Without a pool: robot i's readings of this step, and those of the next robots not
+// seen yet, a batch in all (a program that drives many robots senses them next; one that
+// drives one has one with sensors).
+void Simulator::see_from(size_t i) const {
+  to_see_.assign(1, i);
+  for (size_t j = i + 1; j < ranger_beams_.size() && to_see_.size() < kBatch; ++j)
+    if (unseen(j)) to_see_.push_back(j);
+  see_batch(0, scratch_.data());
+}
+
+// The pool's items: batches of kBatch robots of to_see_.
+size_t Simulator::batches() const { return (to_see_.size() + kBatch - 1) / kBatch; }
 
 // The robots with sensors whose readings of this step are not found yet, into to_see_.
 void Simulator::list_unseen() const {
   to_see_.clear();
   for (size_t i = 0; i < ranger_beams_.size(); ++i)
-    if ((ranger_beams_[i].rangers > 0 || ranger_beams_[i].finders > 0) && !seen_this_step(i)) to_see_.push_back(i);
+    if (unseen(i)) to_see_.push_back(i);
+}
+
+// Robot i has sensors, and its readings of this step are not found yet.
+bool Simulator::unseen(size_t i) const {
+  return (ranger_beams_[i].rangers > 0 || ranger_beams_[i].finders > 0) && !seen_this_step(i);
 }
 
 bool Simulator::seen_this_step(size_t i) const {
@@ -868,8 +930,8 @@ bool Simulator::seen_this_step(size_t i) const {
 // are as if it had sensed alone. to_see_ is written before the run and only read during it.
 void Simulator::see_all() const {
   list_unseen();
-  if (to_see_.size() == 1) return see_one(to_see_[0], scratch_[0]);  // not worth waking the pool
-  pool_->run(to_see_.size(), [this](size_t item, unsigned worker) { see_one(to_see_[item], scratch_[worker]); });
+  if (to_see_.size() <= kBatch) return see_batch(0, scratch_.data());  // not worth waking the pool
+  pool_->run(batches(), [this](size_t item, unsigned worker) { see_batch(item * kBatch, &scratch_[worker * kBatch]); });
 }
 
 // With several threads, once a step in which the robots sensed is over, the next step's
@@ -880,7 +942,7 @@ void Simulator::see_ahead() {
   if (!pool_ || sensed_at_ + 1 != steps_) return;
   list_unseen();
   if (to_see_.size() < 2) return;
-  pool_->post(to_see_.size(), [this](size_t item, unsigned worker) { see_one(to_see_[item], scratch_[worker]); });
+  pool_->post(batches(), [this](size_t item, unsigned worker) { see_batch(item * kBatch, &scratch_[worker * kBatch]); });
 }
 
 // Waits for the readings found in the background, if any: before the world changes.
@@ -897,7 +959,7 @@ void Simulator::see_this_step(size_t i) const {
   if (seen_this_step(i)) return;
   if (pool_ && pool_->posted() && pool_->help_until([&] { return seen_this_step(i); })) return;
   if (pool_) see_all();
-  else see_one(i, scratch_[0]);
+  else see_from(i);
 }
 
 // Ranger `ranger` (the how-manyth of robot i's lasers and sonars) of robot i, whose
@@ -1062,14 +1124,14 @@ bool Simulator::hidden_in_scan(const ScanView& scan, double ux, double uy, doubl
   return std::max(scan.seen[k], scan.seen[k + 1]) < limit - kMargin * (1 + limit);
 }
 
-// What fiducial finder s of robot i sees, nearest first, into beams.detections: markers
-// within its range and field of view, not hidden by anything but the target itself 0.3 m
-// or more before them. find_nearby(i) has been called.
-void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scratch& scratch,
-                               RangerBeams& beams) const {
-  LineVector<robot::FiducialDetection>& out = beams.detections;
-  out.clear();
-  Pose2D at = compose(bodies_[i].pose, s.mount);
+// What fiducial finder s of robot i sees, nearest first: markers within its range and
+// field of view, not hidden by anything but the target itself 0.3 m or more before them.
+// Found in two parts, so that a batch's rays to the markers are cast together between
+// them: the markers a finder may see, and the rays to them, into the scratch (the walls
+// along them are cast next); then, its detections (detect_markers()). find_nearby(i) and
+// see(i) have been called.
+void Simulator::aim_at_markers(size_t i, const robot::SensorDescription& s, Scratch& scratch) const {
+  const Pose2D at = compose(bodies_[i].pose, s.mount);
   // From the robot's origin to the sensor, and on to any robot that could hide a marker.
   double beyond = std::hypot(s.mount.x, s.mount.y) + 1e-9 + largest_robot_radius_;
   // Within the field of view for sure, or surely not, by a dot product with the heading
@@ -1078,8 +1140,7 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   // A laser's scan from the finder's own point tells most markers a robot hides (in the
   // crowd of bench/, nine in ten of those a robot hides); the others are tried against
   // every nearby robot, or, once there have been more than a few, against those filed in
-  // their direction (filing them costs as much as trying a dozen markers).
-  constexpr int kFileAfter = 16;
+  // their direction (detect_markers()).
   ScanView scan = scan_from(i, at);
   // The walls are tried next, for all the markers the scan does not hide at once: the
   // rays walked together (RayCaster's lanes) rather than one by one; then the robots and
@@ -1127,8 +1188,25 @@ void Simulator::find_fiducials(size_t i, const robot::SensorDescription& s, Scra
   }
   std::vector<double>& walls = scratch.marker_walls;
   walls.resize(reach.size());
-  const RayFan rays{at.x, at.y, marker_dx.data(), marker_dy.data(), reach.data(), walls.data(), reach.size()};
-  rays_->caster.cast({&rays, 1});
+  scratch.finder = {at, hx, hy, beyond};
+  scratch.marker_rays = {at.x, at.y, marker_dx.data(), marker_dy.data(), reach.data(), walls.data(), reach.size()};
+}
+
+// Finder s's detections of the markers aim_at_markers() aimed at, into beams.detections,
+// their rays' walls cast: those that neither walls nor robots nor objects hide.
+void Simulator::detect_markers(size_t i, const robot::SensorDescription& s, Scratch& scratch,
+                               RangerBeams& beams) const {
+  LineVector<robot::FiducialDetection>& out = beams.detections;
+  out.clear();
+  const auto [at, hx, hy, beyond] = scratch.finder;
+  // Markers tried against every nearby robot before those are filed by direction (filing
+  // them costs as much as trying a dozen markers).
+  constexpr int kFileAfter = 16;
+  const std::vector<double>& marker_dx = scratch.marker_dx;
+  const std::vector<double>& marker_dy = scratch.marker_dy;
+  const std::vector<double>& reach = scratch.marker_reach;
+  const std::vector<double>& walls = scratch.marker_walls;
+  const std::vector<Scratch::Marker>& markers = scratch.markers;
   int tried = 0;
   bool filed = false;
   const Pose2D& robot_pose = bodies_[i].pose;

@@ -78,8 +78,12 @@ class Simulator {
   void see_all() const;
   void see_ahead();
   void settle() const;
-  void see_one(size_t robot_index, Scratch& scratch) const;
-  const RangerBeams& ranger_beams(size_t robot_index, Scratch& scratch) const;
+  static constexpr size_t kBatch = 16;  // robots a thread sees at once (see_batch())
+  void see_batch(size_t first, Scratch* scratch) const;
+  void see_from(size_t robot_index) const;
+  bool unseen(size_t robot_index) const;
+  size_t batches() const;
+  bool lay_out_scan(size_t robot_index, Scratch& scratch) const;
   static void lay_out(RangerBeams& beams, const robot::RobotDescription& robot);
   void find_nearby(size_t robot_index, Scratch& scratch) const;
   void see(size_t robot_index, Scratch& scratch) const;
@@ -92,7 +96,9 @@ class Simulator {
   void add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges, int32_t* hit_robots,
                                 size_t begin, size_t end) const;
   double noisy(size_t robot_index, const robot::SensorDescription& sensor, size_t beam, double range) const;
-  void find_fiducials(size_t robot_index, const robot::SensorDescription& s, Scratch& scratch,
+  const robot::SensorDescription* last_finder(size_t robot_index) const;
+  void aim_at_markers(size_t robot_index, const robot::SensorDescription& s, Scratch& scratch) const;
+  void detect_markers(size_t robot_index, const robot::SensorDescription& s, Scratch& scratch,
                       RangerBeams& beams) const;
   void file_by_direction(Point2D at, double farthest, Point2D ahead, double fov, Scratch& scratch) const;
   bool occluded(Point2D from, double dx, double dy, double angle, double limit, double beyond, int skip_object,
@@ -125,8 +131,9 @@ class Simulator {
   uint64_t steps_ = 0;
   // What sensing keeps between calls (so a Simulator is not for use from two threads):
   // each robot's ranger beams, their ranges to the walls (reused while it has not moved)
-  // and what it saw this step, written only by the thread that senses that robot; one
-  // scratch a thread (the robots and objects near the one it senses); the threads.
+  // and what it saw this step, written only by the thread that senses that robot;
+  // kBatch scratches a thread (the robots and objects near each robot it senses at once);
+  // the threads.
   mutable std::vector<RangerBeams> ranger_beams_;
   mutable std::vector<Scratch> scratch_;
   mutable std::vector<size_t> to_see_;  // the robots see_all() or see_ahead() hands out
