@@ -906,8 +906,10 @@ void Simulator::see_from(size_t i) const {
   see_batch(0, scratch_.data());
 }
 
-// The pool's items: batches of kBatch robots of to_see_.
+// The pool's items: batches of kBatch robots of to_see_, item k seen by see_item(k, the
+// worker's number) with the worker's scratches.
 size_t Simulator::batches() const { return (to_see_.size() + kBatch - 1) / kBatch; }
+void Simulator::see_item(size_t item, unsigned worker) const { see_batch(item * kBatch, &scratch_[worker * kBatch]); }
 
 // The robots with sensors whose readings of this step are not found yet, into to_see_.
 void Simulator::list_unseen() const {
@@ -931,7 +933,7 @@ bool Simulator::seen_this_step(size_t i) const {
 void Simulator::see_all() const {
   list_unseen();
   if (to_see_.size() <= kBatch) return see_batch(0, scratch_.data());  // not worth waking the pool
-  pool_->run(batches(), [this](size_t item, unsigned worker) { see_batch(item * kBatch, &scratch_[worker * kBatch]); });
+  pool_->run(batches(), [this](size_t item, unsigned worker) { see_item(item, worker); });
 }
 
 // With several threads, once a step in which the robots sensed is over, the next step's
@@ -942,7 +944,7 @@ void Simulator::see_ahead() {
   if (!pool_ || sensed_at_ + 1 != steps_) return;
   list_unseen();
   if (to_see_.size() < 2) return;
-  pool_->post(batches(), [this](size_t item, unsigned worker) { see_batch(item * kBatch, &scratch_[worker * kBatch]); });
+  pool_->post(batches(), [this](size_t item, unsigned worker) { see_item(item, worker); });
 }
 
 // Waits for the readings found in the background, if any: before the world changes.

@@ -83,6 +83,7 @@ class Simulator {
   void see_from(size_t robot_index) const;
   bool unseen(size_t robot_index) const;
   size_t batches() const;
+  void see_item(size_t item, unsigned worker) const;
   bool lay_out_scan(size_t robot_index, Scratch& scratch) const;
   static void lay_out(RangerBeams& beams, const robot::RobotDescription& robot);
   void find_nearby(size_t robot_index, Scratch& scratch) const;
