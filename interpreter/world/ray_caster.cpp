@@ -341,6 +341,7 @@ struct VectorWalks {
   alignas(32) double cx[kVectorLanes], cy[kVectorLanes];
   alignas(32) double stepped[kVectorLanes], crossed_x[kVectorLanes];  // all bits set for true, as compares give
   alignas(16) int32_t shift[kVectorLanes];  // where the lane's leaps are in a cell's four bytes
+  alignas(16) int32_t cell[kVectorLanes];   // the index of its cell (cx, cy) in the field
   double* range[kVectorLanes];  // where each lane's range goes ...
   double reach[kVectorLanes];   // ... and its max_range
   unsigned live = 0;
@@ -366,7 +367,9 @@ __attribute__((target("avx2"), always_inline)) inline unsigned move_four(VectorW
   // each lane's quadrant's byte of them; cell 0 for a lane without a ray.
   __m128i live = _mm_cmpgt_epi32(_mm_and_si128(_mm_set1_epi32(static_cast<int>(group)), _mm_setr_epi32(1, 2, 4, 8)),
                                  _mm_setzero_si128());
-  __m128i index = _mm_and_si128(_mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(cy, w_cells), cx)), live);
+  // Their indices as the last move left them (not worked out again from cx and cy: the
+  // next gather then waits on less).
+  __m128i index = _mm_and_si128(_mm_load_si128(reinterpret_cast<const __m128i*>(w.cell + first)), live);
   __m128i cells = _mm_i32gather_epi32(reinterpret_cast<const int*>(field), index, 4);
   cells = _mm_srlv_epi32(cells, _mm_load_si128(reinterpret_cast<const __m128i*>(w.shift + first)));
   __m256d c = _mm256_cvtepi32_pd(_mm_and_si128(cells, _mm_set1_epi32(0xff)));
@@ -402,6 +405,7 @@ __attribute__((target("avx2"), always_inline)) inline unsigned move_four(VectorW
   // they are in cache (a lane that ended may ask for one off the grid: a prefetch of
   // any address is harmless).
   __m128i next = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(ncy, w_cells), ncx));
+  _mm_store_si128(reinterpret_cast<__m128i*>(w.cell + first), next);
   _mm_prefetch(reinterpret_cast<const char*>(field + _mm_cvtsi128_si32(next)), _MM_HINT_T0);
   _mm_prefetch(reinterpret_cast<const char*>(field + _mm_extract_epi32(next, 1)), _MM_HINT_T0);
   _mm_prefetch(reinterpret_cast<const char*>(field + _mm_extract_epi32(next, 2)), _MM_HINT_T0);
@@ -427,6 +431,7 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Rays& feed) const {
   for (int l = 0; l < kVectorLanes; ++l) {
     w.cx[l] = w.cy[l] = 0, w.t[l] = 0, w.t_max[l] = kInfinity, w.stepped[l] = w.crossed_x[l] = 0;
     w.gx[l] = w.gy[l] = 0.5, w.dx[l] = 1, w.dy[l] = 0, w.inv_dx[l] = 1, w.inv_dy[l] = kInfinity, w.shift[l] = 0;
+    w.cell[l] = 0;
   }
   bool rays_left = true;  // the feed has not said it has none
   auto fill = [&](int l) __attribute__((always_inline)) {
@@ -442,6 +447,7 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Rays& feed) const {
       w.inv_dx[l] = dx != 0 ? 1 / dx : kInfinity, w.inv_dy[l] = dy != 0 ? 1 / dy : kInfinity;
       w.t[l] = 0, w.t_max[l] = ray.reach * inv_resolution_, w.cx[l] = feed.from.cx, w.cy[l] = feed.from.cy;
       w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = ray.range, w.reach[l] = ray.reach, w.shift[l] = shift_of(dx, dy);
+      w.cell[l] = static_cast<int32_t>(index(feed.from.cx, feed.from.cy));
       return;
     }
     Walk r;
@@ -454,6 +460,7 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Rays& feed) const {
     w.gx[l] = r.gx, w.gy[l] = r.gy, w.dx[l] = r.dx, w.dy[l] = r.dy, w.inv_dx[l] = r.inv_dx, w.inv_dy[l] = r.inv_dy;
     w.t[l] = r.t, w.t_max[l] = r.t_max, w.cx[l] = r.cx, w.cy[l] = r.cy;
     w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = r.range, w.reach[l] = r.reach, w.shift[l] = r.shift;
+    w.cell[l] = static_cast<int32_t>(index(r.cx, r.cy));
   };
   for (int l = 0; l < kVectorLanes; ++l) fill(l);
   while (w.live != 0) {
