@@ -26,6 +26,11 @@ if(SPBD_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# No multiply and add fused into one rounding where the compiler could fuse them (code
+# built for AVX-512 has the instructions): the ray caster's vector walks give the scalar
+# walk's ranges bit for bit by doing the same operations (interpreter/world/lanes.h).
+add_compile_options(-ffp-contract=off)
+
 # Programs load only the shared libraries they use (Debian's linker does not by default).
 add_link_options(-Wl,--as-needed)
 

@@ -108,7 +108,7 @@ bool hit_footprint(const Fan& fan, size_t from, size_t to, Point2D centre, doubl
   Faces faces;
   size_t b = from;
 #if SPBD_VECTOR_LANES
-  if (lanes == Lanes::Vector && vector_lanes_available())
+  if (lanes != Lanes::Scalar && vector_lanes_available())  // Wide as Vector: four beams at a time
     b = try_beams_by_four(fan, b, to, centre, radius, nearest, shape, orientation, robot, faces);
 #else
   (void)lanes;

@@ -326,26 +326,38 @@ void RayCaster::cast_scalar(Rays& feed) const {
 #if SPBD_VECTOR_LANES
 namespace {
 
-// Six groups of four lanes: more walks in flight hide more of the wait for each walk's
-// next cell (which, with four bytes a cell, is seldom in the nearest caches): against
-// three groups, -2.5 % of a crowd's time a step on one thread, Dec 15 2026; eight were
-// no faster than six. A lane's bit is in a 32-bit mask.
-constexpr int kGroups = 6, kVectorLanes = 4 * kGroups;
-static_assert(kVectorLanes <= 32, "a lane's bit in an unsigned mask");
-
 // The walks of the vector lanes, an array for each of a walk's quantities, as the vectors
-// load them; a bit of `live` for each lane with a ray.
-struct VectorWalks {
-  alignas(32) double gx[kVectorLanes], gy[kVectorLanes], dx[kVectorLanes], dy[kVectorLanes];
-  alignas(32) double inv_dx[kVectorLanes], inv_dy[kVectorLanes], t[kVectorLanes], t_max[kVectorLanes];
-  alignas(32) double cx[kVectorLanes], cy[kVectorLanes];
-  alignas(32) double stepped[kVectorLanes], crossed_x[kVectorLanes];  // all bits set for true, as compares give
-  alignas(16) int32_t shift[kVectorLanes];  // where the lane's leaps are in a cell's four bytes
-  alignas(16) int32_t cell[kVectorLanes];   // the index of its cell (cx, cy) in the field
-  double* range[kVectorLanes];  // where each lane's range goes ...
-  double reach[kVectorLanes];   // ... and its max_range
+// load them; a bit of `live` for each lane with a ray. Every lane starts with defined
+// values (a lane without a ray is moved, unheeded): the vector code never reads an
+// uninitialised double. A lane whose ray is done keeps its.
+template <int kLanes>
+struct LaneWalks {
+  static_assert(kLanes <= 32, "a lane's bit in an unsigned mask");
+  static constexpr int kCount = kLanes;
+  alignas(64) double gx[kLanes], gy[kLanes], dx[kLanes], dy[kLanes];
+  alignas(64) double inv_dx[kLanes], inv_dy[kLanes], t[kLanes], t_max[kLanes];
+  alignas(64) double cx[kLanes], cy[kLanes];
+  alignas(64) double stepped[kLanes], crossed_x[kLanes];  // all bits set for true, as compares give
+  alignas(64) int32_t shift[kLanes];  // where the lane's leaps are in a cell's four bytes
+  alignas(64) int32_t cell[kLanes];   // the index of its cell (cx, cy) in the field
+  double* range[kLanes];  // where each lane's range goes ...
+  double reach[kLanes];   // ... and its max_range
   unsigned live = 0;
+  LaneWalks() {
+    for (int l = 0; l < kLanes; ++l) {
+      cx[l] = cy[l] = 0, t[l] = 0, t_max[l] = kInfinity, stepped[l] = crossed_x[l] = 0;
+      gx[l] = gy[l] = 0.5, dx[l] = 1, dy[l] = 0, inv_dx[l] = 1, inv_dy[l] = kInfinity, shift[l] = 0, cell[l] = 0;
+    }
+  }
 };
+
+// AVX2: six groups of four lanes. More walks in flight hide more of the wait for each
+// walk's next cell (which, with four bytes a cell, is seldom in the nearest caches):
+// against three groups, -2.5 % of a crowd's time a step on one thread, Dec 15 2026;
+// eight were no faster than six.
+using VectorWalks = LaneWalks<24>;
+// AVX-512: four groups of eight, a move of eight walks by each instruction.
+using WideWalks = LaneWalks<32>;
 
 // advance() on the four walks of lanes [first, first + 4) at once, in AVX2's four doubles:
 // a move of each (a leap, a step, or none in a wall) by the same operations on the same
@@ -415,75 +427,156 @@ __attribute__((target("avx2"), always_inline)) inline unsigned move_four(VectorW
   return (in_wall | static_cast<unsigned>(_mm256_movemask_pd(_mm256_andnot_pd(wall, over)))) << first;
 }
 
+// move_four() on the eight walks of lanes [first, first + 8) at once, in AVX-512's eight
+// doubles: the same operations on the same operands in the same order (masks where
+// move_four() blends), so the same bits.
+__attribute__((target("avx2,avx512f,avx512vl"), always_inline)) inline unsigned move_eight(
+    WideWalks& w, int first, const uint32_t* field, int width, int height, unsigned& walls) {
+  // (The zero-masked forms of conversions and rounding, all lanes kept: GCC 12 warns of the
+  // undefined vectors the plain forms pass.)
+  constexpr __mmask8 kAll = 0xff;
+  const __m512d one = _mm512_set1_pd(1), zero = _mm512_setzero_pd();
+  const __m512d all = _mm512_castsi512_pd(_mm512_set1_epi64(-1));
+  const __m512d w_cells = _mm512_set1_pd(width), h_cells = _mm512_set1_pd(height);
+  const auto live = static_cast<__mmask8>(w.live >> first);
+  __m512d cx = _mm512_load_pd(w.cx + first), cy = _mm512_load_pd(w.cy + first), t = _mm512_load_pd(w.t + first);
+  __m512d gx = _mm512_load_pd(w.gx + first), gy = _mm512_load_pd(w.gy + first);
+  __m512d dx = _mm512_load_pd(w.dx + first), dy = _mm512_load_pd(w.dy + first);
+  // The cells by one gather, each lane's quadrant's byte of them; cell 0 for a lane without a ray.
+  __m256i index = _mm256_maskz_mov_epi32(live, _mm256_load_si256(reinterpret_cast<const __m256i*>(w.cell + first)));
+  __m256i cells = _mm256_i32gather_epi32(reinterpret_cast<const int*>(field), index, 4);
+  cells = _mm256_srlv_epi32(cells, _mm256_load_si256(reinterpret_cast<const __m256i*>(w.shift + first)));
+  __m512d c = _mm512_maskz_cvtepi32_pd(kAll, _mm256_and_si256(cells, _mm256_set1_epi32(0xff)));
+  const __mmask8 wall = _mm512_cmp_pd_mask(c, zero, _CMP_EQ_OQ), leap = _mm512_cmp_pd_mask(c, one, _CMP_GT_OQ);
+  // A leap: t += c - 1, and the cell there.
+  __m512d t_leap = _mm512_add_pd(t, _mm512_sub_pd(c, one));
+  __m512d cx_leap = _mm512_maskz_roundscale_pd(kAll, _mm512_add_pd(gx, _mm512_mul_pd(dx, t_leap)), _MM_FROUND_FLOOR);
+  __m512d cy_leap = _mm512_maskz_roundscale_pd(kAll, _mm512_add_pd(gy, _mm512_mul_pd(dy, t_leap)), _MM_FROUND_FLOOR);
+  // A step across the nearer boundary (a tie steps along y).
+  __m512d ahead_x = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(dx, zero, _CMP_GE_OQ), one);
+  __m512d ahead_y = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(dy, zero, _CMP_GE_OQ), one);
+  __m512d tx = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(cx, ahead_x), gx), _mm512_load_pd(w.inv_dx + first));
+  __m512d ty = _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(cy, ahead_y), gy), _mm512_load_pd(w.inv_dy + first));
+  const __mmask8 along_x = _mm512_cmp_pd_mask(tx, ty, _CMP_LT_OQ), along_y = static_cast<__mmask8>(~along_x);
+  __m512d t_step = _mm512_mask_blend_pd(along_x, ty, tx);
+  __m512d step_x = _mm512_sub_pd(_mm512_add_pd(ahead_x, ahead_x), one);
+  __m512d step_y = _mm512_sub_pd(_mm512_add_pd(ahead_y, ahead_y), one);
+  __m512d cx_step = _mm512_add_pd(cx, _mm512_maskz_mov_pd(along_x, step_x));
+  __m512d cy_step = _mm512_add_pd(cy, _mm512_maskz_mov_pd(along_y, step_y));
+  // The move, none in a wall: the lane ends where it stands.
+  __m512d nt = _mm512_mask_blend_pd(wall, _mm512_mask_blend_pd(leap, t_step, t_leap), t);
+  __m512d ncx = _mm512_mask_blend_pd(wall, _mm512_mask_blend_pd(leap, cx_step, cx_leap), cx);
+  __m512d ncy = _mm512_mask_blend_pd(wall, _mm512_mask_blend_pd(leap, cy_step, cy_leap), cy);
+  __m512d stepped = _mm512_mask_blend_pd(wall, _mm512_maskz_mov_pd(static_cast<__mmask8>(~leap), all),
+                                         _mm512_load_pd(w.stepped + first));
+  __m512d crossed_x =
+      _mm512_mask_blend_pd(wall, _mm512_maskz_mov_pd(along_x, all), _mm512_load_pd(w.crossed_x + first));
+  _mm512_store_pd(w.t + first, nt), _mm512_store_pd(w.cx + first, ncx), _mm512_store_pd(w.cy + first, ncy);
+  _mm512_store_pd(w.stepped + first, stepped), _mm512_store_pd(w.crossed_x + first, crossed_x);
+  const unsigned outside = _mm512_cmp_pd_mask(ncx, zero, _CMP_LT_OQ) | _mm512_cmp_pd_mask(ncx, w_cells, _CMP_GE_OQ) |
+                           _mm512_cmp_pd_mask(ncy, zero, _CMP_LT_OQ) | _mm512_cmp_pd_mask(ncy, h_cells, _CMP_GE_OQ);
+  const unsigned over = _mm512_cmp_pd_mask(nt, _mm512_load_pd(w.t_max + first), _CMP_GE_OQ) | outside;
+  // The cells of the next move, asked for now (as move_four() does).
+  _mm256_store_si256(reinterpret_cast<__m256i*>(w.cell + first),
+                     _mm512_maskz_cvttpd_epi32(kAll, _mm512_add_pd(_mm512_mul_pd(ncy, w_cells), ncx)));
+  for (int k = 0; k < 8; ++k) _mm_prefetch(reinterpret_cast<const char*>(field + w.cell[first + k]), _MM_HINT_T0);
+  walls |= static_cast<unsigned>(wall) << first;
+  return (static_cast<unsigned>(wall) | (over & ~static_cast<unsigned>(wall) & 0xffu)) << first;
+}
+
 }  // namespace
 
-// The walks kVectorLanes at a time, four lanes a move (move_four()): the groups' moves
-// are independent, so the CPU overlaps one group's wait for its cells with the others'
-// arithmetic. A lane whose walk ends is answered and refilled from the feed between
-// moves, in plain code. A ray from a point on the grid (nearly all) starts in its
-// origin's cell, and the lane takes start()'s first leap as its first move (advance()'s,
-// the same arithmetic): setting a lane up is then a few stores.
+// Lane l of the walks takes the feed's next ray, or is left without one (its bit of
+// `live` cleared; `rays_left` false once the feed has none). A ray from a point on the
+// grid (nearly all) starts in its origin's cell, and the lane takes start()'s first leap
+// as its first move (advance()'s, the same arithmetic): setting a lane up is then a few
+// stores. Plain code, for either lanes.
+template <class Walks, class Rays>
+__attribute__((always_inline)) inline void RayCaster::fill_lane(Walks& w, Rays& feed, bool& rays_left, int l) const {
+  if (!rays_left) {
+    w.live &= ~(1u << l);
+    return;
+  }
+  // From the grid: the origin's cell, nothing walked.
+  if (GridRay ray; feed.next_from_grid(ray)) {
+    const double dx = ray.dx, dy = ray.dy;
+    w.live |= 1u << l;
+    w.gx[l] = feed.from.gx, w.gy[l] = feed.from.gy, w.dx[l] = dx, w.dy[l] = dy;
+    w.inv_dx[l] = dx != 0 ? 1 / dx : kInfinity, w.inv_dy[l] = dy != 0 ? 1 / dy : kInfinity;
+    w.t[l] = 0, w.t_max[l] = ray.reach * inv_resolution_, w.cx[l] = feed.from.cx, w.cy[l] = feed.from.cy;
+    w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = ray.range, w.reach[l] = ray.reach, w.shift[l] = shift_of(dx, dy);
+    w.cell[l] = static_cast<int32_t>(index(feed.from.cx, feed.from.cy));
+    return;
+  }
+  Walk r;
+  if (!feed.next_walk(r)) {
+    w.live &= ~(1u << l);
+    rays_left = false;
+    return;
+  }
+  w.live |= 1u << l;
+  w.gx[l] = r.gx, w.gy[l] = r.gy, w.dx[l] = r.dx, w.dy[l] = r.dy, w.inv_dx[l] = r.inv_dx, w.inv_dy[l] = r.inv_dy;
+  w.t[l] = r.t, w.t_max[l] = r.t_max, w.cx[l] = r.cx, w.cy[l] = r.cy;
+  w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = r.range, w.reach[l] = r.reach, w.shift[l] = r.shift;
+  w.cell[l] = static_cast<int32_t>(index(r.cx, r.cy));
+}
+
+// The lanes whose walks ended (`ended`; in a wall: `walls`) answered, and refilled from
+// the feed. Plain code, for either lanes.
+template <class Walks, class Rays>
+__attribute__((always_inline)) inline void RayCaster::refill(Walks& w, Rays& feed, bool& rays_left, unsigned ended,
+                                                             unsigned walls) const {
+  for (unsigned done = ended & w.live; done != 0; done &= done - 1) {
+    int l = std::countr_zero(done);
+    double end = kInfinity;  // past its reach, or off the grid
+    if (walls & (1u << l)) {  // the exact crossing into the wall, as advance() finds it
+      end = w.t[l];
+      if (w.stepped[l] != 0)
+        end = w.crossed_x[l] != 0 ? (w.cx[l] + 1 - (w.dx[l] >= 0) - w.gx[l]) / w.dx[l]
+                                  : (w.cy[l] + 1 - (w.dy[l] >= 0) - w.gy[l]) / w.dy[l];
+    }
+    finish(w.range[l], w.reach[l], end, w.t_max[l]);
+    fill_lane(w, feed, rays_left, l);
+  }
+}
+
+// The walks VectorWalks::kCount at a time, four lanes a move (move_four()): the groups'
+// moves are independent, so the CPU overlaps one group's wait for its cells with the
+// others' arithmetic. A lane whose walk ends is answered and refilled from the feed
+// between moves, in plain code.
 template <class Rays>
 __attribute__((target("avx2"))) void RayCaster::cast_vector(Rays& feed) const {
   VectorWalks w;
-  // Every lane starts with defined values (a lane without a ray is moved, unheeded): the
-  // vector code never reads an uninitialised double. A lane whose ray is done keeps its.
-  for (int l = 0; l < kVectorLanes; ++l) {
-    w.cx[l] = w.cy[l] = 0, w.t[l] = 0, w.t_max[l] = kInfinity, w.stepped[l] = w.crossed_x[l] = 0;
-    w.gx[l] = w.gy[l] = 0.5, w.dx[l] = 1, w.dy[l] = 0, w.inv_dx[l] = 1, w.inv_dy[l] = kInfinity, w.shift[l] = 0;
-    w.cell[l] = 0;
-  }
   bool rays_left = true;  // the feed has not said it has none
-  auto fill = [&](int l) __attribute__((always_inline)) {
-    if (!rays_left) {
-      w.live &= ~(1u << l);
-      return;
-    }
-    // From the grid: the origin's cell, nothing walked.
-    if (GridRay ray; feed.next_from_grid(ray)) {
-      const double dx = ray.dx, dy = ray.dy;
-      w.live |= 1u << l;
-      w.gx[l] = feed.from.gx, w.gy[l] = feed.from.gy, w.dx[l] = dx, w.dy[l] = dy;
-      w.inv_dx[l] = dx != 0 ? 1 / dx : kInfinity, w.inv_dy[l] = dy != 0 ? 1 / dy : kInfinity;
-      w.t[l] = 0, w.t_max[l] = ray.reach * inv_resolution_, w.cx[l] = feed.from.cx, w.cy[l] = feed.from.cy;
-      w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = ray.range, w.reach[l] = ray.reach, w.shift[l] = shift_of(dx, dy);
-      w.cell[l] = static_cast<int32_t>(index(feed.from.cx, feed.from.cy));
-      return;
-    }
-    Walk r;
-    if (!feed.next_walk(r)) {
-      w.live &= ~(1u << l);
-      rays_left = false;
-      return;
-    }
-    w.live |= 1u << l;
-    w.gx[l] = r.gx, w.gy[l] = r.gy, w.dx[l] = r.dx, w.dy[l] = r.dy, w.inv_dx[l] = r.inv_dx, w.inv_dy[l] = r.inv_dy;
-    w.t[l] = r.t, w.t_max[l] = r.t_max, w.cx[l] = r.cx, w.cy[l] = r.cy;
-    w.stepped[l] = w.crossed_x[l] = 0, w.range[l] = r.range, w.reach[l] = r.reach, w.shift[l] = r.shift;
-    w.cell[l] = static_cast<int32_t>(index(r.cx, r.cy));
-  };
-  for (int l = 0; l < kVectorLanes; ++l) fill(l);
+  for (int l = 0; l < VectorWalks::kCount; ++l) fill_lane(w, feed, rays_left, l);
   while (w.live != 0) {
     unsigned walls = 0, ended = 0;
-    for (int first = 0; first < kVectorLanes; first += 4)
+    for (int first = 0; first < VectorWalks::kCount; first += 4)
       if ((w.live >> first) & 15) ended |= move_four(w, first, field_.data(), width_, height_, walls);
-    for (unsigned done = ended & w.live; done != 0; done &= done - 1) {
-      int l = std::countr_zero(done);
-      double end = kInfinity;  // past its reach, or off the grid
-      if (walls & (1u << l)) {  // the exact crossing into the wall, as advance() finds it
-        end = w.t[l];
-        if (w.stepped[l] != 0)
-          end = w.crossed_x[l] != 0 ? (w.cx[l] + 1 - (w.dx[l] >= 0) - w.gx[l]) / w.dx[l]
-                                    : (w.cy[l] + 1 - (w.dy[l] >= 0) - w.gy[l]) / w.dy[l];
-      }
-      finish(w.range[l], w.reach[l], end, w.t_max[l]);
-      fill(l);
-    }
+    refill(w, feed, rays_left, ended, walls);
+  }
+}
+
+// The same, eight lanes a move (move_eight()).
+template <class Rays>
+__attribute__((target("avx2,avx512f,avx512vl"))) void RayCaster::cast_wide(Rays& feed) const {
+  WideWalks w;
+  bool rays_left = true;
+  for (int l = 0; l < WideWalks::kCount; ++l) fill_lane(w, feed, rays_left, l);
+  while (w.live != 0) {
+    unsigned walls = 0, ended = 0;
+    for (int first = 0; first < WideWalks::kCount; first += 8)
+      if ((w.live >> first) & 255) ended |= move_eight(w, first, field_.data(), width_, height_, walls);
+    refill(w, feed, rays_left, ended, walls);
   }
 }
 #else
 template <class Rays>
 void RayCaster::cast_vector(Rays& feed) const {
+  cast_scalar(feed);
+}
+template <class Rays>
+void RayCaster::cast_wide(Rays& feed) const {
   cast_scalar(feed);
 }
 #endif
@@ -492,7 +585,15 @@ void RayCaster::cast_vector(Rays& feed) const {
 // its first use.)
 void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges) const {
   // A ray or three are not worth filling the vector's lanes for.
-  cast(rays, ranges, rays.size() >= 4 && vector_lanes_available() ? Lanes::Vector : Lanes::Scalar);
+  cast(rays, ranges, rays.size() >= 4 ? best_lanes() : Lanes::Scalar);
+}
+
+// The walks of a feed's rays in the lanes asked for, or the best the CPU has below them.
+template <class Rays>
+void RayCaster::walk(Rays& feed, Lanes lanes) const {
+  if (lanes == Lanes::Wide && wide_lanes_available()) cast_wide(feed);
+  else if (lanes != Lanes::Scalar && vector_lanes_available()) cast_vector(feed);
+  else cast_scalar(feed);
 }
 
 void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges, Lanes lanes) const {
@@ -501,8 +602,7 @@ void RayCaster::cast(std::span<const RayQuery> rays, std::span<double> ranges, L
     return;
   }
   Feed feed{*this, rays, ranges};
-  if (lanes == Lanes::Vector && vector_lanes_available()) cast_vector(feed);
-  else cast_scalar(feed);
+  walk(feed, lanes);
 }
 
 void RayCaster::cast(std::span<const RayFan> fans, Lanes lanes) const {
@@ -517,8 +617,7 @@ void RayCaster::cast(std::span<const RayFan> fans, Lanes lanes) const {
     rays += f.n;
     ask_for_origin(f.x, f.y);
   }
-  if (lanes == Lanes::Vector && rays >= 4 && vector_lanes_available()) cast_vector(feed);
-  else cast_scalar(feed);
+  walk(feed, rays >= 4 ? lanes : Lanes::Scalar);
 }
 
 }  // namespace spbd::world

@@ -38,8 +38,9 @@ class RayCaster {
   double cast(double x, double y, double dx, double dy, double max_range) const;
   // The same for many rays (ranges.size() == rays.size()), several walked at once.
   void cast(std::span<const RayQuery> rays, std::span<double> ranges) const;
-  // How cast() walks many rays: a move of each of eight in turn (Lanes::Scalar), or four
-  // at a time by vector instructions (Lanes::Vector, the default where the CPU has them).
+  // How cast() walks many rays: a move of each of eight in turn (Lanes::Scalar), four at
+  // a time by AVX2 (Lanes::Vector) or eight by AVX-512 (Lanes::Wide, the default where
+  // the CPU has it); lanes the CPU lacks walk the best way it has below them.
   void cast(std::span<const RayQuery> rays, std::span<double> ranges, Lanes lanes) const;
   // The rays of fans (a robot's scans), walked together, each fan's origin worked out
   // once: the ranges cast() gives each of them.
@@ -60,6 +61,11 @@ class RayCaster {
   void finish(double* range, double reach, double t, double t_max) const;
   template <class Rays> void cast_scalar(Rays& feed) const;
   template <class Rays> void cast_vector(Rays& feed) const;
+  template <class Rays> void cast_wide(Rays& feed) const;
+  template <class Rays> void walk(Rays& feed, Lanes lanes) const;
+  template <class Walks, class Rays> void fill_lane(Walks& w, Rays& feed, bool& rays_left, int lane) const;
+  template <class Walks, class Rays>
+  void refill(Walks& w, Rays& feed, bool& rays_left, unsigned ended, unsigned walls) const;
   bool advance(Walk& walk) const;
   // Cell (cx, cy)'s leaps, a byte for each quadrant (leap_field.h).
   uint32_t cell(int cx, int cy) const { return field_[index(cx, cy)]; }

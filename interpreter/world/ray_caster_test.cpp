@@ -86,13 +86,16 @@ TEST(RayCaster, ManyRaysAtOnceGiveWhatEachGivesAlone) {
 
 // Scans as the simulator casts them (a fan of rays from one origin), from random origins
 // (some off the grid) on random grids, some along the axes: the vector lanes give the
-// scalar walk's ranges bit for bit, and both the plain cell walk's. (Where the CPU has no
-// AVX2, Lanes::Vector walks the scalar way: the test then checks that alone.)
+// scalar walk's ranges bit for bit, four lanes at a time (AVX2) and eight (AVX-512), and
+// all the plain cell walk's. (Where the CPU lacks AVX-512 or AVX2, those lanes walk the
+// best way it has below them: the test then checks what it can.)
 TEST(RayCaster, VectorLanesGiveTheScalarWalksRangesBitForBit) {
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> x(-6.5, 6.5), y(-5.5, 5.5), angle(-std::numbers::pi, std::numbers::pi),
       range(0.05, 9);
-  RecordProperty("vector_lanes", vector_lanes_available() ? "AVX2" : "none: scalar only");
+  RecordProperty("vector_lanes", wide_lanes_available()     ? "AVX-512 and AVX2"
+                                 : vector_lanes_available() ? "AVX2"
+                                                            : "none: scalar only");
   size_t rays_cast = 0, hits = 0;
   for (int grid = 0; grid < 12; ++grid) {
     OccupancyGrid g = random_walls(rng, 20 + 15 * grid);
@@ -111,13 +114,16 @@ TEST(RayCaster, VectorLanesGiveTheScalarWalksRangesBitForBit) {
         for (double sx : {-d, d})
           for (double sy : {-d, d}) rays.push_back({cx, cy, sx, sy, range(rng)});
       }
-      std::vector<double> scalar(rays.size(), -1), vector(rays.size(), -2);
+      std::vector<double> scalar(rays.size(), -1), vector(rays.size(), -2), wide(rays.size(), -3);
       caster.cast(rays, scalar, Lanes::Scalar);
       caster.cast(rays, vector, Lanes::Vector);
+      caster.cast(rays, wide, Lanes::Wide);
       for (size_t k = 0; k < rays.size(); ++k) {
         const RayQuery& r = rays[k];
         ASSERT_EQ(std::bit_cast<uint64_t>(vector[k]), std::bit_cast<uint64_t>(scalar[k]))
             << "grid " << grid << " scan " << scan << " ray " << k << ": " << vector[k] << " vs " << scalar[k];
+        ASSERT_EQ(std::bit_cast<uint64_t>(wide[k]), std::bit_cast<uint64_t>(scalar[k]))
+            << "grid " << grid << " scan " << scan << " ray " << k << ": " << wide[k] << " vs " << scalar[k];
         ASSERT_EQ(scalar[k], walk_every_cell(g, r.x, r.y, r.dx, r.dy, r.max_range)) << "grid " << grid << " ray " << k;
         hits += scalar[k] < r.max_range;
       }
@@ -129,7 +135,7 @@ TEST(RayCaster, VectorLanesGiveTheScalarWalksRangesBitForBit) {
 
 // Fans (a robot's scans: rays from one point, some cut short, a fan of one ray, an empty
 // one, some from off the grid) cast together give what cast() gives each ray alone, bit
-// for bit, with either lanes.
+// for bit, with any lanes.
 TEST(RayCaster, FansGiveWhatEachOfTheirRaysGivesAlone) {
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> x(-6.5, 6.5), y(-5.5, 5.5), angle(-std::numbers::pi, std::numbers::pi),
@@ -140,7 +146,7 @@ TEST(RayCaster, FansGiveWhatEachOfTheirRaysGivesAlone) {
     RayCaster caster(g);
     for (int robot = 0; robot < 30; ++robot) {
       const int sizes[] = {1 + robot % 50, 1, 0, 7 + robot % 3, 1};
-      std::vector<std::vector<double>> dx(5), dy(5), reach(5), scalar(5), vector(5);
+      std::vector<std::vector<double>> dx(5), dy(5), reach(5), scalar(5), vector(5), wide(5);
       std::vector<RayFan> fans;
       std::vector<RayQuery> alone;
       for (int f = 0; f < 5; ++f) {
@@ -150,19 +156,23 @@ TEST(RayCaster, FansGiveWhatEachOfTheirRaysGivesAlone) {
           dx[f].push_back(std::cos(a)), dy[f].push_back(std::sin(a)), reach[f].push_back(k % 4 == 0 ? range(rng) : full);
           alone.push_back({ox, oy, dx[f].back(), dy[f].back(), reach[f].back()});
         }
-        scalar[f].assign(dx[f].size(), -1), vector[f].assign(dx[f].size(), -2);
+        scalar[f].assign(dx[f].size(), -1), vector[f].assign(dx[f].size(), -2), wide[f].assign(dx[f].size(), -3);
         fans.push_back({ox, oy, dx[f].data(), dy[f].data(), reach[f].data(), scalar[f].data(), dx[f].size()});
       }
       caster.cast(fans, Lanes::Scalar);
       for (int f = 0; f < 5; ++f) fans[f].ranges = vector[f].data();
       caster.cast(fans, Lanes::Vector);
+      for (int f = 0; f < 5; ++f) fans[f].ranges = wide[f].data();
+      caster.cast(fans, Lanes::Wide);
       size_t n = 0;
       for (int f = 0; f < 5; ++f)
         for (size_t k = 0; k < dx[f].size(); ++k, ++n) {
           const RayQuery& r = alone[n];
           double expected = caster.cast(r.x, r.y, r.dx, r.dy, r.max_range);
-          ASSERT_EQ(std::bit_cast<uint64_t>(scalar[f][k]), std::bit_cast<uint64_t>(expected)) << "fan " << f << " ray " << k;
-          ASSERT_EQ(std::bit_cast<uint64_t>(vector[f][k]), std::bit_cast<uint64_t>(expected)) << "fan " << f << " ray " << k;
+          const std::vector<std::vector<double>>* by_lanes[] = {&scalar, &vector, &wide};
+          for (int lanes = 0; lanes < 3; ++lanes)  // Scalar, Vector, Wide
+            ASSERT_EQ(std::bit_cast<uint64_t>((*by_lanes[lanes])[f][k]), std::bit_cast<uint64_t>(expected))
+                << "fan " << f << " ray " << k << ", lanes " << lanes;
           hits += expected < r.max_range;
         }
       rays += n;
