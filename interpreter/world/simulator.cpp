@@ -846,15 +846,14 @@ void Simulator::read(size_t i) const {
   }
 }
 
-// The readings of this step of robots to_see_[first, first + kBatch) (those of them it
-// holds), found with a thread's kBatch scratches. Their scans' walls are cast together,
+// The readings of this step of robots to_see_[first, end) (at most kBatch), found with a
+// thread's kBatch scratches. Their scans' walls are cast together,
 // so that the ray caster's lanes stay full: one robot's scans are some forty rays to
 // walk, a cast's tail leaves lanes idle and its groups of lanes waiting on their cells.
 // It reads the world as the step left it and writes those robots' beams alone (and the
 // scratches): so robots are seen on several threads at once without a race, and each
 // robot's readings are the same whichever robots it is seen with.
-void Simulator::see_batch(size_t first, Scratch* scratch) const {
-  const size_t end = std::min(first + kBatch, to_see_.size());
+void Simulator::see_batch(size_t first, size_t end, Scratch* scratch) const {
   LineVector<RayFan>& fans = scratch[0].fans;
   fans.clear();
   for (size_t k = first; k < end; ++k) {
@@ -903,13 +902,22 @@ void Simulator::see_from(size_t i) const {
   to_see_.assign(1, i);
   for (size_t j = i + 1; j < ranger_beams_.size() && to_see_.size() < kBatch; ++j)
     if (unseen(j)) to_see_.push_back(j);
-  see_batch(0, scratch_.data());
+  see_batch(0, to_see_.size(), scratch_.data());
 }
 
-// The pool's items: batches of kBatch robots of to_see_, item k seen by see_item(k, the
-// worker's number) with the worker's scratches.
-size_t Simulator::batches() const { return (to_see_.size() + kBatch - 1) / kBatch; }
-void Simulator::see_item(size_t item, unsigned worker) const { see_batch(item * kBatch, &scratch_[worker * kBatch]); }
+// The pool's items: to_see_ in batches of batch_ robots, at most kBatch and at least two
+// batches for each thread (so that the threads' shares stay even); how many.
+size_t Simulator::batches() const {
+  const size_t robots = to_see_.size(), shares = 2 * pool_->threads();
+  batch_ = std::clamp<size_t>((robots + shares - 1) / shares, 1, kBatch);
+  return (robots + batch_ - 1) / batch_;
+}
+
+// Item k of the pool's, seen with the worker's scratches.
+void Simulator::see_item(size_t item, unsigned worker) const {
+  const size_t first = item * batch_;
+  see_batch(first, std::min(first + batch_, to_see_.size()), &scratch_[worker * kBatch]);
+}
 
 // The robots with sensors whose readings of this step are not found yet, into to_see_.
 void Simulator::list_unseen() const {
@@ -932,7 +940,7 @@ bool Simulator::seen_this_step(size_t i) const {
 // are as if it had sensed alone. to_see_ is written before the run and only read during it.
 void Simulator::see_all() const {
   list_unseen();
-  if (to_see_.size() <= kBatch) return see_batch(0, scratch_.data());  // not worth waking the pool
+  if (to_see_.size() == 1) return see_batch(0, 1, scratch_.data());  // not worth waking the pool
   pool_->run(batches(), [this](size_t item, unsigned worker) { see_item(item, worker); });
 }
 

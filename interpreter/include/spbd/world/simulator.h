@@ -78,8 +78,8 @@ class Simulator {
   void see_all() const;
   void see_ahead();
   void settle() const;
-  static constexpr size_t kBatch = 16;  // robots a thread sees at once (see_batch())
-  void see_batch(size_t first, Scratch* scratch) const;
+  static constexpr size_t kBatch = 16;  // at most, the robots a thread sees at once (see_batch())
+  void see_batch(size_t first, size_t end, Scratch* scratch) const;
   void see_from(size_t robot_index) const;
   bool unseen(size_t robot_index) const;
   size_t batches() const;
@@ -137,7 +137,8 @@ class Simulator {
   // the threads.
   mutable std::vector<RangerBeams> ranger_beams_;
   mutable std::vector<Scratch> scratch_;
-  mutable std::vector<size_t> to_see_;  // the robots see_all() or see_ahead() hands out
+  mutable std::vector<size_t> to_see_;  // the robots see_all() or see_ahead() hands out ...
+  mutable size_t batch_ = kBatch;       // ... in batches of this many (batches())
   // The step of each robot's readings (UINT64_MAX: none yet), written by the thread that
   // found them once they are, a cache line each (the threads write them as they finish
   // robots while the caller reads them as it waits for one); and the last step in which
