@@ -557,7 +557,9 @@ __attribute__((target("avx2"))) void RayCaster::cast_vector(Rays& feed) const {
   }
 }
 
-// The same, eight lanes a move (move_eight()).
+// The same, eight lanes a move (move_eight()). (A function apart, not the same template
+// of another width: a template's target holds for all its instances, and the AVX2 walk
+// must not have AVX-512 instructions.)
 template <class Rays>
 __attribute__((target("avx2,avx512f,avx512vl"))) void RayCaster::cast_wide(Rays& feed) const {
   WideWalks w;

@@ -847,9 +847,10 @@ void Simulator::read(size_t i) const {
 }
 
 // The readings of this step of robots to_see_[first, end) (at most kBatch), found with a
-// thread's kBatch scratches. Their scans' walls are cast together,
-// so that the ray caster's lanes stay full: one robot's scans are some forty rays to
-// walk, a cast's tail leaves lanes idle and its groups of lanes waiting on their cells.
+// thread's kBatch scratches. Their scans' walls are cast together, then the rays to their
+// markers, so that the ray caster's lanes stay full: one robot's scans are some forty
+// rays to walk, and a cast's tail leaves lanes idle and its groups of lanes waiting on
+// their cells.
 // It reads the world as the step left it and writes those robots' beams alone (and the
 // scratches): so robots are seen on several threads at once without a race, and each
 // robot's readings are the same whichever robots it is seen with.
