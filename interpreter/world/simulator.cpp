@@ -3,18 +3,25 @@
 #include "spbd/world/simulator.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "world/cache_lines.h"
 #include "world/fan.h"
 #include "world/geometry.h"
+#include "world/lanes.h"
 #include "world/ray_caster.h"
 #include "world/worker_pool.h"
+
+#if SPBD_VECTOR_LANES
+#include <immintrin.h>
+#endif
 
 namespace spbd::world {
 
 struct RayCasterHolder {
   RayCaster caster;
+  Lanes lanes;  // the widest the world lets sensing use (World::max_lanes)
 };
 
 // A robot's ranger beams (all its lasers' and sonars', in the order of its sensors) and
@@ -150,7 +157,8 @@ class Simulator::SimRobot : public robot::Robot {
 };
 
 Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng_(seed), seed_(seed) {
-  rays_ = std::make_unique<RayCasterHolder>(RayCasterHolder{RayCaster(world_.grid)});
+  const Lanes lanes = world_.max_lanes >= 8 ? Lanes::Wide : world_.max_lanes >= 4 ? Lanes::Vector : Lanes::Scalar;
+  rays_ = std::make_unique<RayCasterHolder>(RayCasterHolder{RayCaster(world_.grid), lanes});
   for (size_t i = 0; i < world_.robots.size(); ++i) {
     const RobotSpec& spec = world_.robots[i];
     Body b;
@@ -734,7 +742,7 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
     for (int run = 0; run < count; ++run)
       if (nearest <= longest(maxima, runs[run][0], runs[run][1])) {
         if (hit_footprint(fan, runs[run][0], runs[run][1], c, r, nearest, robot_shapes_[j], robot_orientation_[j],
-                          static_cast<int32_t>(j)))
+                          static_cast<int32_t>(j), rays_->lanes))
           renew_maxima(ranges, n, maxima, runs[run][0], runs[run][1]);
       }
   }
@@ -748,6 +756,10 @@ void Simulator::add_robots(const RangerBeams& beams, Scratch& scratch, Pose2D at
 // this beam alone), which shrinks as robots shorten the beam: a short beam meets a few.
 void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges,
                                          int32_t* hit_robots, size_t begin, size_t end) const {
+#if SPBD_VECTOR_LANES
+  if (rays_->lanes == Lanes::Wide && wide_lanes_available())
+    return add_robots_to_lone_beams_by_eight(beams, scratch, ranges, hit_robots, begin, end);
+#endif
   const std::vector<Nearby>& nearby = scratch.nearby_robots;
   for (size_t m = 0; m < beams.lone.size(); ++m) {
     size_t beam = beams.lone[m];
@@ -765,6 +777,55 @@ void Simulator::add_robots_to_lone_beams(const RangerBeams& beams, const Scratch
     }
   }
 }
+
+#if SPBD_VECTOR_LANES
+// add_robots_to_lone_beams() eight beams at a time by AVX-512: each nearby robot in turn,
+// nearest first, against the beams that still reach it, ray_near_circle()'s arithmetic in
+// eight lanes; the footprint tried beam by beam for those it passes near. Each beam meets
+// the same robots in the same order as in the plain loop, and stops where that stops (its
+// reach only shrinks, and the robots come nearest first): the same bits.
+__attribute__((target("avx2,avx512f,avx512vl"))) void Simulator::add_robots_to_lone_beams_by_eight(
+    const RangerBeams& beams, const Scratch& scratch, double* ranges, int32_t* hit_robots, size_t begin,
+    size_t end) const {
+  const std::vector<Nearby>& nearby = scratch.nearby_robots;
+  for (size_t first = 0; first < beams.lone.size(); first += 8) {
+    const size_t count = std::min<size_t>(8, beams.lone.size() - first);
+    alignas(64) double ox[8] = {}, oy[8] = {}, dx[8] = {}, dy[8] = {}, best[8] = {}, beyond[8] = {};
+    for (size_t m = 0; m < count; ++m) {
+      const size_t beam = beams.lone[first + m];
+      const Pose2D& from = beams.sensor_at[beams.lone_ranger[first + m]];
+      ox[m] = from.x, oy[m] = from.y, dx[m] = beams.dx[beam], dy[m] = beams.dy[beam];
+      best[m] = ranges[beam], beyond[m] = beams.lone_offset[first + m] + largest_robot_radius_;
+    }
+    const __m512d vox = _mm512_load_pd(ox), voy = _mm512_load_pd(oy);
+    const __m512d vdx = _mm512_load_pd(dx), vdy = _mm512_load_pd(dy), vbeyond = _mm512_load_pd(beyond);
+    __m512d vbest = _mm512_load_pd(best);
+    auto active = static_cast<__mmask8>((1u << count) - 1);
+    for (size_t k = begin; k < end; ++k) {
+      active &= _mm512_cmp_pd_mask(_mm512_set1_pd(nearby[k].distance), _mm512_add_pd(vbest, vbeyond), _CMP_LE_OQ);
+      if (active == 0) break;
+      const size_t j = nearby[k].index;
+      const __m512d r = _mm512_set1_pd(robot_radius_[j]), minus_r = _mm512_set1_pd(-robot_radius_[j]);
+      const __m512d vx = _mm512_sub_pd(_mm512_set1_pd(positions_[j].x), vox);
+      const __m512d vy = _mm512_sub_pd(_mm512_set1_pd(positions_[j].y), voy);
+      const __m512d along = _mm512_add_pd(_mm512_mul_pd(vx, vdx), _mm512_mul_pd(vy, vdy));
+      const __m512d across = _mm512_sub_pd(_mm512_mul_pd(vx, vdy), _mm512_mul_pd(vy, vdx));
+      unsigned near = active & _mm512_cmp_pd_mask(along, minus_r, _CMP_GE_OQ) &
+                      _mm512_cmp_pd_mask(along, _mm512_add_pd(vbest, r), _CMP_LE_OQ) &
+                      _mm512_cmp_pd_mask(_mm512_abs_pd(across), r, _CMP_LE_OQ);
+      if (near == 0) continue;
+      const std::vector<Point2D>& shape = robot_shapes_[j];
+      for (; near != 0; near &= near - 1) {
+        const int m = std::countr_zero(near);
+        auto t = ray_hits_polygon({ox[m], oy[m]}, dx[m], dy[m], shape);
+        if (t && *t < best[m]) best[m] = *t, hit_robots[beams.lone[first + m]] = static_cast<int32_t>(j);
+      }
+      vbest = _mm512_load_pd(best);
+    }
+    for (size_t m = 0; m < count; ++m) ranges[beams.lone[first + m]] = best[m];
+  }
+}
+#endif
 
 // A uniform draw in [0, 1) that depends only on the seed, the step, the robot, its beam
 // and which draw it is (SplitMix64's mixing): a frame is the same however often and in
@@ -864,7 +925,7 @@ void Simulator::see_batch(size_t first, size_t end, Scratch* scratch) const {
     if (beams.rangers > 0 && lay_out_scan(i, scratch[k - first]))
       fans.insert(fans.end(), beams.fans.begin(), beams.fans.end());
   }
-  rays_->caster.cast(fans);
+  rays_->caster.cast(fans, rays_->lanes);
   // Then what they see, and the rays to the markers their finders may see, cast together.
   fans.clear();
   for (size_t k = first; k < end; ++k) {
@@ -878,7 +939,7 @@ void Simulator::see_batch(size_t first, size_t end, Scratch* scratch) const {
       fans.push_back(scratch[k - first].marker_rays);
     }
   }
-  rays_->caster.cast(fans);
+  rays_->caster.cast(fans, rays_->lanes);
   for (size_t k = first; k < end; ++k) {
     const size_t i = to_see_[k];
     if (const robot::SensorDescription* finder = last_finder(i))

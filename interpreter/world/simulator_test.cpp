@@ -664,9 +664,10 @@ TEST(Simulator, BearingNoiseMovesTheBeamsOfARobotStandingStill) {
 // A crowd in the room that keeps the threads busy: 30 Pioneers 1 m apart, each with its
 // laser (range and bearing noise), two sonars and its fiducial finder, and a marker on
 // its back; a box walking across them; a pillar.
-World crowd(unsigned threads) {
+World crowd(unsigned threads, unsigned max_lanes = 8) {
   World w = room();
   w.threads = threads;
+  w.max_lanes = max_lanes;
   using K = robot::SensorDescription::Kind;
   for (int row = 0; row < 5; ++row)
     for (int col = 0; col < 6; ++col) {
@@ -712,8 +713,8 @@ struct CrowdRun {
 };
 
 CrowdRun run_crowd(unsigned threads, int steps, const std::vector<size_t>& order, const std::vector<size_t>& twice = {},
-                   bool (*unsensed)(int step) = nullptr) {
-  Simulator sim(crowd(threads), 11);
+                   bool (*unsensed)(int step) = nullptr, unsigned max_lanes = 8) {
+  Simulator sim(crowd(threads, max_lanes), 11);
   EXPECT_EQ(sim.threads(), threads);
   CrowdRun run;
   auto keep = [&](const robot::SensorFrame& f) {
@@ -756,6 +757,24 @@ TEST(SimulatorThreads, FramesAreTheSameBitForBitOnOneTwoAndFourThreads) {
     CrowdRun many = run_crowd(threads, 80, all_robots(30));
     EXPECT_EQ(many.collisions, one.collisions) << threads;
     EXPECT_TRUE(many.bits == one.bits) << threads << " threads sensed otherwise";
+  }
+}
+
+// Sensing by vector lanes (AVX-512's eight, AVX2's four, where the CPU has them: the ray
+// caster's walk, the laser's footprint tests, the sonars' circles) or by plain code gives
+// a wandering crowd the same frames, bit for bit, on one thread and on two.
+TEST(Simulator, FramesAreTheSameBitForBitWhateverTheVectorLanes) {
+  RecordProperty("vector_lanes", wide_lanes_available()     ? "AVX-512 and AVX2"
+                                 : vector_lanes_available() ? "AVX2"
+                                                            : "none: scalar only");
+  for (unsigned threads : {1u, 2u}) {
+    CrowdRun plain = run_crowd(threads, 60, all_robots(30), {}, nullptr, 1);
+    EXPECT_GT(plain.collisions, 0u);
+    for (unsigned lanes : {4u, 8u}) {
+      CrowdRun vector = run_crowd(threads, 60, all_robots(30), {}, nullptr, lanes);
+      EXPECT_EQ(vector.collisions, plain.collisions) << lanes << " lanes, " << threads << " threads";
+      EXPECT_TRUE(vector.bits == plain.bits) << lanes << " lanes, " << threads << " threads sensed otherwise";
+    }
   }
 }
 

@@ -96,6 +96,8 @@ class Simulator {
                   double* ranges, int32_t* hit_robots, size_t count, size_t first_beam, size_t begin, size_t end) const;
   void add_robots_to_lone_beams(const RangerBeams& beams, const Scratch& scratch, double* ranges, int32_t* hit_robots,
                                 size_t begin, size_t end) const;
+  void add_robots_to_lone_beams_by_eight(const RangerBeams& beams, const Scratch& scratch, double* ranges,
+                                         int32_t* hit_robots, size_t begin, size_t end) const;
   double noisy(size_t robot_index, const robot::SensorDescription& sensor, size_t beam, double range) const;
   const robot::SensorDescription* last_finder(size_t robot_index) const;
   void aim_at_markers(size_t robot_index, const robot::SensorDescription& s, Scratch& scratch) const;

@@ -52,6 +52,9 @@ struct World {
   std::string name;
   double step = 0.1;              // seconds per simulation step (Stage's interval_sim)
   unsigned threads = 1;           // threads that sense (Stage's `threads`; 1 as in Stage)
+  // The widest vector lanes sensing may use, as far as the CPU has them: 8 (AVX-512), 4
+  // (AVX2), or 1 (none). The readings are the same, bit for bit, whichever (for tests).
+  unsigned max_lanes = 8;
   OccupancyGrid grid;             // floorplans and ROS maps, rasterised
   std::vector<WorldObject> objects;
   std::vector<RobotSpec> robots;
