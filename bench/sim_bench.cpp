@@ -3,7 +3,9 @@
 // 100 ms steps: times faster than real time. `--memory=N` instead runs N robots for a simulated minute and
 // prints the process's peak memory (max RSS); `--digest=N STEPS` prints a digest of every
 // frame of N robots wandering for STEPS steps (to compare versions bit for bit).
-// `--threads=T` (before the others) senses on T threads (the world's `threads`; 1 by default).
+// `--threads=T` (before the others) senses on T threads (the world's `threads`; 1 by default);
+// `--lanes=L` (before the others, after --threads) lets sensing use vector lanes at most L
+// wide (the world's `max_lanes`: 8 for AVX-512, 4 for AVX2, 1 for none; 8 by default).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 #include <time.h>
@@ -26,6 +28,7 @@ using namespace spbd;
 namespace {
 
 unsigned g_threads = 1;  // --threads=T
+unsigned g_lanes = 8;    // --lanes=L
 
 // Is there room for a robot at (x, y): no wall within `radius`?
 bool room_at(const world::OccupancyGrid& g, double x, double y, double radius) {
@@ -64,6 +67,7 @@ world::World cave(int robots) {
     }
   if (static_cast<int>(w->robots.size()) < robots) std::abort();
   w->threads = g_threads;
+  w->max_lanes = g_lanes;
   return *w;
 }
 
@@ -200,6 +204,10 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strncmp(argv[1], "--threads=", 10) == 0) {
     g_threads = static_cast<unsigned>(std::max(1, std::atoi(argv[1] + 10)));
     argv[1] = argv[0], ++argv, --argc;  // the rest as if it had not been given
+  }
+  if (argc >= 2 && std::strncmp(argv[1], "--lanes=", 8) == 0) {
+    g_lanes = static_cast<unsigned>(std::max(1, std::atoi(argv[1] + 8)));
+    argv[1] = argv[0], ++argv, --argc;
   }
   if (argc == 2 && std::strncmp(argv[1], "--memory=", 9) == 0) return report_peak_memory(std::atoi(argv[1] + 9));
   if (argc == 3 && std::strncmp(argv[1], "--digest=", 9) == 0)
