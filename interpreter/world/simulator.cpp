@@ -51,6 +51,7 @@ struct alignas(64) Simulator::RangerBeams {
   LineVector<int32_t> near_robots;  // ... and the robot hit (-1: none)
   size_t rangers = 0;            // how many lasers and sonars the robot has
   size_t finders = 0;            // and fiducial finders
+  int last_finder = -1;          // the last of them, by its index among the sensors (-1: none)
   LineVector<robot::FiducialDetection> detections;  // its (last) finder's, at step seen_at_[robot]
   LineVector<double> seen;       // every beam's range, before noise, at that step ...
   LineVector<int32_t> seen_robots;  // ... and the robot whose footprint it ends on (-1: a wall, an object, none)
@@ -178,9 +179,11 @@ Simulator::Simulator(World world, uint64_t seed) : world_(std::move(world)), rng
     ranger_beams_.push_back(RangerBeams{});
     ranger_beams_.back().robot = i;
     ranger_beams_.back().reach = sensing_reach(spec.description);
-    for (const auto& s : spec.description.sensors) {
+    for (size_t k = 0; k < spec.description.sensors.size(); ++k) {
+      const robot::SensorDescription& s = spec.description.sensors[k];
       ranger_beams_.back().rangers += is_ranger(s);
-      ranger_beams_.back().finders += s.kind == robot::SensorDescription::Kind::Fiducial;
+      if (s.kind == robot::SensorDescription::Kind::Fiducial)
+        ++ranger_beams_.back().finders, ranger_beams_.back().last_finder = static_cast<int>(k);
     }
     largest_robot_radius_ = std::max(largest_robot_radius_, radius);
     // A move's chord is no longer than its arc, |v| dt; and a little for rounding.
@@ -951,10 +954,8 @@ void Simulator::see_batch(size_t first, size_t end, Scratch* scratch) const {
 // Robot i's last fiducial finder (a frame has one list of detections: the last
 // finder's), or nullptr.
 const robot::SensorDescription* Simulator::last_finder(size_t i) const {
-  const robot::SensorDescription* last = nullptr;
-  for (const auto& s : world_.robots[i].description.sensors)
-    if (s.kind == robot::SensorDescription::Kind::Fiducial) last = &s;
-  return last;
+  const int k = ranger_beams_[i].last_finder;
+  return k < 0 ? nullptr : &world_.robots[i].description.sensors[static_cast<size_t>(k)];
 }
 
 // Without a pool: robot i's readings of this step, and those of the next robots not
