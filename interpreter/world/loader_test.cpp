@@ -211,19 +211,39 @@ TEST(Loader, SimpleWorldHasTheCaveAndTwoPioneersWithTheirSensors) {
   EXPECT_NEAR(r0.description.limits.max_angular, 90 * kDeg, 1e-9);
 }
 
-TEST(Loader, EveryStageWorldOfTheCorpusBuildsOrSaysWhy) {
-  for (const char* name : {"simple.world", "everything.world", "uoa_robotics_lab.world"}) {
+TEST(Loader, EveryStageWorldOfTheCorpusBuildsAndRuns) {
+  for (const char* name : {"simple.world", "everything.world", "uoa_robotics_lab.world", "autolab.world"}) {
     WorldDiagnostics ds;
     auto w = load_world((shared_worlds() / name).string(), {}, ds);
     ASSERT_TRUE(w.has_value()) << name << "\n" << ds.render();
+    EXPECT_FALSE(ds.has_errors()) << name << "\n" << ds.render();
     EXPECT_FALSE(w->robots.empty()) << name;
     Simulator sim(std::move(*w), 1);  // and it runs
     for (int i = 0; i < 10; ++i) sim.step();
   }
-  // autolab.world includes hokuyo.inc, which the corpus lacks: an error that names it.
+}
+
+// autolab.world's robots are chatterboxes (chatterbox.inc) with a hokuyolaser each
+// (hokuyo.inc): a 270-degree, 270-sample laser of 5 m, beside their six IR rangers.
+TEST(Loader, AutolabChatterboxesCarryTheirHokuyoLasers) {
   WorldDiagnostics ds;
-  EXPECT_FALSE(load_world((shared_worlds() / "autolab.world").string(), {}, ds).has_value());
-  EXPECT_NE(ds.render().find("hokuyo.inc"), std::string::npos);
+  auto w = load_world((shared_worlds() / "autolab.world").string(), {}, ds);
+  ASSERT_TRUE(w.has_value()) << ds.render();
+  ASSERT_FALSE(w->robots.empty());
+  for (const auto& r : w->robots) {
+    const robot::SensorDescription* hokuyo = nullptr;
+    for (const auto& s : r.description.sensors)
+      if (s.kind == robot::SensorDescription::Kind::Laser && s.samples == 270) hokuyo = &s;
+    ASSERT_NE(hokuyo, nullptr) << r.description.name << " has no hokuyo laser";
+    EXPECT_NEAR(hokuyo->fov, 270 * kDeg, 1e-9) << r.description.name;
+    EXPECT_NEAR(hokuyo->range_max, 5.0, 1e-9) << r.description.name;
+  }
+  Simulator sim(std::move(*w), 1);
+  sim.step();
+  robot::SensorFrame f = sim.robot(0).sense();
+  bool scanned = false;
+  for (const auto& scan : f.scans) scanned = scanned || scan.ranges.size() == 270;
+  EXPECT_TRUE(scanned) << "the first robot's hokuyo gave no scan of 270 ranges";
 }
 
 TEST(Loader, ObjectsWithFiducialsAndWaypoints) {

@@ -865,15 +865,6 @@ std::vector<fs::path> stage_worlds() {
   return worlds;
 }
 
-// chatterbox.inc (for autolab.world) includes hokuyo.inc, which Stage has and the shared
-// folder lacks; without it hokuyolaser is unknown. These two errors are expected until the
-// file is added there; then none are.
-bool known_gap(const WorldDiagnostic& d) {
-  if (fs::exists(shared_worlds() / "hokuyo.inc")) return false;
-  return d.message.starts_with("cannot open include file 'hokuyo.inc'") ||
-         d.message == "unknown model type 'hokuyolaser'";
-}
-
 TEST(WorldfileCorpus, TheStageWorldsAreThere) {
   ASSERT_TRUE(fs::is_directory(shared_worlds())) << "the Stage worlds should be at " << shared_worlds()
                                                  << " (../shared/stage-worlds beside the project)";
@@ -884,26 +875,19 @@ TEST(WorldfileCorpus, EveryStageWorldLoadsWithoutErrors) {
   ASSERT_TRUE(fs::is_directory(shared_worlds())) << "no Stage worlds at " << shared_worlds();
   for (const fs::path& world : stage_worlds()) {
     Loaded l = load_file(world);
-    WorldDiagnostics unexpected;
-    for (const auto& d : l.diagnostics.all())
-      if (!known_gap(d)) unexpected.error(d.file, WorldDiagnostic::kWholeFile, d.message);
-    EXPECT_TRUE(unexpected.all().empty()) << world << ":\n" << l.rendered();
+    EXPECT_TRUE(l.clean()) << world << ":\n" << l.rendered();
     EXPECT_FALSE(l.world.models.empty()) << world;
   }
 }
 
-TEST(WorldfileCorpus, AutolabLacksOnlyHokuyoInc) {
+TEST(WorldfileCorpus, AutolabWorld) {
   ASSERT_TRUE(fs::is_directory(shared_worlds())) << "no Stage worlds at " << shared_worlds();
   Loaded l = load_file(shared_worlds() / "autolab.world");
-  if (fs::exists(shared_worlds() / "hokuyo.inc")) {
-    EXPECT_TRUE(l.clean()) << l.rendered();
-    return;
-  }
-  std::string inc = (shared_worlds() / "chatterbox.inc").string();
-  EXPECT_EQ(l.rendered(), inc + ":7:9: error: cannot open include file 'hokuyo.inc': tried " +
-                              (shared_worlds() / "hokuyo.inc").string() +
-                              "\n  include \"hokuyo.inc\"\n          ^\n" + inc +
-                              ":80:2: error: unknown model type 'hokuyolaser'\n   hokuyolaser()\n   ^\n");
+  ASSERT_TRUE(l.clean()) << l.rendered();
+  size_t hokuyos = 0;
+  for (const auto& m : l.world.models)
+    for (const auto& c : m.children) hokuyos += c.is_a("hokuyolaser");
+  EXPECT_GT(hokuyos, 0u) << "no robot of autolab.world has its hokuyolaser";
 }
 
 const WfEntity* model_named(const Worldfile& w, const std::string& name) {
