@@ -11,6 +11,7 @@
 
 #include "spbd/perception/world_objects.h"
 #include "spbd/runtime/playback.h"
+#include "spbd/session/backend.h"
 #include "spbd/world/loader.h"
 #include "spbd/world/simulator.h"
 
@@ -35,15 +36,14 @@ void BM_BravePatrolling300s(benchmark::State& state) {
   for (auto& o : hall->objects)
     if (o.name == "intruder") o.fiducial_return = 0;
   auto created = perception::Perception::create();
-  world::OccupancyGrid map = world::map_of(*hall);
   double robot_time = 0;
   for (auto _ : state) {
-    world::Simulator sim(*hall, 1);
+    std::unique_ptr<session::Backend> sim = session::simulated_backend(*hall, 1);
     runtime::PlaybackOptions options;
     options.max_time = 300;
-    options.map = &map;
-    options.objects = perception::objects_of(sim.world());
-    runtime::Playback playback(checked.program, *created.perception, sim.robot(0), options);
+    options.map = sim->map();
+    options.objects = sim->objects();
+    runtime::Playback playback(checked.program, *created.perception, sim->robot(), options);
     playback.begin("brave_patrolling");
     robot_time = playback.run().time;
   }

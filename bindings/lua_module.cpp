@@ -14,6 +14,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "spbd/session/session.h"
@@ -116,13 +117,15 @@ std::vector<std::string> arguments_at(lua_State* L, int index) {
 // --- spbd.open ---------------------------------------------------------------------------
 
 // spbd.open{world = "hall.world", seed = 1, models = {"mine.lua"}, max_time = 600,
-// start = {x, y, degrees}} -> session, or nil and the reason.
+// start = {x, y, degrees}, robot = "sim" | "ros" | "ros:NAMESPACE"} -> session, or nil
+// and the reason.
 // The fields of spbd.open's table, pushed at 2 (world), 3 (seed), 4 (max_time),
-// 5 (models) and 6 (start), each checked; raises on a wrong one.
+// 5 (models), 6 (start) and 7 (robot), each checked; raises on a wrong one.
 void check_open(lua_State* L) {
   luaL_checktype(L, 1, LUA_TTABLE);
   lua_settop(L, 1);
-  if (lua_getfield(L, 1, "world") != LUA_TSTRING) luaL_argerror(L, 1, "world = \"FILE\" is needed");
+  int world = lua_getfield(L, 1, "world");
+  if (world != LUA_TSTRING && world != LUA_TNIL) luaL_argerror(L, 1, "world must be a file name");
   if (lua_getfield(L, 1, "seed") != LUA_TNIL && !lua_isinteger(L, 3)) luaL_argerror(L, 1, "seed must be a whole number");
   if (lua_getfield(L, 1, "max_time") != LUA_TNIL && !lua_isnumber(L, 4)) luaL_argerror(L, 1, "max_time must be seconds");
   lua_getfield(L, 1, "models");
@@ -134,12 +137,22 @@ void check_open(lua_State* L) {
       lua_pop(L, 1);
     }
   }
+  int robot = lua_getfield(L, 1, "robot");
+  if (robot != LUA_TNIL && robot != LUA_TSTRING) luaL_argerror(L, 1, "robot = \"sim\", \"ros\" or \"ros:NAMESPACE\"");
+  bool simulated = robot == LUA_TNIL || std::string_view(lua_tostring(L, 7)) == "sim";
+  if (simulated && world == LUA_TNIL) luaL_argerror(L, 1, "world = \"FILE\" is needed to simulate a robot");
 }
 
 int open(lua_State* L) {
   check_open(L);
   spbd::session::Options o;
-  o.world = lua_tostring(L, 2);
+  if (!lua_isnil(L, 2)) o.world = lua_tostring(L, 2);
+  if (!lua_isnil(L, 7)) {
+    std::string error;
+    auto choice = spbd::session::parse_robot_choice(lua_tostring(L, 7), error);
+    if (!choice) return lua_pushnil(L), lua_pushstring(L, error.c_str()), 2;
+    o.robot = *choice;
+  }
   if (!lua_isnil(L, 3)) o.seed = static_cast<uint64_t>(lua_tointeger(L, 3));
   if (!lua_isnil(L, 4)) o.max_time = lua_tonumber(L, 4);
   o.model_files = strings_at(L, 5);

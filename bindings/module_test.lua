@@ -18,6 +18,8 @@ local none, why = spbd.open{world = source .. "/no/such.world"}
 check(none == nil and has(why, "no/such.world"), "a missing world gives nil and the reason: " .. tostring(why))
 local ok, err = pcall(spbd.open, {})
 check(not ok and has(err, "world = \"FILE\" is needed"), "open without a world raises: " .. tostring(err))
+none, why = spbd.open{world = source .. "/examples/worlds/patrol.world", robot = "stage"}
+check(none == nil and has(why, "--robot takes sim, ros or ros:NAMESPACE"), "open with an unknown robot says what it takes: " .. tostring(why))
 ok, err = pcall(spbd.open, {world = "x", start = {1, 2}})
 check(not ok and has(err, "start = {x, y, degrees}"), "a short start raises: " .. tostring(err))
 

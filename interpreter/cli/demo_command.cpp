@@ -1,11 +1,11 @@
-// spbd demo record | compile: record a demonstration on the simulated robot, and
+// spbd demo record | compile: record a demonstration on a robot (simulated or over ROS), and
 // compile a recording to a .task program with guessed guards.
 #include <filesystem>
 #include <iostream>
 #include <numbers>
 
 #include "cli/commands.h"
-#include "cli/simulation.h"
+#include "cli/robot_choice.h"
 #include "spbd/control/planner.h"
 #include "spbd/demo/compile.h"
 #include "spbd/demo/recorder.h"
@@ -22,7 +22,7 @@ constexpr int kExitFailed = 4;
 constexpr size_t kMaxInputBytes = size_t{256} << 20;
 
 struct RecordOptions {
-  std::string world, waypoints, drive, velocity_log, out;
+  std::string world, robot = "sim", waypoints, drive, velocity_log, out;
   std::vector<std::string> models;
   std::vector<double> start;
   std::vector<double> going, turning;  // the classifier's thresholds, entering and leaving; empty: its defaults
@@ -43,7 +43,7 @@ struct StepOptions {
 
 // The driver the options ask for, with its source read and checked; null (errors
 // printed) when the options or the file are wrong.
-std::unique_ptr<demo::Driver> make_driver(const RecordOptions& o, const Simulation& s) {
+std::unique_ptr<demo::Driver> make_driver(const RecordOptions& o, session::Backend& backend) {
   int given = !o.waypoints.empty() + !o.drive.empty() + !o.velocity_log.empty();
   if (given != 1)
     return std::cerr << "spbd demo record: give one of --waypoints, --drive or --velocity-log\n", nullptr;
@@ -52,17 +52,19 @@ std::unique_ptr<demo::Driver> make_driver(const RecordOptions& o, const Simulati
     auto points = demo::parse_waypoints(o.waypoints, ds);
     std::cerr << syntax::render_all(ds, syntax::SourceText("--waypoints", o.waypoints));
     if (!points) return nullptr;
-    const robot::RobotDescription& robot = s.sim->robot(0).description();
+    const robot::RobotDescription& robot = backend.description();
+    if (!backend.map())
+      return std::cerr << "spbd demo record: --waypoints plans on a map: give the robot's --world\n", nullptr;
     control::PlannerOptions po;
     po.seed = static_cast<uint32_t>(o.seed);
-    return demo::drive_to_waypoints(*points, control::Planner(s.map, robot.radius, po), robot.limits);
+    return demo::drive_to_waypoints(*points, control::Planner(*backend.map(), robot.radius, po), robot.limits);
   }
   const std::string& path = o.drive.empty() ? o.velocity_log : o.drive;
   storage::ReadResult read = storage::read_file(path, kMaxInputBytes);
   if (!read.text) return std::cerr << "spbd demo record: " << read.error << "\n", nullptr;
   std::unique_ptr<demo::Driver> driver;
   if (!o.drive.empty()) {
-    auto speeds = s.sim->robot(0).description().motor_speeds.value_or(robot::MotorSpeeds{});
+    auto speeds = backend.description().motor_speeds.value_or(robot::MotorSpeeds{});
     if (auto script = demo::parse_drive_script(*read.text, ds)) driver = demo::drive_by_script(std::move(*script), speeds);
   } else if (auto log = demo::parse_velocity_log(*read.text, ds)) {
     driver = demo::drive_by_log(std::move(*log));
@@ -104,18 +106,20 @@ int record(const RecordOptions& o) {
   if (!classifier) return kExitUsage;
   std::optional<perception::Perception> perception = load_perception(o.models);
   if (!perception) return kExitDiagnostics;
-  std::optional<Simulation> s = load_simulation("demo record", o.world, o.start, o.seed);
-  if (!s) return kExitDiagnostics;
-  std::unique_ptr<demo::Driver> driver = make_driver(o, *s);
+  std::optional<session::BackendOptions> wanted = backend_options("demo record", {o.robot, o.world, o.start, o.seed});
+  if (!wanted) return kExitUsage;
+  std::unique_ptr<session::Backend> backend = open_robot(*wanted);
+  if (!backend) return kExitDiagnostics;
+  std::unique_ptr<demo::Driver> driver = make_driver(o, *backend);
   if (!driver) return kExitUsage;
   demo::RecordingWriter writer(o.out);
   if (!writer.error().empty()) return std::cerr << "spbd demo record: " << writer.error() << "\n", kExitUsage;
 
-  robot::Robot& robot = s->sim->robot(0);
+  robot::Robot& robot = backend->robot();
   perception::Context context;
   context.robot = &robot.description();
-  context.objects = s->objects;
-  context.map = &s->map;
+  context.objects = backend->objects();
+  context.map = backend->map();
   demo::RecorderOptions options;
   options.max_time = o.max_time;
   options.classifier = *classifier;
@@ -202,8 +206,10 @@ void add_step(CLI::App& demo, std::shared_ptr<StepOptions> o) {
 }
 
 void add_record(CLI::App& demo, std::shared_ptr<RecordOptions> o) {
-  auto* cmd = demo.add_subcommand("record", "Drive the simulated robot and record the demonstration.");
-  cmd->add_option("--world", o->world, "a Stage worldfile (.world) or a ROS map (.yaml)")->required();
+  auto* cmd = demo.add_subcommand("record", "Drive a robot (simulated, or over ROS) and record the demonstration.");
+  cmd->add_option("--world", o->world,
+                  "a Stage worldfile (.world) or a ROS map (.yaml): the world simulated, or the ROS robot's room");
+  add_robot_option(cmd, o->robot);
   cmd->add_option("--waypoints", o->waypoints, "\"x,y x,y ...\": drive to each place in turn (metres), through goto");
   cmd->add_option("--drive", o->drive, "a drive script: lines 'STATE SECONDS', e.g. 'forward 2.5'");
   cmd->add_option("--velocity-log", o->velocity_log, "a velocity log: lines 't linear angular' (s, m/s, rad/s)");

@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "cli/commands.h"
-#include "cli/simulation.h"
+#include "cli/robot_choice.h"
 #include "repl/line_editor.h"
 #include "spbd/repl/repl.h"
 #include "spbd/session/session.h"
@@ -21,7 +21,7 @@ namespace spbd::cli {
 namespace {
 
 struct ReplOptions {
-  std::string world = SPBD_EXAMPLE_WORLD, script;
+  std::string world, robot = "sim", script;
   std::string file;  // the session edits one document
   std::vector<std::string> models;
   uint64_t seed = 1;
@@ -56,7 +56,11 @@ std::function<bool()> poll(const session::Session& s, bool realtime, bool termin
 }
 
 int session_loop(const ReplOptions& o) {
-  std::unique_ptr<session::Session> s = open_session(o.world, o.models, o.seed);
+  // A simulated robot's world defaults to the example hall; a ROS robot's room to none.
+  std::string world = o.world.empty() && o.robot == "sim" ? SPBD_EXAMPLE_WORLD : o.world;
+  std::optional<session::BackendOptions> wanted = backend_options("repl", {o.robot, world, {}, o.seed});
+  if (!wanted) return kExitUsage;
+  std::unique_ptr<session::Session> s = open_session(*wanted, o.models);
   if (!s) return kExitDiagnostics;
   bool terminal = o.script.empty() && isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
   repl::Terminal t;
@@ -70,7 +74,7 @@ int session_loop(const ReplOptions& o) {
   std::signal(SIGINT, on_interrupt);  // never ends the session: it pauses a task
 
   if (terminal) {
-    if (!o.quiet) std::cout << "spbd repl: " << o.world << " (help lists the commands)\n";
+    if (!o.quiet) std::cout << "spbd repl: " << (world.empty() ? o.robot : world) << " (help lists the commands)\n";
     repl::LineEditor editor(STDIN_FILENO, STDOUT_FILENO, history_path());
     while (!repl.quit()) {
       auto line = editor.read(repl.prompt(), [&](const std::string& l) { return repl.complete(l); });
@@ -96,7 +100,9 @@ Run add_repl(CLI::App& app) {
   auto* cmd = app.add_subcommand("repl", "An interactive session: drive the robot, ask what it perceives, define and run tasks.");
   auto o = std::make_shared<ReplOptions>();
   cmd->add_option("file", o->file, "the FILE.task to work on (one: load replaces it, save writes it)");
-  cmd->add_option("--world", o->world, "a Stage worldfile or a ROS map (default: the example hall)");
+  cmd->add_option("--world", o->world,
+                  "a Stage worldfile or a ROS map (default: the example hall when simulated; none for a ROS robot)");
+  add_robot_option(cmd, o->robot);
   cmd->add_option("-e", o->script, "read the commands from this file instead of the terminal");
   cmd->add_option("--models", o->models, "a Lua file of predicate models; repeatable")
       ->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

@@ -1,17 +1,18 @@
-// spbd run FILE --world W: play a task back on the simulated robot and trace it.
+// spbd run FILE --world W [--robot ros]: play a task back on a robot (simulated, or over ROS) and trace it.
 #include <chrono>
 #include <fstream>
 #include <iostream>
 #include <thread>
 
 #include "cli/commands.h"
-#include "cli/simulation.h"
+#include "cli/robot_choice.h"
 #include "spbd/program/program.h"
 #include "spbd/runtime/playback.h"
 #include "spbd/storage/files.h"
 #include "spbd/syntax/diagnostic.h"
 #include "spbd/world/overhead_view.h"
 #include "spbd/world/simulator.h"
+#include "spbd/session/backend.h"
 
 namespace spbd::cli {
 namespace {
@@ -21,7 +22,7 @@ constexpr int kExitFailed = 4;
 constexpr size_t kMaxTaskFileBytes = size_t{64} << 20;
 
 struct RunOptions {
-  std::string file, task, world, trace = "text", trace_file, render;
+  std::string file, task, world, robot = "sim", trace = "text", trace_file, render;
   std::vector<std::string> args, models;
   std::vector<double> start, motors;
   uint64_t seed = 1;
@@ -65,10 +66,12 @@ std::optional<std::map<std::string, program::Value>> read_args(const RunOptions&
   return args;
 }
 
-int render(const world::Simulator& sim, const std::string& path, std::vector<robot::Point2D> trail) {
+int render(const session::Backend& backend, const std::string& path, std::vector<robot::Point2D> trail) {
+  const world::Simulator* sim = backend.simulator();
+  if (!sim) return std::cerr << "spbd run: --render draws a simulated robot's world, not " << backend.label() << "'s\n", kExitUsage;
   world::ViewOptions view;
   view.trails = {std::move(trail)};
-  std::string error = world::save_png(world::render_overhead(sim, view).image, path);
+  std::string error = world::save_png(world::render_overhead(*sim, view).image, path);
   if (!error.empty()) std::cerr << "spbd run: " << error << "\n";
   return error.empty() ? kExitOk : kExitUsage;
 }
@@ -83,9 +86,10 @@ int play(const RunOptions& o) {
   auto args = read_args(o, *task);
   if (!args) return kExitUsage;
 
-  std::optional<Simulation> simulation = load_simulation("run", o.world, o.start, o.seed);
-  if (!simulation) return kExitDiagnostics;
-  world::Simulator& sim = *simulation->sim;
+  std::optional<session::BackendOptions> wanted = backend_options("run", {o.robot, o.world, o.start, o.seed});
+  if (!wanted) return kExitUsage;
+  std::unique_ptr<session::Backend> backend = open_robot(*wanted);
+  if (!backend) return kExitDiagnostics;
 
   std::ofstream file;
   if (!o.trace_file.empty() && !(file.open(o.trace_file), file))
@@ -95,38 +99,41 @@ int play(const RunOptions& o) {
   runtime::PlaybackOptions options;
   options.max_time = o.max_time;
   if (o.motors.size() == 3) options.motors = robot::MotorSpeeds{o.motors[0], o.motors[1], o.motors[2] * std::numbers::pi / 180};
-  options.map = &simulation->map;
-  options.objects = simulation->objects;
+  options.map = backend->map();
+  options.objects = backend->objects();
   options.seed = o.seed;
   options.file_name = o.file;
   std::vector<robot::Point2D> trail;
-  runtime::Playback playback(checked->program, *perception, sim.robot(0), options);
+  runtime::Playback playback(checked->program, *perception, backend->robot(), options);
   playback.on_event([&](const runtime::TraceEvent& e) {
     out << (o.trace == "jsonl" ? runtime::to_jsonl(e) : runtime::to_text(e)) << "\n";
   });
   playback.begin(task->name, *args);
   auto started = std::chrono::steady_clock::now();
   while (playback.tick() == runtime::Outcome::Running) {
-    robot::Pose2D p = sim.true_pose(0);
+    robot::Pose2D p = backend->pose();
     trail.push_back({p.x, p.y});
-    if (o.realtime) std::this_thread::sleep_until(started + std::chrono::duration<double>(sim.time()));
+    if (o.realtime) std::this_thread::sleep_until(started + std::chrono::duration<double>(backend->time()));
   }
   for (const std::string& line : perception->take_printed()) std::cerr << line << "\n";
   int status = exit_status(playback.outcome());
-  if (!o.render.empty() && render(sim, o.render, std::move(trail)) != kExitOk && status == kExitOk) status = kExitUsage;
+  if (!o.render.empty() && render(*backend, o.render, std::move(trail)) != kExitOk && status == kExitOk) status = kExitUsage;
   return status;
 }
 
 }  // namespace
 
 Run add_run(CLI::App& app) {
-  auto* cmd = app.add_subcommand("run", "Play a task back on the simulated robot.");
+  auto* cmd = app.add_subcommand("run", "Play a task back on a robot: simulated (default) or over ROS (--robot ros).");
   auto o = std::make_shared<RunOptions>();
   cmd->add_option("file", o->file, "the .task file")->required();
   cmd->add_option("--task", o->task, "the task to run (default: the file's last task)");
   cmd->add_option("--arg", o->args, "name=value: an argument of the task (metres, degrees, words); repeatable")
       ->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--world", o->world, "a Stage worldfile (.world) or a ROS map (.yaml)")->required();
+  cmd->add_option("--world", o->world,
+                  "a Stage worldfile (.world) or a ROS map (.yaml): the world simulated, or the ROS robot's room "
+                  "(its map and things; optional with --robot ros)");
+  add_robot_option(cmd, o->robot);
   cmd->add_option("--start", o->start, "x,y,a: where the robot starts on a map (metres, degrees)")
       ->delimiter(',')->expected(3);
   cmd->add_option("--models", o->models, "a Lua file of predicate models: tunings, your own predicates; repeatable")

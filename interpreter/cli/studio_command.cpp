@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "cli/commands.h"
-#include "cli/simulation.h"
+#include "cli/robot_choice.h"
 #include "spbd/session/session.h"
 #include "spbd/studio/studio.h"
 
@@ -15,7 +15,7 @@ namespace spbd::cli {
 namespace {
 
 struct StudioOptions {
-  std::string file, world = SPBD_EXAMPLE_WORLD, editor, host = "127.0.0.1";
+  std::string file, world, robot = "sim", editor, host = "127.0.0.1";
   std::vector<std::string> models;
   int port = 8080;
   uint64_t seed = 1;
@@ -26,7 +26,11 @@ std::atomic<bool> stopping{false};
 extern "C" void on_stop_signal(int) { stopping = true; }
 
 int serve(const StudioOptions& o) {
-  std::unique_ptr<session::Session> s = open_session(o.world, o.models, o.seed);
+  // A simulated robot's world defaults to the example hall; a ROS robot's room to none.
+  std::string world = o.world.empty() && o.robot == "sim" ? SPBD_EXAMPLE_WORLD : o.world;
+  std::optional<session::BackendOptions> wanted = backend_options("studio", {o.robot, world, {}, o.seed});
+  if (!wanted) return kExitUsage;
+  std::unique_ptr<session::Session> s = open_session(*wanted, o.models);
   if (!s) return kExitDiagnostics;
   studio::Options to;
   to.file = o.file;
@@ -61,7 +65,9 @@ Run add_studio(CLI::App& app) {
   auto o = std::make_shared<StudioOptions>();
   cmd->add_option("file", o->file, "the FILE.task to edit (created if missing; default: untitled.task here); "
                                    "the studio reads and writes files only in its folder");
-  cmd->add_option("--world", o->world, "a Stage worldfile or a ROS map (default: the example hall)");
+  cmd->add_option("--world", o->world,
+                  "a Stage worldfile or a ROS map (default: the example hall when simulated; none for a ROS robot)");
+  add_robot_option(cmd, o->robot);
   cmd->add_option("--port", o->port, "the port (default 8080; 0: any free one)")->check(CLI::Range(0, 65535));
   cmd->add_option("--host", o->host, "the address to listen on (default 127.0.0.1; others need --allow-remote)");
   cmd->add_flag("--allow-remote", o->allow_remote,

@@ -23,6 +23,12 @@ std::string free_recording_path(const std::string& document) {
   }
 }
 
+// What a demonstration's goto plans on: the backend's map, or none (an empty grid, on
+// which a goto says the robot is off the map).
+world::OccupancyGrid map_or_none(const Backend& backend) {
+  return backend.map() ? *backend.map() : world::OccupancyGrid();
+}
+
 std::string summary(const demo::Recording& r, const std::string& path) {
   double seconds = r.end ? r.end->time : 0;
   return "recorded " + std::to_string(r.transitions.size()) + " transitions in " + number_text(seconds) + " s: " +
@@ -42,11 +48,11 @@ Reply Session::demo_start(const std::string& requested) {
   d->writer = std::make_unique<demo::RecordingWriter>(path);
   if (!d->writer->error().empty()) return failure(d->writer->error());
 
-  robot::Robot& robot = impl_->sim.robot(0);
+  robot::Robot& robot = impl_->robot();
   const robot::RobotDescription& description = robot.description();
   control::PlannerOptions po;
   po.seed = static_cast<uint32_t>(impl_->options.seed);
-  d->driver = std::make_unique<demo::LiveDriver>(control::Planner(impl_->map, description.radius, po), description.limits,
+  d->driver = std::make_unique<demo::LiveDriver>(control::Planner(map_or_none(*impl_->backend), description.radius, po), description.limits,
                                                  description.motor_speeds.value_or(robot::MotorSpeeds{}));
   demo::RecorderOptions ro;
   ro.max_time = 0;  // the user ends it; the live driver stands still between commands
@@ -70,7 +76,7 @@ Reply Session::demo_stop() {
   std::string error = d->writer->error().empty() ? d->writer->finish() : d->writer->error();
   impl_->recorded = r;
   impl_->recorded_path = d->path;
-  impl_->context.origin.begin(perception::best_pose(impl_->sim.robot(0).sense()));
+  impl_->context.origin.begin(perception::best_pose(impl_->robot().sense()));
   if (!error.empty()) return failure(error + " (what was recorded is kept in " + d->writer->partial_path() + ")");
   return {true, summary(r, d->path)};
 }
@@ -121,13 +127,13 @@ Reply Session::Impl::advance_demo(const Advance& how, const std::function<bool()
   bool waits = how.until == Advance::Until::End || how.until == Advance::Until::Transition;
   if (how.until == Advance::Until::Transition && demo->driver->idle())
     return failure("the robot stands still: no transition will come until it is driven (goto, forward, turn)");
-  double start = sim.time();
+  double start = backend->time();
   size_t transitions = demo->recorder->recording().transitions.size();
   for (long ticks = 1;; ++ticks) {
     demo->recorder->tick();
-    robot::Pose2D p = sim.true_pose(0);
+    robot::Pose2D p = backend->pose();
     trail.push_back({p.x, p.y});
-    double now = sim.time();
+    double now = backend->time();
     bool done = (how.until == Advance::Until::End && demo->driver->idle()) ||
                 (how.until == Advance::Until::Ticks && ticks >= std::lround(how.amount)) ||
                 (how.until == Advance::Until::Seconds && now >= start + how.amount - 1e-9) ||
@@ -137,7 +143,7 @@ Reply Session::Impl::advance_demo(const Advance& how, const std::function<bool()
     std::optional<std::string> failed = demo->driver->take_failure();
     if (interrupted || too_long || failed) demo->driver->cancel();  // what was queued after a failure goes too
     if (failed || done || interrupted || too_long) {
-      sim.robot(0).stop();
+      robot().stop();
       std::string said = std::string(interrupted ? "stopped" : too_long ? "gave up" : "at") + " " + number_text(now) +
                          " s, " + runtime::pose_text(p) + ", recording (" +
                          std::to_string(demo->recorder->recording().transitions.size()) + " transitions)\n";

@@ -48,7 +48,7 @@ bool has_any(const perception::Atom& atom) {
 // The latest frame, from where the last motor state or command began (while
 // demonstrating: where the recorder's current motor state began).
 void Session::Impl::look() {
-  frame = sim.robot(0).sense();
+  frame = robot().sense();
   if (demo) return perception.look(frame, demo->recorder->context());
   context.origin.follow(perception::best_pose(frame));
   perception.look(frame, context);
@@ -92,7 +92,7 @@ Reply Session::facts() {
 }
 
 Reply Session::show() const {
-  std::string out = "robot " + impl_->sim.world().robots.at(0).description.name + " at " + runtime::pose_text(pose()) +
+  std::string out = "robot " + impl_->backend->description().name + " at " + runtime::pose_text(pose()) +
                     " after " + number_text(time()) + " s\n";
   out += "tasks: ";
   std::vector<std::string> names = task_names();
@@ -119,7 +119,9 @@ Reply Session::show() const {
 Reply Session::render(const std::string& png_path) const {
   world::ViewOptions view;
   view.trails = {impl_->trail};
-  std::string error = world::save_png(world::render_overhead(impl_->sim, view).image, png_path);
+  const world::Simulator* sim = impl_->backend->simulator();
+  if (!sim) return failure("no overhead view to draw: the robot is " + impl_->backend->label() + ", not simulated");
+  std::string error = world::save_png(world::render_overhead(*sim, view).image, png_path);
   if (!error.empty()) return failure(error);
   return {true, "drew " + png_path + "\n"};
 }

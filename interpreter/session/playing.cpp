@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "session/session_impl.h"
-#include "spbd/perception/world_objects.h"
 
 namespace spbd::session {
 
@@ -46,12 +45,12 @@ Reply Session::Impl::begin_program(std::shared_ptr<const program::CheckResult> p
   playing = std::move(program);
   runtime::PlaybackOptions o;
   o.max_time = options.max_time;
-  o.map = &map;
-  o.objects = perception::objects_of(sim.world());
+  o.map = backend->map();
+  o.objects = backend->objects();
   o.seed = options.seed;
   o.file_name = file_name.empty() ? "drive" : file_name;
-  playback = std::make_unique<runtime::Playback>(playing->program, perception, sim.robot(0), o);
-  double begun_at = sim.time();
+  playback = std::make_unique<runtime::Playback>(playing->program, perception, robot(), o);
+  double begun_at = backend->time();
   bool driving = file_name.empty();
   playback->on_event([this, begun_at, driving](runtime::TraceEvent e) {
     e.time += begun_at;  // the session's robot time, as its prompt shows
@@ -87,7 +86,7 @@ Reply Session::advance(const Advance& how, const std::function<bool()>& cancelle
                 (how.until == Advance::Until::Transition && impl_->transition_seen);
     bool interrupted = cancelled && cancelled();
     if (done || interrupted) {
-      impl_->sim.robot(0).stop();
+      impl_->robot().stop();
       return {true, std::string(interrupted ? "paused" : "at") + " " + number_text(time()) + " s, " +
                         runtime::pose_text(p) + ": " + running_task() + "\n"};
     }
@@ -98,11 +97,11 @@ Reply Session::Impl::end_of(const runtime::Result& result) {
   std::string said = std::string(runtime::outcome_name(result.outcome));
   if (!result.reason.empty() && result.reason.rfind(said, 0) == 0) said = result.reason;  // "stopped by the user"
   else if (!result.reason.empty()) said += ": " + result.reason;
-  said += " at " + number_text(sim.time()) + " s, " + runtime::pose_text(perception::best_pose(sim.robot(0).sense())) + "\n";
+  said += " at " + number_text(backend->time()) + " s, " + runtime::pose_text(perception::best_pose(robot().sense())) + "\n";
   bool good = result.outcome == runtime::Outcome::Completed || result.outcome == runtime::Outcome::Broken;
   playback.reset();
-  sim.robot(0).stop();
-  context.origin.begin(perception::best_pose(sim.robot(0).sense()));
+  robot().stop();
+  context.origin.begin(perception::best_pose(robot().sense()));
   return {good, said};
 }
 
@@ -116,7 +115,7 @@ Reply Session::Impl::stop_playback() {
 Reply Session::stop() {
   if (!impl_->demo) return impl_->stop_playback();
   impl_->demo->driver->cancel();
-  impl_->sim.robot(0).stop();
+  impl_->robot().stop();
   return {true, "stopped the robot; the demonstration is still being recorded (demo stop ends it)\n"};
 }
 
@@ -131,7 +130,7 @@ std::string Session::running_task() const {
 
 void Session::on_event(std::function<void(const runtime::TraceEvent&)> sink) { impl_->sink = std::move(sink); }
 
-double Session::time() const { return impl_->sim.time(); }
-robot::Pose2D Session::pose() const { return impl_->sim.true_pose(0); }
+double Session::time() const { return impl_->backend->time(); }
+robot::Pose2D Session::pose() const { return impl_->backend->pose(); }
 
 }  // namespace spbd::session

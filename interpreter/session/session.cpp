@@ -10,7 +10,6 @@
 #include "spbd/syntax/format.h"
 #include "spbd/syntax/parser.h"
 #include "spbd/syntax/views.h"
-#include "spbd/world/loader.h"
 
 namespace spbd::session {
 
@@ -47,13 +46,12 @@ std::string number_text(double n) {
   return s;
 }
 
-Session::Impl::Impl(Options o, world::World w, perception::Perception p)
-    : options(std::move(o)), sim(std::move(w), options.seed), map(world::map_of(sim.world())),
-      perception(std::move(p)), catalog(runtime::catalog_of(perception)) {
-  context.robot = &sim.robot(0).description();
-  context.objects = perception::objects_of(sim.world());
-  context.map = &map;
-  context.origin.begin(perception::best_pose(sim.robot(0).sense()));
+Session::Impl::Impl(Options o, std::unique_ptr<Backend> b, perception::Perception p)
+    : options(std::move(o)), backend(std::move(b)), perception(std::move(p)), catalog(runtime::catalog_of(perception)) {
+  context.robot = &robot().description();
+  context.objects = backend->objects();
+  context.map = backend->map();
+  context.origin.begin(perception::best_pose(robot().sense()));
   recheck();
 }
 
@@ -62,21 +60,43 @@ void Session::Impl::recheck() {
   checked = std::make_shared<const program::CheckResult>(program::check_text(text, catalog));
 }
 
-std::unique_ptr<Session> Session::open(const Options& options, Reply& reply) {
+namespace {
+
+// The standard models and the user's files; nullopt, with the errors in `reply`, if one fails.
+std::optional<perception::Perception> open_models(const Options& options, Reply& reply) {
   perception::Options models;
   models.model_files = options.model_files;
   auto created = perception::Perception::create(models);
   std::string errors;
   for (const perception::ModelError& e : created.errors) errors += e.text() + "\n";
-  if (!created.perception) return reply = failure(errors), nullptr;
-  world::WorldDiagnostics ds;
-  world::LoadOptions load;
-  load.start = options.start;
-  std::optional<world::World> w = world::load_world(options.world, load, ds);
-  reply.text = ds.render();
-  if (!w) return reply.ok = false, nullptr;
-  if (w->robots.empty()) return reply = failure(reply.text + options.world + ": the world has no robot"), nullptr;
-  auto impl = std::make_unique<Impl>(options, std::move(*w), std::move(*created.perception));
+  reply = {created.perception.has_value(), errors};
+  return std::move(created.perception);
+}
+
+}  // namespace
+
+// The models first, then the robot: a mistake in a model is said before a world is loaded.
+std::unique_ptr<Session> Session::open(const Options& options, Reply& reply) {
+  std::optional<perception::Perception> models = open_models(options, reply);
+  if (!models) return nullptr;
+  BackendOptions bo;
+  bo.robot = options.robot;
+  bo.world = options.world;
+  bo.start = options.start;
+  bo.seed = options.seed;
+  std::string said;
+  std::unique_ptr<Backend> backend = open_backend(bo, said);
+  reply.text += said;
+  if (!backend) return reply.ok = false, nullptr;
+  auto impl = std::make_unique<Impl>(options, std::move(backend), std::move(*models));
+  return std::unique_ptr<Session>(new Session(std::move(impl)));
+}
+
+std::unique_ptr<Session> Session::open(std::unique_ptr<Backend> backend, const Options& options, Reply& reply) {
+  if (!backend) return reply = failure("no robot to drive: the backend is null"), nullptr;
+  std::optional<perception::Perception> models = open_models(options, reply);
+  if (!models) return nullptr;
+  auto impl = std::make_unique<Impl>(options, std::move(backend), std::move(*models));
   return std::unique_ptr<Session>(new Session(std::move(impl)));
 }
 

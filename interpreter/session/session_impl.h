@@ -9,11 +9,10 @@
 #include "spbd/demo/recorder.h"
 #include "spbd/perception/perception.h"
 #include "spbd/program/program.h"
+#include "spbd/session/backend.h"
 #include "spbd/session/session.h"
 #include "spbd/syntax/diagnostic.h"
 #include "spbd/syntax/edit.h"
-#include "spbd/world/occupancy_grid.h"
-#include "spbd/world/simulator.h"
 
 namespace spbd::session {
 
@@ -21,11 +20,11 @@ inline constexpr size_t kTraceLinesKept = 200;
 
 class Session::Impl {
  public:
-  Impl(Options options, world::World world, perception::Perception perception);
+  Impl(Options options, std::unique_ptr<Backend> backend, perception::Perception perception);
 
   Options options;
-  world::Simulator sim;
-  world::OccupancyGrid map;
+  std::unique_ptr<Backend> backend;           // the robot and its world
+  robot::Robot& robot() { return backend->robot(); }
   perception::Perception perception;
   perception::Context context;                // for queries outside a playback
   robot::SensorFrame frame;                   // what queries look at

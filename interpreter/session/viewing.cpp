@@ -242,7 +242,8 @@ std::string Session::predicates_json() const {
 }
 
 std::string Session::world_json() const {
-  const world::World& w = impl_->sim.world();
+  static const world::World kNone;  // a ROS robot with no --world: nothing to draw but the robot
+  const world::World& w = impl_->backend->world() ? *impl_->backend->world() : kNone;
   const world::OccupancyGrid& g = w.grid;
   json runs = json::array();  // [row, first column, length]: row 0 at the bottom
   for (int y = 0; y < g.height(); ++y)
@@ -260,14 +261,14 @@ std::string Session::world_json() const {
     const world::WorldObject& o = w.objects[i];
     json shapes = json::array();
     for (const auto& shape : o.shapes) shapes.push_back(points_json(shape));  // in the object's frame
-    robot::Pose2D p = impl_->sim.object_pose(i);
+    robot::Pose2D p = impl_->backend->object_pose(i);
     out["objects"].push_back({{"name", o.name}, {"color", o.color}, {"shapes", shapes},
                               {"pose", pose_json(p.x, p.y, p.yaw)}, {"moving", o.motion.has_value()},
                               {"fiducial", o.fiducial_return}, {"obstacle", o.obstacle_return}});
   }
-  const world::RobotSpec& r = w.robots.at(0);
-  out["robot"] = {{"name", r.description.name}, {"color", r.color}, {"footprint", points_json(r.description.footprint)},
-                  {"radius", r.description.radius}};
+  const robot::RobotDescription& r = impl_->backend->description();
+  std::string color = impl_->backend->simulator() && !w.robots.empty() ? w.robots.front().color : "gray";
+  out["robot"] = {{"name", r.name}, {"color", color}, {"footprint", points_json(r.footprint)}, {"radius", r.radius}};
   return out.dump();
 }
 
@@ -283,15 +284,16 @@ std::string Session::robot_json(bool laser) const {
   out["plan"] = points_json(s.demo ? s.demo->driver->path_ahead()
                             : s.playback ? s.playback->path_ahead() : std::vector<robot::Point2D>{});
   json moving = json::array();
-  for (size_t i = 0; i < s.sim.world().objects.size(); ++i)
-    if (s.sim.world().objects[i].motion) {
-      robot::Pose2D o = s.sim.object_pose(i);
+  const world::World* w = s.backend->world();
+  for (size_t i = 0; w && i < w->objects.size(); ++i)
+    if (w->objects[i].motion) {
+      robot::Pose2D o = s.backend->object_pose(i);
       moving.push_back({{"index", i}, {"pose", pose_json(o.x, o.y, o.yaw)}});
     }
   out["objects"] = moving;
   if (laser) {
     std::vector<robot::Point2D> hits;
-    robot::SensorFrame f = s.sim.frame(0);
+    robot::SensorFrame f = s.backend->frame();
     for (const robot::RangeScan& scan : f.scans) {
       if (scan.sensor.rfind("sonar", 0) == 0) continue;
       robot::Point2D from = to_world(p, {scan.mount.x, scan.mount.y});
@@ -318,7 +320,9 @@ std::string Session::transitions_json(const std::string& task) const {
 std::string Session::overhead_png(std::string& error) const {
   world::ViewOptions view;
   view.trails = {impl_->trail};
-  world::OverheadView drawn = world::render_overhead(impl_->sim, view);
+  const world::Simulator* sim = impl_->backend->simulator();
+  if (!sim) return error = "no overhead view: the robot is " + impl_->backend->label() + ", not simulated", "";
+  world::OverheadView drawn = world::render_overhead(*sim, view);
   std::optional<std::string> png =
       world::detail::encode_png_bgr(drawn.image.bgr.data(), drawn.image.width, drawn.image.height, error);
   return png ? *png : "";

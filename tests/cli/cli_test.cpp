@@ -201,6 +201,20 @@ TEST_F(Cli, RunTakesRepeatedOptionsBeforeTheFile) {
   EXPECT_EQ(spbd("run --arg side=0.4 sq.task --arg nope=1 --world '" + kHall + "'").status, 2);
 }
 
+TEST_F(Cli, RunSaysWhichRobotsItTakesAndThatASimulatedOneNeedsAWorld) {
+  file("t.task", kClean);
+  Outcome o = spbd("run t.task --robot stage --world '" + kHall + "'");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "spbd run: --robot takes sim, ros or ros:NAMESPACE (as ros:robot_0), not 'stage'\n");
+  o = spbd("run t.task");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "spbd run: --world is needed to simulate a robot (or --robot ros)\n");
+  o = spbd("demo record --waypoints 1,0 -o r.json");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "spbd demo record: --world is needed to simulate a robot (or --robot ros)\n");
+  EXPECT_EQ(spbd("run t.task --robot sim --world '" + kHall + "' --max-time 30").status, 0);
+}
+
 TEST_F(Cli, RunReportsAModelErrorWithItsPlaceAndExitsOne) {
   file("t.task", "task t {\n  forward until objectSpotted(ghost, center)\n}\n");
   Outcome o = spbd("run t.task --world '" + kHall + "'");

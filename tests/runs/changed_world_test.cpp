@@ -13,6 +13,7 @@
 #include "../support/changed_worlds.h"
 #include "spbd/perception/world_objects.h"
 #include "spbd/runtime/playback.h"
+#include "spbd/session/backend.h"
 
 namespace spbd {
 namespace {
@@ -38,13 +39,14 @@ Played play(const std::string& example, world::World w, const world::World& mapp
   EXPECT_TRUE(checked.ok());
   auto created = perception::Perception::create();
   world::OccupancyGrid map = world::map_of(mapped);
-  world::Simulator sim(std::move(w), 1);
+  std::unique_ptr<session::Backend> backend = session::simulated_backend(std::move(w), 1);
+  const world::Simulator& sim = *backend->simulator();
   runtime::PlaybackOptions options;
   options.max_time = max_time;
-  options.map = &map;
-  options.objects = perception::objects_of(sim.world());
+  options.map = &map;  // not the backend's: a test may hide something from the planner
+  options.objects = backend->objects();
   Played out;
-  runtime::Playback playback(checked.program, *created.perception, sim.robot(0), options);
+  runtime::Playback playback(checked.program, *created.perception, backend->robot(), options);
   playback.on_event([&](const runtime::TraceEvent& e) { out.events.push_back(e); });
   playback.begin(checked.program.tasks.back().name);
   out.result = playback.run();

@@ -1,5 +1,5 @@
-// A session: one world with its simulated robot, the predicate models, a .task
-// document, and the playback in progress. What the REPL and the studio share: each is
+// A session: one robot and its world (a Backend: simulated or over ROS), the predicate
+// models, a .task document, and the playback in progress. What the REPL and the studio share: each is
 // a front end that turns what the user types or touches into these calls.
 //
 // Every call answers with a Reply: whether it worked, and text for a person (a
@@ -15,12 +15,14 @@
 #include <vector>
 
 #include "spbd/robot/robot.h"
+#include "spbd/session/backend.h"
 #include "spbd/runtime/playback.h"
 
 namespace spbd::session {
 
 struct Options {
-  std::string world;                   // a Stage worldfile or a ROS map (.yaml)
+  RobotChoice robot;                   // --robot: sim (the world's first robot) or ros[:NAMESPACE]
+  std::string world;                   // a Stage worldfile or a ROS map (.yaml): simulated, or the ROS robot's room
   std::optional<robot::Pose2D> start;  // on a map: where the robot starts
   std::vector<std::string> model_files;
   uint64_t seed = 1;
@@ -69,6 +71,9 @@ class Session {
  public:
   // Loads the world and the models; errors (with file:line:col) in the reply, and no session.
   static std::unique_ptr<Session> open(const Options& options, Reply& reply);
+  // The same on a backend already open (an embedding program's own); `options.world`,
+  // `start` and `robot` are then only what recordings and messages name.
+  static std::unique_ptr<Session> open(std::unique_ptr<Backend> backend, const Options& options, Reply& reply);
   ~Session();
 
   // --- the document --------------------------------------------------------------
