@@ -14,6 +14,10 @@ option(SPBD_WERROR "Treat compiler warnings as errors" OFF)
 option(SPBD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPBD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(SPBD_BENCH "Build the benchmarks" ON)
+# The ROS 1 part (robot/ros/, world/ros/, session/ros/): AUTO builds it when Debian's ROS
+# packages are there (./setup.sh installs them), ON insists, OFF leaves it out.
+set(SPBD_ROS AUTO CACHE STRING "Build the ROS 1 backend: AUTO, ON or OFF")
+set_property(CACHE SPBD_ROS PROPERTY STRINGS AUTO ON OFF)
 
 add_library(spbd_warnings INTERFACE)
 target_compile_options(spbd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -50,6 +54,18 @@ pkg_check_modules(httplib REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 # Debian's libompl-dev ships /usr/share/ompl/cmake/omplConfig.cmake (variables, no targets).
 find_package(ompl CONFIG REQUIRED)
 include(GoogleTest)
+set(SPBD_WITH_ROS OFF)
+if(NOT SPBD_ROS STREQUAL "OFF")
+  include(cmake/ros1.cmake)
+  if(SPBD_ROS_FOUND)
+    set(SPBD_WITH_ROS ON)
+  elseif(SPBD_ROS STREQUAL "ON")
+    message(FATAL_ERROR "SPBD_ROS=ON, but ROS 1 is not complete here (missing: ${SPBD_ROS_MISSING}); "
+                        "./setup.sh installs Debian's ROS packages")
+  else()
+    message(STATUS "spbd: without the ROS backend (missing: ${SPBD_ROS_MISSING})")
+  endif()
+endif()
 
 add_subdirectory(stdlib)
 include(GNUInstallDirs)

@@ -7,6 +7,14 @@ foreach(part ${SPBD_PARTS})
   list(FILTER part_sources EXCLUDE REGEX "_test\\.cpp$")
   list(APPEND SPBD_SOURCES ${part_sources})
 endforeach()
+# The ROS part: in folders of their own (ros/), which the glob above does not reach.
+if(SPBD_WITH_ROS)
+  file(GLOB SPBD_ROS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/robot/ros/*.cpp
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/world/ros/*.cpp
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/session/ros/*.cpp)
+  list(FILTER SPBD_ROS_SOURCES EXCLUDE REGEX "_test\\.cpp$")
+  list(APPEND SPBD_SOURCES ${SPBD_ROS_SOURCES})
+endif()
 add_library(spbd_interpreter STATIC ${SPBD_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/standard_predicates.cpp
                                      ${CMAKE_CURRENT_BINARY_DIR}/standard_models.cpp
                                      ${CMAKE_CURRENT_BINARY_DIR}/editor_files.cpp)
@@ -57,6 +65,12 @@ target_link_libraries(spbd_interpreter PRIVATE $<BUILD_INTERFACE:spbd_warnings> 
                                                PkgConfig::httplib)
 target_link_libraries(spbd_interpreter INTERFACE $<INSTALL_INTERFACE:spbd::ompl>)
 target_include_directories(spbd_interpreter SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+if(SPBD_WITH_ROS)
+  target_include_directories(spbd_interpreter SYSTEM PRIVATE ${SPBD_ROS_INCLUDE_DIRS})
+  target_link_libraries(spbd_interpreter PRIVATE ${SPBD_ROS_LIBRARIES})
+  target_compile_definitions(spbd_interpreter PRIVATE SPBD_WITH_ROS=1)
+  add_dependencies(spbd_interpreter spbd_msgs_generated)
+endif()
 
 # Unit tests sit beside the code they test: every *_test.cpp of a part builds into that
 # part's test program (spbd_syntax_tests, ...), so that a part's tests load only the
@@ -86,7 +100,7 @@ endforeach()
 # The spbd executable: argument parsing and one file per subcommand, over the library.
 add_executable(spbd cli/main.cpp cli/check_command.cpp cli/fmt_command.cpp cli/sim_command.cpp cli/run_command.cpp
                     cli/repl_command.cpp cli/demo_command.cpp cli/robot_choice.cpp cli/edit_command.cpp
-                    cli/studio_command.cpp)
+                    cli/studio_command.cpp cli/ros_command.cpp)
 target_include_directories(spbd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spbd PRIVATE spbd_interpreter spbd_warnings CLI11::CLI11)
 # The REPL's world when none is given: the example hall of the source tree.

@@ -21,5 +21,6 @@ Run add_repl(CLI::App& app);
 Run add_demo(CLI::App& app);
 Run add_edit(CLI::App& app);
 Run add_studio(CLI::App& app);
+Run add_ros(CLI::App& app);
 
 }  // namespace spbd::cli

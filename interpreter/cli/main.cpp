@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add(spbd::cli::add_demo);
   add(spbd::cli::add_edit);
   add(spbd::cli::add_studio);
+  add(spbd::cli::add_ros);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -153,6 +153,7 @@ Outcome Playback::Impl::tick() {
 
 void Playback::Impl::sense() {
   robot_.sense_into(frame_);  // its scans' storage reused, step after step
+  if (!frame_.fault.empty()) return finish(Outcome::Error, frame_.fault);
   now_ = frame_.time - start_time_;
   if (frame_.time > last_frame_time_) {
     last_frame_time_ = frame_.time;

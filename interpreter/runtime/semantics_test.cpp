@@ -218,5 +218,29 @@ TEST(Semantics, SensorDataOlderThanTheTimeoutStopsTheRobot) {
   EXPECT_LT(robot.pose().x, 0.3);  // it stopped within the timeout (0.5 s at 0.3 m/s)
 }
 
+// A robot whose backend says its data cannot be trusted after a second (a ROS robot
+// whose odometry went quiet): playback ends with the backend's words, the robot stopped.
+class FaultyRobot : public testing::FakeRobot {
+ public:
+  robot::SensorFrame sense() override {
+    robot::SensorFrame f = FakeRobot::sense();
+    if (f.time >= 1.0) f.fault = "sensor data stale: no odom for 0.5 s";
+    return f;
+  }
+};
+
+TEST(Semantics, ABackendsFaultEndsPlaybackWithItsWordsAndStopsTheRobot) {
+  program::CheckResult checked = program::check_text("task a { forward until movedBy(50) }");
+  auto created = perception::Perception::create();
+  FaultyRobot robot;
+  Playback playback(checked.program, *created.perception, robot);
+  playback.begin("a");
+  Result r = playback.run();
+  EXPECT_EQ(r.outcome, Outcome::Error);
+  EXPECT_EQ(r.reason, "sensor data stale: no odom for 0.5 s");
+  EXPECT_EQ(robot.velocity().linear, 0);
+  EXPECT_NEAR(r.time, 1.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace spbd::runtime

@@ -57,6 +57,9 @@ struct SensorFrame {
   std::vector<FiducialDetection> fiducials;
   Bumpers bumpers;
   bool stalled = false;             // the last step ended in a collision
+  // Why this frame is not to be trusted ("sensor data stale: no odom for 0.5 s", the ROS
+  // master gone); "": it is. Playback ends with it as an error, and stops the robot.
+  std::string fault;
 };
 
 struct MotionLimits {

@@ -1,0 +1,95 @@
+// The ROS backend (built with SPBD_ROS): a RosRobot, and what the room given with --world
+// says of its map and its things. The robot's description (footprint, limits, sensor
+// mounts) is that of the world's robot of the same number (robot_1: the second), or its
+// first; with no world, a Pioneer 2-DX's.
+#include <cctype>
+
+#include "session/backend_impl.h"
+#include "spbd/perception/world_objects.h"
+#include "spbd/robot/ros_robot.h"
+#include "spbd/world/loader.h"
+
+namespace spbd::session {
+
+namespace {
+
+class RosBackend final : public Backend {
+ public:
+  RosBackend(std::unique_ptr<robot::RosRobot> r, std::optional<world::World> w)
+      : robot_(std::move(r)), world_(std::move(w)) {
+    if (!world_) return;
+    map_ = world::map_of(*world_);
+    objects_ = perception::objects_of(*world_);
+  }
+
+  robot::Robot& robot() override { return *robot_; }
+  const world::OccupancyGrid* map() const override { return world_ ? &map_ : nullptr; }
+  const std::vector<perception::WorldObject>& objects() const override { return objects_; }
+  double time() const override { return robot_->time(); }
+  robot::Pose2D pose() const override {
+    robot::SensorFrame f = robot_->latest();
+    return f.true_pose.value_or(f.odometry);
+  }
+  robot::SensorFrame frame() const override { return robot_->latest(); }
+  const world::World* world() const override { return world_ ? &*world_ : nullptr; }
+  // A real room's things are where the world file puts them: moving ones are not tracked.
+  robot::Pose2D object_pose(size_t index) const override { return world_->objects.at(index).pose; }
+  std::string label() const override { return robot_->label(); }
+
+ private:
+  std::unique_ptr<robot::RosRobot> robot_;
+  std::optional<world::World> world_;
+  world::OccupancyGrid map_;
+  std::vector<perception::WorldObject> objects_;
+};
+
+// "robot_3" -> 3: the stage_ros name of the world's fourth robot.
+std::optional<size_t> robot_number(const std::string& ns) {
+  size_t slash = ns.find_last_of('/');
+  std::string last = slash == std::string::npos ? ns : ns.substr(slash + 1);
+  if (last.rfind("robot_", 0) != 0 || last.size() == 6) return std::nullopt;
+  for (size_t i = 6; i < last.size(); ++i)
+    if (!std::isdigit(static_cast<unsigned char>(last[i]))) return std::nullopt;
+  return std::stoul(last.substr(6));
+}
+
+// A Pioneer 2-DX as Stage's pioneer.inc describes it, for a robot of no world.
+robot::RobotDescription pioneer() {
+  robot::RobotDescription d;
+  d.name = "pioneer";
+  d.footprint = {{0.23, 0.19}, {-0.23, 0.19}, {-0.23, -0.19}, {0.23, -0.19}};
+  d.radius = 0.2987;
+  robot::SensorDescription laser;
+  laser.name = "laser";
+  laser.range_max = 8;
+  laser.fov = 3.14159265358979;
+  laser.samples = 180;
+  d.sensors.push_back(laser);
+  return d;
+}
+
+}  // namespace
+
+bool has_ros() { return true; }
+
+std::unique_ptr<Backend> open_ros_backend(const BackendOptions& o, std::string& error) {
+  std::optional<world::World> w;
+  if (!o.world.empty()) {
+    w = load_backend_world(o, error);
+    if (!w) return nullptr;
+  }
+  robot::RosRobotOptions ro;
+  ro.ns = o.robot.ros_namespace;
+  ro.stale_after = o.sensor_timeout;
+  ro.description = pioneer();
+  if (w && !w->robots.empty()) {
+    size_t k = robot_number(ro.ns).value_or(0);
+    ro.description = w->robots.at(k < w->robots.size() ? k : 0).description;
+  }
+  std::string why;
+  std::unique_ptr<robot::RosRobot> r = robot::RosRobot::connect(ro, why);
+  if (!r) return error += "--robot " + o.robot.text() + ": " + why + "\n", nullptr;
+  return std::make_unique<RosBackend>(std::move(r), std::move(w));
+}
+
+}  // namespace spbd::session

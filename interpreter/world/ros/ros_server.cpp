@@ -1,0 +1,224 @@
+// `spbd ros serve`: the simulator stepped and published as stage_ros publishes Stage's
+// robots. One step: the robots' commands (those silent for longer than the watchdog are
+// stopped), the world stepped, /clock, then each robot's odometry, true pose, laser,
+// fiducials and TF, all stamped with the simulated time.
+#include "spbd/world/ros_server.h"
+
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/LaserScan.h>
+#include <spbd_msgs/FiducialArray.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "spbd/robot/ros_robot.h"
+
+namespace spbd::world {
+
+namespace {
+
+geometry_msgs::Quaternion quaternion_of(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(yaw / 2);
+  q.w = std::cos(yaw / 2);
+  return q;
+}
+
+geometry_msgs::Pose pose_msg(const robot::Pose2D& p) {
+  geometry_msgs::Pose m;
+  m.position.x = p.x;
+  m.position.y = p.y;
+  m.orientation = quaternion_of(p.yaw);
+  return m;
+}
+
+geometry_msgs::TransformStamped transform(const ros::Time& at, const std::string& parent, const std::string& child,
+                                          const robot::Pose2D& p, double z = 0) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = at;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform.translation.x = p.x;
+  t.transform.translation.y = p.y;
+  t.transform.translation.z = z;
+  t.transform.rotation = quaternion_of(p.yaw);
+  return t;
+}
+
+// The world's occupancy grid as map_server publishes a map: row 0 at the bottom, 100 for
+// an occupied cell, 0 for a free one, in the frame "map".
+nav_msgs::OccupancyGrid map_msg(const OccupancyGrid& g, const ros::Time& at) {
+  nav_msgs::OccupancyGrid m;
+  m.header.stamp = at;
+  m.header.frame_id = "map";
+  m.info.map_load_time = at;
+  m.info.resolution = static_cast<float>(g.resolution());
+  m.info.width = static_cast<uint32_t>(g.width());
+  m.info.height = static_cast<uint32_t>(g.height());
+  m.info.origin.position.x = g.origin_x();
+  m.info.origin.position.y = g.origin_y();
+  m.info.origin.orientation.w = 1;
+  m.data.resize(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()));
+  for (int y = 0; y < g.height(); ++y)
+    for (int x = 0; x < g.width(); ++x)
+      m.data[static_cast<size_t>(y) * static_cast<size_t>(g.width()) + static_cast<size_t>(x)] = g.occupied(x, y) ? 100 : 0;
+  return m;
+}
+
+// One robot's topics, in robot_N/ when the world has several.
+struct ServedRobot {
+  size_t index = 0;
+  std::string prefix;  // "" or "robot_0/": of its frames, as of its topics
+  ros::Publisher odom, truth, scan, fiducials;
+  ros::Subscriber cmd_vel;
+  robot::Velocity command;
+  double heard_at = -1;  // simulated time of its last cmd_vel; -1: none yet
+  bool fresh = false;    // a cmd_vel came since the last step
+};
+
+class Server {
+ public:
+  Server(Simulator& sim, const RosServeOptions& o) : sim_(sim), options_(o) {
+    node_.setCallbackQueue(&queue_);
+    clock_ = node_.advertise<rosgraph_msgs::Clock>("/clock", 1);
+    map_ = node_.advertise<nav_msgs::OccupancyGrid>("/map", 1, true);
+    bool several = sim.robot_count() > 1;
+    robots_.resize(sim.robot_count());
+    for (size_t i = 0; i < robots_.size(); ++i) serve_robot(i, several ? "robot_" + std::to_string(i) + "/" : "");
+    map_.publish(map_msg(map_of(sim.world()), ros::Time(std::max(sim.time(), 1e-3))));
+  }
+
+  // Steps until stopped; every robot stands still at the end.
+  void run(const std::function<bool()>& stopping) {
+    auto begun = std::chrono::steady_clock::now();
+    double started = sim_.time();
+    while (ros::ok() && !(stopping && stopping())) {
+      if (options_.max_time > 0 && sim_.time() - started >= options_.max_time - 1e-9) break;
+      queue_.callAvailable();
+      command_robots();
+      sim_.step();
+      publish_step();
+      if (options_.rate > 0)
+        std::this_thread::sleep_until(begun + std::chrono::duration<double>((sim_.time() - started) / options_.rate));
+    }
+    for (size_t i = 0; i < sim_.robot_count(); ++i) sim_.robot(i).act({0, 0});
+  }
+
+ private:
+  void serve_robot(size_t i, const std::string& prefix) {
+    ServedRobot& r = robots_[i];
+    r.index = i;
+    r.prefix = prefix;
+    ros::TransportHints fast = ros::TransportHints().tcpNoDelay();
+    r.odom = node_.advertise<nav_msgs::Odometry>(prefix + "odom", 10);
+    r.truth = node_.advertise<nav_msgs::Odometry>(prefix + "base_pose_ground_truth", 10);
+    r.scan = node_.advertise<sensor_msgs::LaserScan>(prefix + "base_scan", 10);
+    r.fiducials = node_.advertise<spbd_msgs::FiducialArray>(prefix + "fiducials", 10);
+    r.cmd_vel = node_.subscribe<geometry_msgs::Twist>(
+        prefix + "cmd_vel", 10,
+        [this, i](const geometry_msgs::Twist::ConstPtr& t) {
+          robots_[i].command = {t->linear.x, t->angular.z};
+          robots_[i].fresh = true;
+        },
+        ros::VoidConstPtr(), fast);
+  }
+
+  // Each robot's latest command; one silent for longer than the watchdog is stopped.
+  void command_robots() {
+    for (ServedRobot& r : robots_) {
+      if (r.fresh) r.heard_at = sim_.time(), r.fresh = false;
+      bool quiet = r.heard_at < 0 || sim_.time() - r.heard_at > options_.watchdog + 1e-9;
+      sim_.robot(r.index).act(quiet ? robot::Velocity{} : r.command);
+    }
+  }
+
+  void publish_step() {
+    ros::Time now(sim_.time());
+    rosgraph_msgs::Clock c;
+    c.clock = now;
+    clock_.publish(c);
+    for (const ServedRobot& r : robots_) publish_robot(r, now);
+  }
+
+  void publish_robot(const ServedRobot& r, const ros::Time& now) {
+    robot::SensorFrame f = sim_.frame(r.index);
+    nav_msgs::Odometry odom;
+    odom.header.stamp = now;
+    odom.header.frame_id = r.prefix + "odom";
+    odom.child_frame_id = r.prefix + "base_footprint";
+    odom.pose.pose = pose_msg(f.odometry);
+    odom.twist.twist.linear.x = f.velocity.linear;
+    odom.twist.twist.angular.z = f.velocity.angular;
+    r.odom.publish(odom);
+    nav_msgs::Odometry truth = odom;  // stage_ros labels the world's pose "odom" too
+    truth.pose.pose = pose_msg(sim_.true_pose(r.index));
+    r.truth.publish(truth);
+    publish_scan(r, f, now);
+    spbd_msgs::FiducialArray seen;
+    seen.header.stamp = now;
+    seen.header.frame_id = r.prefix + "base_link";
+    for (const robot::FiducialDetection& d : f.fiducials) {
+      spbd_msgs::Fiducial m;
+      m.id = d.id, m.range = d.range, m.bearing = d.bearing;
+      seen.fiducials.push_back(m);
+    }
+    r.fiducials.publish(seen);
+    tf_.sendTransform(transform(now, r.prefix + "odom", r.prefix + "base_footprint", f.odometry));
+    tf_.sendTransform(transform(now, r.prefix + "base_footprint", r.prefix + "base_link", {}));
+  }
+
+  // The robot's first laser (not its sonars) as a LaserScan in base_laser_link.
+  void publish_scan(const ServedRobot& r, const robot::SensorFrame& f, const ros::Time& now) {
+    for (const robot::RangeScan& s : f.scans) {
+      if (s.sensor.rfind("sonar", 0) == 0 || s.ranges.size() < 2) continue;
+      sensor_msgs::LaserScan m;
+      m.header.stamp = now;
+      m.header.frame_id = r.prefix + "base_laser_link";
+      m.angle_min = static_cast<float>(s.angle_min);
+      m.angle_increment = static_cast<float>(s.angle_increment);
+      m.angle_max = static_cast<float>(s.angle_min + s.angle_increment * static_cast<double>(s.ranges.size() - 1));
+      m.range_min = static_cast<float>(s.range_min);
+      m.range_max = static_cast<float>(s.range_max);
+      m.ranges = s.ranges;
+      r.scan.publish(m);
+      tf_.sendTransform(transform(now, r.prefix + "base_link", r.prefix + "base_laser_link", s.mount));
+      return;
+    }
+  }
+
+  Simulator& sim_;
+  RosServeOptions options_;
+  ros::NodeHandle node_;
+  ros::CallbackQueue queue_;
+  ros::Publisher clock_, map_;
+  std::vector<ServedRobot> robots_;
+  tf2_ros::TransformBroadcaster tf_;
+};
+
+}  // namespace
+
+bool serve_over_ros(Simulator& sim, const RosServeOptions& options, const std::function<bool()>& stopping,
+                    std::string& error) {
+  if (!robot::ros_init_once("spbd_ros_serve", options.connect_timeout, error)) return false;
+  // Before any robot's node starts: they then keep the time of /clock (roscpp reads it once).
+  ros::param::set("/use_sim_time", true);
+  {
+    Server server(sim, options);
+    server.run(stopping);
+  }
+  ros::param::del("/use_sim_time");
+  return true;
+}
+
+}  // namespace spbd::world
