@@ -29,6 +29,10 @@ PACKAGES=(
   libompl-dev                        # goto's path planning (OMPL 1.5; brings Boost and Eigen)
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev  # named by OMPL's CMake file
   lua5.4                             # the Lua module's test; bench/ compares the parser with luac5.4 -p
+  # ROS 1 (the ROS backend, spbd ros serve, their tests through a real master)
+  libroscpp-dev libgeometry-msgs-dev libnav-msgs-dev libsensor-msgs-dev libstd-srvs-dev libtf2-ros-dev
+  librosbag-storage-dev librosbag-dev pluginlib-dev ros-core-dev ros-message-generation python3-rosbag
+  python3-rostopic python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-std-srvs
 )
 JOBS=2  # the machines have 2 cores
 

@@ -10,6 +10,7 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
 #include <spbd_msgs/FiducialArray.h>
 
@@ -38,9 +39,6 @@ Pose2D laser_mount(const RobotDescription& d) {
   return {};
 }
 
-std::string resolved(const std::string& ns, const std::string& topic) {
-  return ns.empty() || topic.empty() || topic.front() == '/' ? topic : ns + "/" + topic;
-}
 
 }  // namespace
 
@@ -88,12 +86,28 @@ class RosRobot::Impl {
     if (!t.scan.empty()) scan = node.subscribe(t.scan, 2, &Impl::on_scan, this, fast);
     if (!t.ground_truth.empty()) truth = node.subscribe(t.ground_truth, 5, &Impl::on_truth, this, fast);
     if (!t.fiducials.empty()) fiducials = node.subscribe(t.fiducials, 2, &Impl::on_fiducials, this, fast);
+    clock = node.subscribe("/clock", 10, &Impl::on_clock, this, fast);
     frame.scans.clear();
   }
 
-  void on_odom(const nav_msgs::Odometry::ConstPtr& m) {
+  // ROS time: /clock's when one is published (a simulator's), else the wall clock's. Kept
+  // here rather than by roscpp, which reads /use_sim_time once, at start, and so would keep
+  // the wall clock's if spbd started before the simulator set it.
+  ros::Time now() const {
     std::lock_guard lock(frame_mutex);
-    odom_at = m->header.stamp.isZero() ? ros::Time::now() : m->header.stamp;
+    return heard_clock ? clock_at : ros::Time::now();
+  }
+  void on_clock(const rosgraph_msgs::Clock::ConstPtr& m) {
+    std::lock_guard lock(frame_mutex);
+    clock_at = m->clock;
+    heard_clock = true;
+  }
+
+  void on_odom(const nav_msgs::Odometry::ConstPtr& m) {
+    ros::Time at = m->header.stamp.isZero() ? now() : m->header.stamp;
+    std::lock_guard lock(frame_mutex);
+    odom_at = at;
+    odom_wall = std::chrono::steady_clock::now();
     frame.odometry = pose_of(m->pose.pose);
     frame.velocity = {m->twist.twist.linear.x, m->twist.twist.angular.z};
     heard_odom = true;
@@ -112,8 +126,9 @@ class RosRobot::Impl {
     s.range_max = m->range_max;
     s.ranges.reserve(m->ranges.size());
     for (float r : m->ranges) s.ranges.push_back(std::isfinite(r) && r <= m->range_max ? r : m->range_max);
+    ros::Time at = m->header.stamp.isZero() ? now() : m->header.stamp;
     std::lock_guard lock(frame_mutex);
-    scan_at = m->header.stamp.isZero() ? ros::Time::now() : m->header.stamp;
+    scan_at = at;
     heard_scan = true;
     frame.scans.assign(1, std::move(s));
   }
@@ -126,21 +141,26 @@ class RosRobot::Impl {
   // The messages that have come, then the frame they make.
   SensorFrame take_in() {
     queue.callAvailable();
+    std::string fault = fault_now();
     std::lock_guard lock(frame_mutex);
     frame.time = heard_odom ? (odom_at - begun).toSec() : 0;
-    frame.fault = fault_now();
+    frame.fault = fault;
     return frame;
   }
 
   std::string fault_now() const {
     if (!ros::ok()) return "the ROS connection is down (the master is gone, or ROS was shut down)";
-    ros::Time now = ros::Time::now();
-    auto stale = [&](const ros::Time& at) { return (now - at).toSec() > options.stale_after; };
-    if (!heard_odom || stale(odom_at))
-      return "sensor data stale: no " + resolved(options.ns, options.topics.odom) + " for " +
+    ros::Time t = now();
+    std::lock_guard lock(frame_mutex);
+    auto stale = [&](const ros::Time& at) { return (t - at).toSec() > options.stale_after; };
+    // A /clock that stopped stops ROS time too: odometry silent for a second of wall time
+    // more than the limit is stale whatever the clock says.
+    auto wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - odom_wall).count();
+    if (!heard_odom || stale(odom_at) || wall > options.stale_after + 1)
+      return "sensor data stale: no " + odom.getTopic() + " for " +
              number(options.stale_after) + " s";
     if (heard_scan && stale(scan_at))
-      return "sensor data stale: no " + resolved(options.ns, options.topics.scan) + " for " +
+      return "sensor data stale: no " + scan.getTopic() + " for " +
              number(options.stale_after) + " s";
     return "";
   }
@@ -173,8 +193,10 @@ class RosRobot::Impl {
   ros::NodeHandle node;
   ros::CallbackQueue queue;
   ros::Publisher cmd_vel;
-  ros::Subscriber odom, scan, truth, fiducials;
-  ros::Time begun, odom_at, scan_at;
+  ros::Subscriber odom, scan, truth, fiducials, clock;
+  ros::Time begun, odom_at, scan_at, clock_at;
+  bool heard_clock = false;
+  std::chrono::steady_clock::time_point odom_wall;
   bool heard_odom = false, heard_scan = false;
   SensorFrame frame;
 
@@ -239,13 +261,13 @@ void RosRobot::stop() { act({0, 0}); }
 // Sleeps `seconds` of ROS time, taking messages in as they come; bounded in wall time
 // too, so that a /clock that stops cannot hang playback (sense() then says it is stale).
 void RosRobot::wait(double seconds) {
-  ros::Time until = ros::Time::now() + ros::Duration(seconds);
+  ros::Time until = impl_->now() + ros::Duration(seconds);
   auto wall_until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds + impl_->options.stale_after);
-  while (ros::ok() && ros::Time::now() < until && std::chrono::steady_clock::now() < wall_until)
+  while (ros::ok() && impl_->now() < until && std::chrono::steady_clock::now() < wall_until)
     impl_->queue.callAvailable(ros::WallDuration(0.001));
 }
 
-double RosRobot::time() const { return (ros::Time::now() - impl_->begun).toSec(); }
+double RosRobot::time() const { return (impl_->now() - impl_->begun).toSec(); }
 
 std::string RosRobot::label() const { return "ros:" + impl_->node.getNamespace(); }
 

@@ -1,0 +1,8 @@
+# End-to-end tests through a real ROS master (rosmaster --core on a free port), built with the ROS part.
+if(SPBD_WITH_ROS)
+  add_executable(spbd_ros_tests ros_test.cpp)
+  target_compile_definitions(spbd_ros_tests PRIVATE SPBD_EXE="$<TARGET_FILE:spbd>" SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(spbd_ros_tests PRIVATE spbd_warnings GTest::gtest_main)
+  add_dependencies(spbd_ros_tests spbd)
+  gtest_discover_tests(spbd_ros_tests TEST_PREFIX "ros." DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,222 @@
+// End to end through a real ROS master: `rosmaster --core` on a free loopback port,
+// `spbd ros serve` of the example hall, and `spbd run --robot ros` playing the paper's
+// experiments against it; each must reach the outcome and the events of its golden trace
+// in process (tests/runs/NAME.trace). Also: a master that is not there, and sensor data
+// that stop coming. Each process is started by the test and stopped by its own pid.
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../support/harness.h"
+
+namespace {
+
+using namespace spbd::tests;
+
+const std::string kSource = SPBD_SOURCE_DIR;
+const std::string kHall = kSource + "/examples/worlds/patrol.world";
+
+// A free TCP port on loopback, as the kernel hands one out.
+int free_port() {
+  int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t n = sizeof a;
+  ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &n);
+  ::close(s);
+  return ntohs(a.sin_port);
+}
+
+bool answers(int port) {
+  int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  bool ok = ::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  ::close(s);
+  return ok;
+}
+
+// A child process in a process group of its own, its output into `log`; stopped by its pid.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const fs::path& log) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::setpgid(0, 0);
+      std::FILE* out = std::freopen(log.c_str(), "w", stdout);
+      if (out) ::dup2(::fileno(stdout), STDERR_FILENO);
+      std::vector<char*> args;
+      for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      ::execvp(args[0], args.data());
+      std::_Exit(127);
+    }
+  }
+  ~Child() { stop(SIGTERM); }
+  // Sends `signal` and waits for the child to end; its exit status (128 + signal when killed).
+  int stop(int signal) {
+    if (pid_ <= 0) return status_;
+    ::kill(pid_, signal);
+    int st = 0;
+    ::waitpid(pid_, &st, 0);
+    pid_ = -1;
+    status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    return status_;
+  }
+  bool running() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = -1;
+};
+
+class OverRos : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("spbd_ros_" + std::to_string(::getpid()) + "_" +
+                                        testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_ / "ros_home" / "log");
+    port_ = free_port();
+    ::setenv("ROS_MASTER_URI", ("http://127.0.0.1:" + std::to_string(port_)).c_str(), 1);
+    ::setenv("ROS_IP", "127.0.0.1", 1);
+    ::unsetenv("ROS_HOSTNAME");
+    ::setenv("ROS_HOME", (dir_ / "ros_home").c_str(), 1);
+    ::setenv("ROS_LOG_DIR", (dir_ / "ros_home" / "log").c_str(), 1);
+    master_ = std::make_unique<Child>(std::vector<std::string>{"rosmaster", "--core", "-p", std::to_string(port_)},
+                                      dir_ / "master.log");
+    auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!answers(port_) && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(answers(port_)) << "rosmaster --core -p " << port_ << " did not answer within 20 s:\n"
+                                << slurp(dir_ / "master.log");
+  }
+  void TearDown() override {
+    server_.reset();
+    master_.reset();
+    fs::remove_all(dir_);
+  }
+
+  void serve(const std::string& world, const std::string& extra = "") {
+    std::vector<std::string> argv{SPBD_EXE, "ros", "serve", world, "--rate", "5"};
+    if (!extra.empty()) argv.insert(argv.end(), {"--max-time", extra});
+    server_ = std::make_unique<Child>(argv, dir_ / "serve.log");
+  }
+
+  // `spbd ARGS` in the test's folder, to its end: status, standard output, standard error.
+  struct Ran {
+    int status;
+    std::string out, err;
+  };
+  Ran spbd(const std::string& args, const fs::path& in = {}) {
+    std::string folder = in.empty() ? dir_.string() : in.string();
+    int status = run_shell("cd '" + folder + "' && '" SPBD_EXE "' " + args + " >'" + (dir_ / "stdout").string() +
+                           "' 2>'" + (dir_ / "stderr").string() + "'");
+    return {status, slurp(dir_ / "stdout"), slurp(dir_ / "stderr")};
+  }
+
+  fs::path dir_;
+  int port_ = 0;
+  std::unique_ptr<Child> master_, server_;
+};
+
+// A trace's events without their times and poses: what happened, where in the text, in order.
+std::vector<std::string> events_of(const std::string& trace) {
+  std::vector<std::string> out;
+  static const std::regex line(R"(^\s*[0-9.]+\s+\([^)]*\)\s+(.*)$)");
+  for (const std::string& l : lines_of(trace)) {
+    std::smatch m;
+    if (std::regex_match(l, m, line)) out.push_back(std::regex_replace(m[1].str(), std::regex(R"(\s+)"), " "));
+  }
+  return out;
+}
+
+// The golden trace's command line and expected events for tests/runs/NAME.
+struct Golden {
+  std::string args;
+  std::vector<std::string> events;
+  int status = 0;
+};
+
+Golden golden(const std::string& name) {
+  Golden g;
+  g.args = slurp(fs::path(kSource) / "tests" / "runs" / (name + ".args"));
+  while (!g.args.empty() && (g.args.back() == '\n' || g.args.back() == ' ')) g.args.pop_back();
+  std::string trace = slurp(fs::path(kSource) / "tests" / "runs" / (name + ".trace"));
+  g.events = events_of(trace);
+  std::smatch m;
+  if (std::regex_search(trace, m, std::regex(R"(exit: (\d+))"))) g.status = std::stoi(m[1].str());
+  return g;
+}
+
+class PaperExperiment : public OverRos, public testing::WithParamInterface<const char*> {};
+
+TEST_P(PaperExperiment, PlaysOverRosToItsOutcomeAndEventsInProcess) {
+  serve(kHall);
+  Golden g = golden(GetParam());
+  Ran r = spbd("run " + g.args + " --robot ros", kSource);
+  EXPECT_EQ(r.status, g.status) << r.out << r.err << "\nthe server said:\n" << slurp(dir_ / "serve.log");
+  EXPECT_EQ(events_of(r.out), g.events) << r.out << r.err;
+}
+
+// A chase's steps depend on where the robot meets what it chases, and over ROS the
+// simulator does not wait for spbd's ticks (as Stage does not): the outcome, and how it ends.
+class Chase : public OverRos, public testing::WithParamInterface<const char*> {};
+
+TEST_P(Chase, EndsOverRosAsInProcess) {
+  serve(kHall);
+  Golden g = golden(GetParam());
+  Ran r = spbd("run " + g.args + " --robot ros", kSource);
+  EXPECT_EQ(r.status, g.status) << r.out << r.err;
+  std::vector<std::string> got = events_of(r.out);
+  ASSERT_GE(got.size(), 2u) << r.out << r.err;
+  EXPECT_EQ(std::vector<std::string>(got.end() - 2, got.end()),
+            std::vector<std::string>(g.events.end() - 2, g.events.end()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Runs, PaperExperiment,
+                         testing::Values("t01_move_until_obstacle", "t02_trajectory_following", "t05_square"));
+INSTANTIATE_TEST_SUITE_P(Runs, Chase, testing::Values("t03_naive_tracking", "t04_brave_patrolling"));
+
+TEST_F(OverRos, NoMasterIsAClearErrorNotAHang) {
+  master_->stop(SIGTERM);
+  spit(dir_ / "a.task", "task a { forward until movedBy(1) }\n");
+  Ran r = spbd("run a.task --robot ros");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--robot ros: no ROS master answers at http://127.0.0.1:" + std::to_string(port_)),
+            std::string::npos)
+      << r.err;
+}
+
+TEST_F(OverRos, NoRobotOnTheTopicsSaysWhichTopic) {
+  spit(dir_ / "a.task", "task a { forward until movedBy(1) }\n");
+  Ran r = spbd("run a.task --robot ros:robot_7");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("no odometry on /robot_7/odom within 5 s"), std::string::npos) << r.err;
+}
+
+// The server ends after 15 simulated seconds (3 s of wall time): its odometry stops, and so does /clock.
+TEST_F(OverRos, StaleSensorDataEndPlaybackAndSayWhich) {
+  serve(kHall, "15");
+  spit(dir_ / "far.task", "task far { turn_left until turnedBy(3600) }\n");
+  Ran r = spbd("run far.task --robot ros --world '" + kHall + "'");
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("error: sensor data stale: no /odom for 0.5 s"), std::string::npos) << r.out << r.err;
+}
+
+}  // namespace
