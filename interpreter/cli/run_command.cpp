@@ -1,5 +1,7 @@
 // spbd run FILE --world W [--robot ros]: play a task back on a robot (simulated, or over ROS) and trace it.
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -19,6 +21,11 @@ namespace {
 
 constexpr int kExitTimedOut = 3;
 constexpr int kExitFailed = 4;
+
+// SIGINT or SIGTERM: playback ends as stopped, the robot is told to stop, the trace ends
+// with its end event, and spbd exits as killed by the signal would (128 + its number).
+std::atomic<int> signalled{0};
+extern "C" void on_run_signal(int signal) { signalled = signal; }
 constexpr size_t kMaxTaskFileBytes = size_t{64} << 20;
 
 struct RunOptions {
@@ -105,18 +112,25 @@ int play(const RunOptions& o) {
   options.file_name = o.file;
   std::vector<robot::Point2D> trail;
   runtime::Playback playback(checked->program, *perception, backend->robot(), options);
+  // Line by line, flushed: a trace cut short by a crash keeps every event before it.
   playback.on_event([&](const runtime::TraceEvent& e) {
-    out << (o.trace == "jsonl" ? runtime::to_jsonl(e) : runtime::to_text(e)) << "\n";
+    out << (o.trace == "jsonl" ? runtime::to_jsonl(e) : runtime::to_text(e)) << std::endl;
   });
+  std::signal(SIGINT, on_run_signal);
+  std::signal(SIGTERM, on_run_signal);
   playback.begin(task->name, *args);
   auto started = std::chrono::steady_clock::now();
   while (playback.tick() == runtime::Outcome::Running) {
+    if (int sig = signalled.load()) {
+      playback.stop(std::string("stopped by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM"));
+      break;
+    }
     robot::Pose2D p = backend->pose();
     trail.push_back({p.x, p.y});
     if (o.realtime) std::this_thread::sleep_until(started + std::chrono::duration<double>(backend->time()));
   }
   for (const std::string& line : perception->take_printed()) std::cerr << line << "\n";
-  int status = exit_status(playback.outcome());
+  int status = signalled ? 128 + signalled.load() : exit_status(playback.outcome());
   if (!o.render.empty() && render(*backend, o.render, std::move(trail)) != kExitOk && status == kExitOk) status = kExitUsage;
   return status;
 }
@@ -150,7 +164,8 @@ Run add_run(CLI::App& app) {
       ->delimiter(',')->expected(3)->check(CLI::NonNegativeNumber);
   cmd->add_flag("--realtime", o->realtime, "pace playback to the wall clock");
   cmd->footer("Exit status: 0 completed (or ended by a break at the top), 1 errors in the program, the\n"
-              "world or a model, 2 bad usage, 3 timed out, 4 failed (an unreachable goal, a collision).");
+              "world or a model, 2 bad usage, 3 timed out, 4 failed (an unreachable goal, a collision);\n"
+              "130 or 143 after SIGINT or SIGTERM (the robot stopped, the trace ended with 'stopped').");
   return [o] { return play(*o); };
 }
 

@@ -6,7 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
+#include <chrono>
 
+#include "../support/child.h"
 #include "../support/harness.h"
 
 namespace {
@@ -213,6 +216,28 @@ TEST_F(Cli, RunSaysWhichRobotsItTakesAndThatASimulatedOneNeedsAWorld) {
   EXPECT_EQ(o.status, 2);
   EXPECT_EQ(o.err, "spbd demo record: --world is needed to simulate a robot (or --robot ros)\n");
   EXPECT_EQ(spbd("run t.task --robot sim --world '" + kHall + "' --max-time 30").status, 0);
+}
+
+// SIGINT and SIGTERM end playback as stopped: the trace ends with it, the robot is told
+// to stop, and the exit status is the signal's (128 + its number).
+TEST_F(Cli, RunEndsAsStoppedOnSigintAndSigterm) {
+  file("far.task", "task far { turn_left until turnedBy(36000) }\n");
+  for (int signal : {SIGINT, SIGTERM}) {
+    fs::path trace = dir_ / "trace.txt";
+    fs::remove(trace);
+    Child run({SPBD_EXE, "run", (dir_ / "far.task").string(), "--world", kHall, "--realtime", "--trace-file",
+               trace.string()},
+              dir_ / "run.log");
+    auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (slurp(trace).find("turn_left until") == std::string::npos && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));  // until it is under way
+    ASSERT_NE(slurp(trace).find("turn_left until"), std::string::npos) << slurp(dir_ / "run.log");
+    EXPECT_EQ(run.stop(signal), 128 + signal);
+    std::vector<std::string> lines = lines_of(slurp(trace));
+    ASSERT_FALSE(lines.empty());
+    std::string said = std::string("stopped by ") + (signal == SIGINT ? "SIGINT" : "SIGTERM");
+    EXPECT_NE(lines.back().find(said), std::string::npos) << slurp(trace);
+  }
 }
 
 TEST_F(Cli, RunReportsAModelErrorWithItsPlaceAndExitsOne) {

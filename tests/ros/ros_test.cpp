@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/child.h"
 #include "../support/harness.h"
 
 namespace {
@@ -51,40 +52,6 @@ bool answers(int port) {
   ::close(s);
   return ok;
 }
-
-// A child process in a process group of its own, its output into `log`; stopped by its pid.
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const fs::path& log) {
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::setpgid(0, 0);
-      std::FILE* out = std::freopen(log.c_str(), "w", stdout);
-      if (out) ::dup2(::fileno(stdout), STDERR_FILENO);
-      std::vector<char*> args;
-      for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      ::execvp(args[0], args.data());
-      std::_Exit(127);
-    }
-  }
-  ~Child() { stop(SIGTERM); }
-  // Sends `signal` and waits for the child to end; its exit status (128 + signal when killed).
-  int stop(int signal) {
-    if (pid_ <= 0) return status_;
-    ::kill(pid_, signal);
-    int st = 0;
-    ::waitpid(pid_, &st, 0);
-    pid_ = -1;
-    status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    return status_;
-  }
-  bool running() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
-
- private:
-  pid_t pid_ = -1;
-  int status_ = -1;
-};
 
 class OverRos : public testing::Test {
  protected:

@@ -1,0 +1,66 @@
+// A child process for tests that start a server or a long run (rosmaster, spbd ros serve,
+// spbd run): started with its output in a file, stopped by its own pid.
+#pragma once
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace spbd::tests {
+
+// A child process in a process group of its own, its output into `log`; stopped by its pid.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::setpgid(0, 0);
+      std::FILE* out = std::freopen(log.c_str(), "w", stdout);
+      if (out) ::dup2(::fileno(stdout), STDERR_FILENO);
+      std::vector<char*> args;
+      for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      ::execvp(args[0], args.data());
+      std::_Exit(127);
+    }
+  }
+  ~Child() { stop(SIGTERM); }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  // Sends `signal` (0: none) and waits for the child to end; its exit status, 128 + the
+  // signal's number when a signal ended it.
+  int stop(int signal) {
+    if (pid_ <= 0) return status_;
+    if (signal) ::kill(pid_, signal);
+    int st = 0;
+    ::waitpid(pid_, &st, 0);
+    ended(st);
+    return status_;
+  }
+  // Waits for the child to end by itself.
+  int wait() { return stop(0); }
+  bool running() {
+    int st = 0;
+    if (pid_ <= 0) return false;
+    if (::waitpid(pid_, &st, WNOHANG) == 0) return true;
+    ended(st);
+    return false;
+  }
+
+ private:
+  void ended(int st) {
+    pid_ = -1;
+    status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  }
+  pid_t pid_ = -1;
+  int status_ = -1;
+};
+
+}  // namespace spbd::tests
