@@ -160,6 +160,62 @@ INSTANTIATE_TEST_SUITE_P(Runs, PaperExperiment,
                          testing::Values("t01_move_until_obstacle", "t02_trajectory_following", "t05_square"));
 INSTANTIATE_TEST_SUITE_P(Runs, Chase, testing::Values("t03_naive_tracking", "t04_brave_patrolling"));
 
+// The x at which a run's last trace line leaves its robot: "  12.30  (1.02, -0.50, 90)  ...".
+double last_x(const std::string& trace) {
+  std::smatch m;
+  std::string last = lines_of(trace).empty() ? "" : lines_of(trace).back();
+  return std::regex_search(last, m, std::regex(R"(\((-?[0-9.]+), )")) ? std::stod(m[1].str()) : 1e9;
+}
+
+// Two spbd processes, one robot each, one master: each drives at the other until it is
+// adjacent, so each must have seen the other in its laser (the walls are 4 m beyond).
+TEST_F(OverRos, TwoRobotsTwoProcessesOneMasterSeeEachOther) {
+  std::string world = kSource + "/tests/ros/two_robots.world";
+  serve(world);
+  spit(dir_ / "meet.task", "task meet { forward until adjacent(front) }\n");
+  std::vector<std::string> common{SPBD_EXE, "run", (dir_ / "meet.task").string(), "--world", world, "--max-time", "60"};
+  std::vector<std::string> east = common, west = common;
+  east.insert(east.end(), {"--robot", "ros:robot_0"});
+  west.insert(west.end(), {"--robot", "ros:robot_1"});
+  Child a(east, dir_ / "east.log"), b(west, dir_ / "west.log");
+  EXPECT_EQ(a.wait(), 0) << slurp(dir_ / "east.log");
+  EXPECT_EQ(b.wait(), 0) << slurp(dir_ / "west.log");
+  std::string ea = slurp(dir_ / "east.log"), we = slurp(dir_ / "west.log");
+  EXPECT_NE(ea.find("adjacent(front) holds"), std::string::npos) << ea;
+  EXPECT_NE(we.find("adjacent(front) holds"), std::string::npos) << we;
+  EXPECT_LT(last_x(ea), 2.0) << ea;  // short of the middle: it met the other robot, not the east wall
+  EXPECT_GT(last_x(we), 2.0) << we;
+}
+
+// The robot's turning speed now, as `rostopic echo` reads it from its odometry (a ROS tool
+// that only listens, so that it cannot stop the robot itself).
+double turning_speed(const fs::path& dir) {
+  std::string out = dir / "echo.txt";
+  run_shell("/usr/bin/python3 /usr/bin/rostopic echo -n 1 /odom/twist/twist/angular/z >'" + out + "' 2>&1");
+  std::string said = slurp(out);
+  try {
+    return std::stod(said);
+  } catch (...) {
+    ADD_FAILURE() << "rostopic echo said: " << said;
+    return 1e9;
+  }
+}
+
+// Killed outright mid-motion, spbd cannot stop the robot: its commands go quiet and
+// the simulator's watchdog (0.2 s simulated) does.
+TEST_F(OverRos, AKilledPlaybackLeavesTheRobotStillWithinTheWatchdog) {
+  serve(kHall);
+  spit(dir_ / "far.task", "task far { turn_left until turnedBy(36000) }\n");
+  Child run({SPBD_EXE, "run", (dir_ / "far.task").string(), "--robot", "ros", "--world", kHall}, dir_ / "run.log");
+  auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (slurp(dir_ / "run.log").find("turn_left until") == std::string::npos && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // until it is under way
+  EXPECT_GT(turning_speed(dir_), 0.4) << slurp(dir_ / "run.log");  // turning at 0.5 rad/s
+  EXPECT_EQ(run.stop(SIGKILL), 128 + SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // 2.5 s simulated
+  EXPECT_EQ(turning_speed(dir_), 0.0);
+}
+
 TEST_F(OverRos, NoMasterIsAClearErrorNotAHang) {
   master_->stop(SIGTERM);
   spit(dir_ / "a.task", "task a { forward until movedBy(1) }\n");

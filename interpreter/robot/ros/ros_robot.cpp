@@ -116,6 +116,16 @@ class RosRobot::Impl {
     std::lock_guard lock(frame_mutex);
     frame.true_pose = pose_of(m->pose.pose);
   }
+
+  // The first frame has odometry, and the true pose and the laser if they come within a
+  // second of it: a frame without the true pose, then one with, would look like a jump.
+  bool first_frame_whole() {
+    std::lock_guard lock(frame_mutex);
+    if (!heard_odom) return false;
+    bool truth_due = !options.topics.ground_truth.empty() && !frame.true_pose;
+    bool scan_due = !options.topics.scan.empty() && !heard_scan;
+    return !(truth_due || scan_due) || std::chrono::steady_clock::now() - odom_wall > std::chrono::seconds(1);
+  }
   void on_scan(const sensor_msgs::LaserScan::ConstPtr& m) {
     RangeScan s;
     s.sensor = "laser";
@@ -212,7 +222,7 @@ std::unique_ptr<RosRobot> RosRobot::connect(const RosRobotOptions& options, std:
   if (!ros_init_once("spbd", options.connect_timeout, error)) return nullptr;
   auto impl = std::make_unique<Impl>(options);
   auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.connect_timeout);
-  while (!impl->heard_odom) {
+  while (!impl->first_frame_whole()) {
     impl->queue.callAvailable(ros::WallDuration(0.01));
     if (std::chrono::steady_clock::now() > until || !ros::ok()) {
       error = "no odometry on " + impl->odom.getTopic() + " within " + Impl::number(options.connect_timeout) +
