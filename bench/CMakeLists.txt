@@ -39,3 +39,11 @@ add_executable(spbd_bench_studio studio_bench.cpp)
 target_compile_definitions(spbd_bench_studio PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(spbd_bench_studio PRIVATE benchmark::benchmark spbd_interpreter spbd_warnings PkgConfig::httplib
                                                 nlohmann_json::nlohmann_json)
+
+# The ROS backend through a real master: round trip, the server's pace, RosRobot's cost per tick.
+if(SPBD_WITH_ROS)
+  add_executable(spbd_bench_ros ros_bench.cpp)
+  target_compile_definitions(spbd_bench_ros PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPBD_EXE="$<TARGET_FILE:spbd>")
+  target_link_libraries(spbd_bench_ros PRIVATE spbd_interpreter spbd_warnings)
+  add_dependencies(spbd_bench_ros spbd)
+endif()

@@ -99,7 +99,7 @@ endforeach()
 
 # The spbd executable: argument parsing and one file per subcommand, over the library.
 add_executable(spbd cli/main.cpp cli/check_command.cpp cli/fmt_command.cpp cli/sim_command.cpp cli/run_command.cpp
-                    cli/repl_command.cpp cli/demo_command.cpp cli/robot_choice.cpp cli/edit_command.cpp
+                    cli/repl_command.cpp cli/demo_command.cpp cli/robot_choice.cpp cli/signals.cpp cli/edit_command.cpp
                     cli/studio_command.cpp cli/ros_command.cpp)
 target_include_directories(spbd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spbd PRIVATE spbd_interpreter spbd_warnings CLI11::CLI11)

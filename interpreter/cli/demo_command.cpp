@@ -1,11 +1,13 @@
 // spbd demo record | compile: record a demonstration on a robot (simulated or over ROS), and
 // compile a recording to a .task program with guessed guards.
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <numbers>
 
 #include "cli/commands.h"
 #include "cli/robot_choice.h"
+#include "cli/signals.h"
 #include "spbd/control/planner.h"
 #include "spbd/demo/compile.h"
 #include "spbd/demo/recorder.h"
@@ -106,6 +108,7 @@ int record(const RecordOptions& o) {
   if (!classifier) return kExitUsage;
   std::optional<perception::Perception> perception = load_perception(o.models);
   if (!perception) return kExitDiagnostics;
+  stop_on_signals();
   std::optional<session::BackendOptions> wanted = backend_options("demo record", {o.robot, o.world, o.start, o.seed});
   if (!wanted) return kExitUsage;
   std::unique_ptr<session::Backend> backend = open_robot(*wanted);
@@ -129,13 +132,19 @@ int record(const RecordOptions& o) {
   header.world = o.world;
   header.seed = o.seed;
   header.robot = robot.description().name;
-  const demo::Recording& r = recorder.record(*driver, header);
+  recorder.begin(*driver, header);
+  int stopped_by = 0;
+  while (recorder.tick())
+    if ((stopped_by = stop_signal())) break;
+  const demo::Recording& r =
+      recorder.finish(stopped_by ? std::string("stopped by ") + (stopped_by == SIGINT ? "SIGINT" : "SIGTERM")
+                 : "stopped by the user");
 
   std::string error = writer.error().empty() ? writer.finish() : writer.error();
   if (!error.empty()) return std::cerr << "spbd demo record: " << error << "\n", kExitUsage;
   std::cout << "recorded " << r.transitions.size() << " transitions in " << r.end->time << " s (" << r.end->reason
             << "): " << o.out << "\n";
-  return exit_status(recorder.ending());
+  return stopped_by ? 128 + stopped_by : exit_status(recorder.ending());
 }
 
 // The recording of `path`, its diagnostics printed; nullopt when it cannot be read.

@@ -34,7 +34,14 @@ int main(int argc, char** argv) {
     app.exit(e);
     return spbd::cli::kExitUsage;
   }
-  for (auto& [sub, run] : commands)
-    if (sub->parsed()) return run();
+  // An exception no part caught is a bug; caught here, so that unwinding runs every
+  // destructor on the way (a robot's among them: it stops the robot).
+  try {
+    for (auto& [sub, run] : commands)
+      if (sub->parsed()) return run();
+  } catch (const std::exception& e) {
+    std::cerr << "spbd: internal error: " << e.what() << "\n";
+    return 70;  // EX_SOFTWARE
+  }
   return spbd::cli::kExitUsage;
 }

@@ -1,6 +1,8 @@
 // The --robot option, and the models and robot opened through the session's backends.
 #include "cli/robot_choice.h"
 
+#include "cli/signals.h"
+
 #include <iostream>
 #include <numbers>
 
@@ -16,6 +18,7 @@ std::optional<session::BackendOptions> backend_options(const std::string& comman
   o.robot = *choice;
   o.world = w.world;
   o.seed = w.seed;
+  o.cancelled = [] { return stop_signal() != 0; };
   if (w.start.size() == 3) o.start = robot::Pose2D{w.start[0], w.start[1], w.start[2] * std::numbers::pi / 180};
   return o;
 }

@@ -8,6 +8,7 @@
 
 #include "cli/commands.h"
 #include "cli/robot_choice.h"
+#include "cli/signals.h"
 #include "spbd/program/program.h"
 #include "spbd/runtime/playback.h"
 #include "spbd/storage/files.h"
@@ -22,10 +23,6 @@ namespace {
 constexpr int kExitTimedOut = 3;
 constexpr int kExitFailed = 4;
 
-// SIGINT or SIGTERM: playback ends as stopped, the robot is told to stop, the trace ends
-// with its end event, and spbd exits as killed by the signal would (128 + its number).
-std::atomic<int> signalled{0};
-extern "C" void on_run_signal(int signal) { signalled = signal; }
 constexpr size_t kMaxTaskFileBytes = size_t{64} << 20;
 
 struct RunOptions {
@@ -93,10 +90,13 @@ int play(const RunOptions& o) {
   auto args = read_args(o, *task);
   if (!args) return kExitUsage;
 
+  // SIGINT or SIGTERM: playback ends as stopped, the robot is told to stop, the trace ends
+  // with its end event, and spbd exits as killed by the signal would (128 + its number).
+  stop_on_signals();
   std::optional<session::BackendOptions> wanted = backend_options("run", {o.robot, o.world, o.start, o.seed});
   if (!wanted) return kExitUsage;
   std::unique_ptr<session::Backend> backend = open_robot(*wanted);
-  if (!backend) return kExitDiagnostics;
+  if (!backend) return stop_signal() ? 128 + stop_signal() : kExitDiagnostics;
 
   std::ofstream file;
   if (!o.trace_file.empty() && !(file.open(o.trace_file), file))
@@ -116,13 +116,13 @@ int play(const RunOptions& o) {
   playback.on_event([&](const runtime::TraceEvent& e) {
     out << (o.trace == "jsonl" ? runtime::to_jsonl(e) : runtime::to_text(e)) << std::endl;
   });
-  std::signal(SIGINT, on_run_signal);
-  std::signal(SIGTERM, on_run_signal);
   playback.begin(task->name, *args);
   auto started = std::chrono::steady_clock::now();
+  int stopped_by = 0;
   while (playback.tick() == runtime::Outcome::Running) {
-    if (int sig = signalled.load()) {
+    if (int sig = stop_signal()) {
       playback.stop(std::string("stopped by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM"));
+      stopped_by = sig;
       break;
     }
     robot::Pose2D p = backend->pose();
@@ -130,7 +130,7 @@ int play(const RunOptions& o) {
     if (o.realtime) std::this_thread::sleep_until(started + std::chrono::duration<double>(backend->time()));
   }
   for (const std::string& line : perception->take_printed()) std::cerr << line << "\n";
-  int status = signalled ? 128 + signalled.load() : exit_status(playback.outcome());
+  int status = stopped_by ? 128 + stopped_by : exit_status(playback.outcome());
   if (!o.render.empty() && render(*backend, o.render, std::move(trail)) != kExitOk && status == kExitOk) status = kExitUsage;
   return status;
 }

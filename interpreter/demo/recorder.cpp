@@ -82,6 +82,7 @@ void Recorder::take_given(std::vector<GivenCommand>& given) {
 bool Recorder::tick() {
   if (!begun_ || ended_) return false;
   robot::SensorFrame frame = robot_.sense();
+  if (!frame.fault.empty()) return end(frame, frame.fault, Ending::Failed), false;  // stale data: stop
   double now = frame.time - start_time_;
   robot::Pose2D pose = perception::best_pose(frame);
   context_.origin.follow(pose);

@@ -98,6 +98,28 @@ TEST(Recorder, TheTimeLimitEndsItAndStopsTheRobot) {
   EXPECT_EQ(robot.velocity().linear, 0);
 }
 
+// A robot whose backend says its data went stale after a second (a ROS robot's odometry
+// gone quiet): the recording ends there, failed, with the backend's words, the robot stopped.
+class FaultyRobot : public FakeRobot {
+ public:
+  robot::SensorFrame sense() override {
+    robot::SensorFrame f = FakeRobot::sense();
+    if (f.time >= 1.0) f.fault = "sensor data stale: no /odom for 0.5 s";
+    return f;
+  }
+};
+
+TEST(Recorder, StaleSensorDataEndItFailedAndStopTheRobot) {
+  FaultyRobot robot;
+  Recorder recorder(robot, models(), context_for(robot), {});
+  auto driver = drive_by_script(script("forward 10\n"));
+  const Recording& r = recorder.record(*driver, {});
+  EXPECT_EQ(recorder.ending(), Recorder::Ending::Failed);
+  EXPECT_EQ(r.end->reason, "sensor data stale: no /odom for 0.5 s");
+  EXPECT_NEAR(r.end->time, 1.0, 0.11);  // within a tick of it
+  EXPECT_EQ(robot.velocity().linear, 0);
+}
+
 TEST(Recorder, FinishingEarlyStopsTheRobotAndEndsTheState) {
   FakeRobot robot;
   Recorder recorder(robot, models(), context_for(robot));

@@ -2,6 +2,8 @@
 // front end's --robot makes (the ROS one is in ros_backend.cpp, built with SPBD_ROS).
 #include "spbd/session/backend.h"
 
+#include <cctype>
+
 #include "session/backend_impl.h"
 #include "spbd/perception/world_objects.h"
 #include "spbd/world/loader.h"
@@ -55,12 +57,14 @@ std::optional<RobotChoice> parse_robot_choice(const std::string& text, std::stri
 }
 
 std::optional<std::string> bad_ros_namespace(const std::string& ns) {
-  // ROS names: letters, digits, '_' and '/', not starting with a digit (ros::names::validate).
-  for (size_t i = 0; i < ns.size(); ++i) {
-    char c = ns[i];
-    bool ok = std::isalpha(static_cast<unsigned char>(c)) || c == '_' || c == '/' ||
-              (i > 0 && std::isdigit(static_cast<unsigned char>(c)));
-    if (!ok) return "'" + ns + "' is not a ROS namespace: letters, digits, _ and /, not beginning with a digit";
+  // ROS names (ros::names::validate): each part begins with a letter, then letters,
+  // digits and '_'; parts are joined by '/'.
+  bool part_begins = true;
+  for (char c : ns) {
+    bool letter = std::isalpha(static_cast<unsigned char>(c));
+    bool ok = c == '/' || letter || (!part_begins && (c == '_' || std::isdigit(static_cast<unsigned char>(c))));
+    if (!ok) return "'" + ns + "' is not a ROS namespace: letters, digits, _ and /, each part beginning with a letter";
+    part_begins = c == '/';
   }
   return std::nullopt;
 }

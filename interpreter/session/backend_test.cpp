@@ -35,8 +35,11 @@ TEST(RobotChoice, AnythingElseSaysWhatItTakes) {
   EXPECT_FALSE(parse_robot_choice("stage", error));
   EXPECT_EQ(error, "--robot takes sim, ros or ros:NAMESPACE (as ros:robot_0), not 'stage'");
   EXPECT_FALSE(parse_robot_choice("ros:1robot", error));
-  EXPECT_EQ(error, "'1robot' is not a ROS namespace: letters, digits, _ and /, not beginning with a digit");
+  EXPECT_EQ(error, "'1robot' is not a ROS namespace: letters, digits, _ and /, each part beginning with a letter");
   EXPECT_FALSE(parse_robot_choice("ros:a b", error));
+  EXPECT_FALSE(parse_robot_choice("ros:_x", error));         // roscpp refuses it: no exception later
+  EXPECT_FALSE(parse_robot_choice("ros:fleet/_x", error));
+  EXPECT_TRUE(parse_robot_choice("ros:/fleet/robot_10", error)) << error;
 }
 
 TEST(Backend, TheSimulatedOneIsTheWorldsFirstRobotWithItsMapAndThings) {

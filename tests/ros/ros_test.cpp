@@ -233,13 +233,17 @@ TEST_F(OverRos, NoRobotOnTheTopicsSaysWhichTopic) {
   EXPECT_NE(r.err.find("no odometry on /robot_7/odom within 5 s"), std::string::npos) << r.err;
 }
 
-// The server ends after 15 simulated seconds (3 s of wall time): its odometry stops, and so does /clock.
+// The server ends after 15 simulated seconds (3 s of wall time): its odometry stops, and
+// so does /clock. Playback turns until then, and ends with the error some ticks after.
 TEST_F(OverRos, StaleSensorDataEndPlaybackAndSayWhich) {
   serve(kHall, "15");
   spit(dir_ / "far.task", "task far { turn_left until turnedBy(3600) }\n");
   Ran r = spbd("run far.task --robot ros --world '" + kHall + "'");
   EXPECT_EQ(r.status, 1) << r.out << r.err;
-  EXPECT_NE(r.out.find("error: sensor data stale: no /odom for 0.5 s"), std::string::npos) << r.out << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"(\s([0-9.]+)\s+\([^)]*\)\s+error: sensor data stale: no /odom for)")))
+      << r.out << r.err;
+  EXPECT_GT(std::stod(m[1].str()), 8.0) << "it should have turned for a while first:\n" << r.out;
 }
 
 }  // namespace

@@ -6,10 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace spbd::tests {
@@ -44,8 +46,15 @@ class Child {
     ended(st);
     return status_;
   }
-  // Waits for the child to end by itself.
-  int wait() { return stop(0); }
+  // Waits for the child to end by itself, for `seconds` at most, then kills it (SIGKILL):
+  // a test never hangs on a child.
+  int wait(double seconds = 90) {
+    auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (running())
+      if (std::chrono::steady_clock::now() > until) return stop(SIGKILL);
+      else std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return status_;
+  }
   bool running() {
     int st = 0;
     if (pid_ <= 0) return false;

@@ -1,13 +1,13 @@
 // RosRobot: a Robot over roscpp. Messages arrive on a callback queue of the robot's own,
-// taken in by sense() and wait() (so a frame is one consistent set); a thread of its own
-// republishes the held command at 10 Hz, so that a playback busy planning does not let the
-// driver's watchdog stop the robot, and a playback killed outright lets it.
+// taken in by sense() and wait() on the caller's thread (so a frame is one consistent
+// set); a thread of its own republishes a moving command at 10 Hz while the caller keeps
+// commanding, so that a playback busy planning does not let the driver's watchdog stop the
+// robot, and a playback that hangs or is killed outright does.
 #include "spbd/robot/ros_robot.h"
 
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
-#include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <rosgraph_msgs/Clock.h>
@@ -19,12 +19,21 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <mutex>
 #include <thread>
 
 namespace spbd::robot {
 
 namespace {
+
+using Wall = std::chrono::steady_clock;
+
+// A caller silent this long (wall seconds) is taken to have stopped commanding.
+constexpr double kCallerSilence = 0.5;
+// After stop(), zero is sent this many times more (a publish is only queued: one alone
+// may be lost when the publisher goes at once).
+constexpr int kZerosAfterStop = 3;
 
 double yaw_of(const geometry_msgs::Quaternion& q) {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
@@ -33,12 +42,28 @@ double yaw_of(const geometry_msgs::Quaternion& q) {
 Pose2D pose_of(const geometry_msgs::Pose& p) { return {p.position.x, p.position.y, yaw_of(p.orientation)}; }
 
 // The mount of the robot's first laser in its description (the scan's frame on the robot).
-Pose2D laser_mount(const RobotDescription& d) {
+const SensorDescription* first_laser(const RobotDescription& d) {
   for (const SensorDescription& s : d.sensors)
-    if (s.kind == SensorDescription::Kind::Laser) return s.mount;
-  return {};
+    if (s.kind == SensorDescription::Kind::Laser) return &s;
+  return nullptr;
 }
 
+// REP 117: -Inf is nearer than range_min, +Inf nothing within range_max, NaN (and a
+// reading below range_min, as some drivers send 0) no reading; spbd's scans say "nothing
+// hit" with range_max.
+float range_of(float r, float range_min, float range_max) {
+  if (std::isinf(r) && r < 0) return range_min;
+  if (!std::isfinite(r) || r < range_min || r > range_max) return range_max;
+  return r;
+}
+
+std::string seconds_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2g", v);
+  return buf;
+}
+
+double since(Wall::time_point t) { return std::chrono::duration<double>(Wall::now() - t).count(); }
 
 }  // namespace
 
@@ -56,16 +81,17 @@ std::optional<RosTopics> RosTopics::preset(const std::string& name) {
   return std::nullopt;
 }
 
-bool ros_init_once(const std::string& name, double timeout, std::string& error) {
+bool ros_init_once(const std::string& name, double timeout, std::string& error, const std::function<bool()>& cancelled) {
   static std::once_flag once;
   std::call_once(once, [&] {
     int argc = 0;
     ros::init(argc, nullptr, name,
               ros::init_options::NoSigintHandler | ros::init_options::AnonymousName | ros::init_options::NoRosout);
   });
-  auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  auto until = Wall::now() + std::chrono::duration<double>(timeout);
+  // Before any NodeHandle: without a master, advertise() would retry for ever.
   while (!ros::master::check()) {
-    if (std::chrono::steady_clock::now() > until) {
+    if (Wall::now() > until || (cancelled && cancelled())) {
       error = "no ROS master answers at " + ros::master::getURI() + " (is roscore running? ROS_MASTER_URI says where)";
       return false;
     }
@@ -81,69 +107,60 @@ class RosRobot::Impl {
     node.setCallbackQueue(&queue);
     ros::TransportHints fast = ros::TransportHints().tcpNoDelay();
     const RosTopics& t = o.topics;
+    clock = node.subscribe("/clock", 10, &Impl::on_clock, this, fast);
     cmd_vel = node.advertise<geometry_msgs::Twist>(t.cmd_vel, 1);
     odom = node.subscribe(t.odom, 5, &Impl::on_odom, this, fast);
-    if (!t.scan.empty()) scan = node.subscribe(t.scan, 2, &Impl::on_scan, this, fast);
+    if (wants_scan()) scan = node.subscribe(t.scan, 2, &Impl::on_scan, this, fast);
     if (!t.ground_truth.empty()) truth = node.subscribe(t.ground_truth, 5, &Impl::on_truth, this, fast);
     if (!t.fiducials.empty()) fiducials = node.subscribe(t.fiducials, 2, &Impl::on_fiducials, this, fast);
-    clock = node.subscribe("/clock", 10, &Impl::on_clock, this, fast);
-    frame.scans.clear();
   }
 
-  // ROS time: /clock's when one is published (a simulator's), else the wall clock's. Kept
-  // here rather than by roscpp, which reads /use_sim_time once, at start, and so would keep
-  // the wall clock's if spbd started before the simulator set it.
+  bool wants_scan() const { return !options.topics.scan.empty() && first_laser(options.description); }
+
+  // ROS time: /clock's for a simulated robot, the wall clock's for a real one; which is
+  // settled once, when connecting, and never mixed (roscpp reads /use_sim_time only when
+  // it starts, and spbd may start before the simulator sets it).
   ros::Time now() const {
     std::lock_guard lock(frame_mutex);
-    return heard_clock ? clock_at : ros::Time::now();
+    return simulated ? clock_at : ros::Time(ros::WallTime::now().toSec());
   }
+
   void on_clock(const rosgraph_msgs::Clock::ConstPtr& m) {
     std::lock_guard lock(frame_mutex);
     clock_at = m->clock;
     heard_clock = true;
   }
-
   void on_odom(const nav_msgs::Odometry::ConstPtr& m) {
-    ros::Time at = m->header.stamp.isZero() ? now() : m->header.stamp;
     std::lock_guard lock(frame_mutex);
-    odom_at = at;
-    odom_wall = std::chrono::steady_clock::now();
+    odom_at = m->header.stamp;
+    odom_wall = Wall::now();
     frame.odometry = pose_of(m->pose.pose);
     frame.velocity = {m->twist.twist.linear.x, m->twist.twist.angular.z};
     heard_odom = true;
   }
   void on_truth(const nav_msgs::Odometry::ConstPtr& m) {
     std::lock_guard lock(frame_mutex);
+    truth_at = m->header.stamp;
     frame.true_pose = pose_of(m->pose.pose);
-  }
-
-  // The first frame has odometry, and the true pose and the laser if they come within a
-  // second of it: a frame without the true pose, then one with, would look like a jump.
-  bool first_frame_whole() {
-    std::lock_guard lock(frame_mutex);
-    if (!heard_odom) return false;
-    bool truth_due = !options.topics.ground_truth.empty() && !frame.true_pose;
-    bool scan_due = !options.topics.scan.empty() && !heard_scan;
-    return !(truth_due || scan_due) || std::chrono::steady_clock::now() - odom_wall > std::chrono::seconds(1);
   }
   void on_scan(const sensor_msgs::LaserScan::ConstPtr& m) {
     RangeScan s;
     s.sensor = "laser";
-    s.mount = laser_mount(options.description);
+    s.mount = first_laser(options.description)->mount;
     s.angle_min = m->angle_min;
     s.angle_increment = m->angle_increment;
     s.range_min = m->range_min;
     s.range_max = m->range_max;
     s.ranges.reserve(m->ranges.size());
-    for (float r : m->ranges) s.ranges.push_back(std::isfinite(r) && r <= m->range_max ? r : m->range_max);
-    ros::Time at = m->header.stamp.isZero() ? now() : m->header.stamp;
+    for (float r : m->ranges) s.ranges.push_back(range_of(r, m->range_min, m->range_max));
     std::lock_guard lock(frame_mutex);
-    scan_at = at;
+    scan_at = m->header.stamp;
     heard_scan = true;
     frame.scans.assign(1, std::move(s));
   }
   void on_fiducials(const spbd_msgs::FiducialArray::ConstPtr& m) {
     std::lock_guard lock(frame_mutex);
+    fiducials_at = m->header.stamp;
     frame.fiducials.clear();
     for (const auto& f : m->fiducials) frame.fiducials.push_back({f.id, f.range, f.bearing});
   }
@@ -151,34 +168,57 @@ class RosRobot::Impl {
   // The messages that have come, then the frame they make.
   SensorFrame take_in() {
     queue.callAvailable();
-    std::string fault = fault_now();
+    ros::Time t = now();
     std::lock_guard lock(frame_mutex);
     frame.time = heard_odom ? (odom_at - begun).toSec() : 0;
-    frame.fault = fault;
+    frame.fault = fault_at(t);
+    if (!frame.fiducials.empty() && (t - fiducials_at).toSec() > options.stale_after) frame.fiducials.clear();
     return frame;
   }
 
-  std::string fault_now() const {
-    if (!ros::ok()) return "the ROS connection is down (the master is gone, or ROS was shut down)";
-    ros::Time t = now();
-    std::lock_guard lock(frame_mutex);
+  // Why the data cannot be trusted at ROS time `t`, if they cannot (frame_mutex held).
+  std::string fault_at(const ros::Time& t) const {
     auto stale = [&](const ros::Time& at) { return (t - at).toSec() > options.stale_after; };
     // A /clock that stopped stops ROS time too: odometry silent for a second of wall time
     // more than the limit is stale whatever the clock says.
-    auto wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - odom_wall).count();
-    if (!heard_odom || stale(odom_at) || wall > options.stale_after + 1)
-      return "sensor data stale: no " + odom.getTopic() + " for " +
-             number(options.stale_after) + " s";
-    if (heard_scan && stale(scan_at))
-      return "sensor data stale: no " + scan.getTopic() + " for " +
-             number(options.stale_after) + " s";
+    double silent = since(odom_wall);
+    if (stale(odom_at) || silent > options.stale_after + 1) {
+      if (!ros::master::check()) return "the ROS master at " + ros::master::getURI() + " does not answer";
+      double quiet = std::max(stale(odom_at) ? (t - odom_at).toSec() : 0.0, silent);
+      return "sensor data stale: no " + odom.getTopic() + " for " + seconds_text(quiet) + " s";
+    }
+    if (wants_scan() && stale(scan_at)) return "sensor data stale: no " + scan.getTopic() + " for " + seconds_text((t - scan_at).toSec()) + " s";
+    if (frame.true_pose && stale(truth_at))
+      return "sensor data stale: no " + truth.getTopic() + " for " + seconds_text((t - truth_at).toSec()) + " s";
     return "";
   }
 
-  static std::string number(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
+  // Whether the first frame is whole: odometry (and /clock for a simulated robot), the
+  // laser when the robot has one, and the true pose if it comes within a second of the
+  // odometry (a frame without it, then one with, would look like a jump).
+  bool first_frame_whole() {
+    std::lock_guard lock(frame_mutex);
+    if (!heard_odom || (simulated && !heard_clock) || (wants_scan() && !heard_scan)) return false;
+    return frame.true_pose || options.topics.ground_truth.empty() || since(odom_wall) > 1;
+  }
+
+  // What is still missing after the time allowed for connecting.
+  std::string missing() const {
+    std::lock_guard lock(frame_mutex);
+    std::string hint = ": is the robot's driver running, and are its topics named so (--robot ros:NAMESPACE)?";
+    std::string within = " within " + seconds_text(options.connect_timeout) + " s";
+    if (!heard_odom) return "no odometry on " + odom.getTopic() + within + hint;
+    if (simulated && !heard_clock) return "its odometry is in simulated time, but nothing publishes /clock" + within;
+    return "no laser scan on " + scan.getTopic() + within + hint;
+  }
+
+  // A robot whose odometry is stamped far from the wall clock (or whose master says
+  // /use_sim_time) is simulated: its time is /clock's.
+  void settle_clock() {
+    bool sim_time = false;
+    ros::param::get("/use_sim_time", sim_time);
+    std::lock_guard lock(frame_mutex);
+    simulated = sim_time || std::abs(odom_at.toSec() - ros::WallTime::now().toSec()) > 86400;
   }
 
   void publish(Velocity v) {
@@ -188,14 +228,32 @@ class RosRobot::Impl {
     cmd_vel.publish(t);
   }
 
-  // Republishes the held command until told to end (wall time: a paused /clock must not
-  // silence it, nor must a playback that is thinking).
+  void command(Velocity v) {
+    std::lock_guard lock(mutex);
+    held = v;
+    commanded = Wall::now();
+    zeros_due = v.linear == 0 && v.angular == 0 ? kZerosAfterStop : 0;
+    publish(v);
+  }
+
+  // Republishes a moving command while the caller keeps commanding, then a few zeros
+  // (wall time: a paused /clock must not silence it, nor a playback that is thinking).
   void republish() {
     std::unique_lock lock(mutex);
     auto period = std::chrono::duration<double>(1.0 / options.republish_hz);
     while (!ending) {
       woken.wait_for(lock, period, [this] { return ending.load(); });
-      if (!ending) publish(held);
+      if (ending) break;
+      bool moving = held.linear != 0 || held.angular != 0;
+      if (moving && since(commanded) > kCallerSilence) {  // the caller hangs: the robot stops
+        held = {}, zeros_due = kZerosAfterStop, moving = false;
+      }
+      if (moving) {
+        publish(held);
+      } else if (zeros_due > 0) {
+        --zeros_due;
+        publish({});
+      }
     }
   }
 
@@ -203,46 +261,55 @@ class RosRobot::Impl {
   ros::NodeHandle node;
   ros::CallbackQueue queue;
   ros::Publisher cmd_vel;
-  ros::Subscriber odom, scan, truth, fiducials, clock;
-  ros::Time begun, odom_at, scan_at, clock_at;
-  bool heard_clock = false;
-  std::chrono::steady_clock::time_point odom_wall;
-  bool heard_odom = false, heard_scan = false;
+  ros::Subscriber clock, odom, scan, truth, fiducials;
+
+  mutable std::mutex frame_mutex;  // what the callbacks write, read for display too
+  bool simulated = false, heard_clock = false, heard_odom = false, heard_scan = false;
+  ros::Time begun, clock_at, odom_at, scan_at, truth_at, fiducials_at;
+  Wall::time_point odom_wall;
   SensorFrame frame;
 
-  mutable std::mutex frame_mutex;  // the frame: written by callbacks, read for display
-  std::mutex mutex;                // the held command
+  std::mutex mutex;  // the held command
   std::condition_variable woken;
   std::atomic<bool> ending{false};
   Velocity held;
+  Wall::time_point commanded;
+  int zeros_due = 0;
   std::thread republisher;
 };
 
 std::unique_ptr<RosRobot> RosRobot::connect(const RosRobotOptions& options, std::string& error) {
-  if (!ros_init_once("spbd", options.connect_timeout, error)) return nullptr;
-  auto impl = std::make_unique<Impl>(options);
-  auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.connect_timeout);
-  while (!impl->first_frame_whole()) {
-    impl->queue.callAvailable(ros::WallDuration(0.01));
-    if (std::chrono::steady_clock::now() > until || !ros::ok()) {
-      error = "no odometry on " + impl->odom.getTopic() + " within " + Impl::number(options.connect_timeout) +
-              " s: is the robot's driver running, and are its topics named so (--robot ros:NAMESPACE)?";
-      return nullptr;
+  if (!ros_init_once("spbd", options.connect_timeout, error, options.cancelled)) return nullptr;
+  try {
+    auto impl = std::make_unique<Impl>(options);
+    auto until = Wall::now() + std::chrono::duration<double>(options.connect_timeout);
+    bool settled = false;
+    while (!settled || !impl->first_frame_whole()) {
+      impl->queue.callAvailable(ros::WallDuration(0.01));
+      if (!settled && impl->heard_odom) impl->settle_clock(), settled = true;
+      if (options.cancelled && options.cancelled()) return error = "cancelled while connecting", nullptr;
+      if (Wall::now() > until || !ros::ok()) return error = impl->missing(), nullptr;
     }
+    impl->begun = impl->odom_at;
+    impl->commanded = Wall::now();
+    impl->republisher = std::thread([p = impl.get()] { p->republish(); });
+    return std::unique_ptr<RosRobot>(new RosRobot(std::move(impl)));
+  } catch (const ros::Exception& e) {
+    error = e.what();
+    return nullptr;
   }
-  impl->begun = impl->odom_at;
-  impl->republisher = std::thread([p = impl.get()] { p->republish(); });
-  return std::unique_ptr<RosRobot>(new RosRobot(std::move(impl)));
 }
 
 RosRobot::RosRobot(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
+// Zero, and zero again for a few tenths of a second: a publish is only queued, and the
+// last one would be lost with the publisher.
 RosRobot::~RosRobot() {
   stop();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   impl_->ending = true;
   impl_->woken.notify_all();
   if (impl_->republisher.joinable()) impl_->republisher.join();
-  impl_->publish({0, 0});
 }
 
 const RobotDescription& RosRobot::description() const { return impl_->options.description; }
@@ -259,11 +326,7 @@ void RosRobot::act(Velocity v) {
   const MotionLimits& l = impl_->options.description.limits;
   v.linear = std::clamp(v.linear, -l.max_linear, l.max_linear);
   v.angular = std::clamp(v.angular, -l.max_angular, l.max_angular);
-  {
-    std::lock_guard lock(impl_->mutex);
-    impl_->held = v;
-  }
-  impl_->publish(v);
+  impl_->command(v);
 }
 
 void RosRobot::stop() { act({0, 0}); }
@@ -272,9 +335,8 @@ void RosRobot::stop() { act({0, 0}); }
 // too, so that a /clock that stops cannot hang playback (sense() then says it is stale).
 void RosRobot::wait(double seconds) {
   ros::Time until = impl_->now() + ros::Duration(seconds);
-  auto wall_until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds + impl_->options.stale_after);
-  while (ros::ok() && impl_->now() < until && std::chrono::steady_clock::now() < wall_until)
-    impl_->queue.callAvailable(ros::WallDuration(0.001));
+  auto wall_until = Wall::now() + std::chrono::duration<double>(seconds + impl_->options.stale_after);
+  while (ros::ok() && impl_->now() < until && Wall::now() < wall_until) impl_->queue.callAvailable(ros::WallDuration(0.001));
 }
 
 double RosRobot::time() const { return (impl_->now() - impl_->begun).toSec(); }

@@ -2,7 +2,7 @@
 // says of its map and its things. The robot's description (footprint, limits, sensor
 // mounts) is that of the world's robot of the same number (robot_1: the second), or its
 // first; with no world, a Pioneer 2-DX's.
-#include <cctype>
+#include <charconv>
 
 #include "session/backend_impl.h"
 #include "spbd/perception/world_objects.h"
@@ -33,7 +33,9 @@ class RosBackend final : public Backend {
   robot::SensorFrame frame() const override { return robot_->latest(); }
   const world::World* world() const override { return world_ ? &*world_ : nullptr; }
   // A real room's things are where the world file puts them: moving ones are not tracked.
-  robot::Pose2D object_pose(size_t index) const override { return world_->objects.at(index).pose; }
+  robot::Pose2D object_pose(size_t index) const override {
+    return world_ && index < world_->objects.size() ? world_->objects[index].pose : robot::Pose2D{};
+  }
   std::string label() const override { return robot_->label(); }
 
  private:
@@ -48,9 +50,10 @@ std::optional<size_t> robot_number(const std::string& ns) {
   size_t slash = ns.find_last_of('/');
   std::string last = slash == std::string::npos ? ns : ns.substr(slash + 1);
   if (last.rfind("robot_", 0) != 0 || last.size() == 6) return std::nullopt;
-  for (size_t i = 6; i < last.size(); ++i)
-    if (!std::isdigit(static_cast<unsigned char>(last[i]))) return std::nullopt;
-  return std::stoul(last.substr(6));
+  size_t n = 0;
+  auto [end, error] = std::from_chars(last.data() + 6, last.data() + last.size(), n);
+  if (error != std::errc() || end != last.data() + last.size()) return std::nullopt;
+  return n;
 }
 
 // A Pioneer 2-DX as Stage's pioneer.inc describes it, for a robot of no world.
@@ -81,6 +84,7 @@ std::unique_ptr<Backend> open_ros_backend(const BackendOptions& o, std::string& 
   robot::RosRobotOptions ro;
   ro.ns = o.robot.ros_namespace;
   ro.stale_after = o.sensor_timeout;
+  ro.cancelled = o.cancelled;
   ro.description = pioneer();
   if (w && !w->robots.empty()) {
     size_t k = robot_number(ro.ns).value_or(0);

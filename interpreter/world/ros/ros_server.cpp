@@ -14,6 +14,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
 #include <spbd_msgs/FiducialArray.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <chrono>
@@ -84,6 +85,7 @@ struct ServedRobot {
   ros::Subscriber cmd_vel;
   robot::Velocity command;
   double heard_at = -1;  // simulated time of its last cmd_vel; -1: none yet
+  std::chrono::steady_clock::time_point heard_wall;
   bool fresh = false;    // a cmd_vel came since the last step
 };
 
@@ -96,7 +98,13 @@ class Server {
     bool several = sim.robot_count() > 1;
     robots_.resize(sim.robot_count());
     for (size_t i = 0; i < robots_.size(); ++i) serve_robot(i, several ? "robot_" + std::to_string(i) + "/" : "");
-    map_.publish(map_msg(map_of(sim.world()), ros::Time(std::max(sim.time(), 1e-3))));
+    ros::Time at(std::max(sim.time(), 1e-3));
+    map_.publish(map_msg(map_of(sim.world()), at));
+    // The simulator's odometry is in the world's frame, drift aside: map -> odom is the
+    // identity, so that RViz places the map under the robots.
+    std::vector<geometry_msgs::TransformStamped> placed;
+    for (const ServedRobot& r : robots_) placed.push_back(transform(at, "map", r.prefix + "odom", {}));
+    static_tf_.sendTransform(placed);
   }
 
   // Steps until stopped; every robot stands still at the end.
@@ -134,11 +142,16 @@ class Server {
         ros::VoidConstPtr(), fast);
   }
 
-  // Each robot's latest command; one silent for longer than the watchdog is stopped.
+  // Each robot's latest command; one silent for longer than the watchdog is stopped. The
+  // watchdog counts simulated time, as stage_ros's does, but never less than a quarter of a
+  // second of wall time: faster than real time, a client republishing at 10 Hz of wall
+  // time would otherwise be stopped between two of its commands.
   void command_robots() {
+    auto now = std::chrono::steady_clock::now();
     for (ServedRobot& r : robots_) {
-      if (r.fresh) r.heard_at = sim_.time(), r.fresh = false;
-      bool quiet = r.heard_at < 0 || sim_.time() - r.heard_at > options_.watchdog + 1e-9;
+      if (r.fresh) r.heard_at = sim_.time(), r.heard_wall = now, r.fresh = false;
+      bool quiet = r.heard_at < 0 || (sim_.time() - r.heard_at > options_.watchdog + 1e-9 &&
+                                      now - r.heard_wall > std::chrono::milliseconds(250));
       sim_.robot(r.index).act(quiet ? robot::Velocity{} : r.command);
     }
   }
@@ -204,6 +217,7 @@ class Server {
   ros::Publisher clock_, map_;
   std::vector<ServedRobot> robots_;
   tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
 };
 
 }  // namespace

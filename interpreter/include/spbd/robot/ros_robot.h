@@ -2,10 +2,14 @@
 // geometry_msgs/Twist on cmd_vel, republished at 10 Hz while the command holds (drivers
 // stop a robot whose commands go quiet); sense() gives the latest nav_msgs/Odometry,
 // sensor_msgs/LaserScan, ground-truth pose and fiducials received; wait() sleeps in ROS
-// time (/clock when the master's /use_sim_time is set). Zero velocity is published on
-// stop(), on every end of playback and in the destructor. No ROS header is needed to use it.
+// time (/clock's when the robot is simulated). A command is republished only while its
+// caller keeps commanding (act() within the last half second of wall time): a caller that
+// hangs falls silent, and the driver's watchdog stops the robot. Zero velocity is
+// published on stop(), on every end of playback and in the destructor. No ROS header is
+// needed to use it; in a build without ROS, connect() says so.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,9 +35,12 @@ struct RosRobotOptions {
   std::string ns;                 // "robot_0": its topics are robot_0/cmd_vel, ...; "": the node's own
   RosTopics topics;
   RobotDescription description;   // footprint, limits and sensors (a world's robot, or a Pioneer's)
-  double stale_after = 0.5;       // seconds of ROS time without odometry (or a laser that was heard) before sense() says so
+  // Seconds of ROS time without odometry, laser (when the description has one) or a true
+  // pose (once heard) before sense() says the data are stale.
+  double stale_after = 0.5;
   double republish_hz = 10;       // cmd_vel while a command holds
-  double connect_timeout = 5;     // wall seconds to wait for the master, then for the first odometry
+  double connect_timeout = 5;     // wall seconds to wait for the master, then for the first data
+  std::function<bool()> cancelled;  // polled while connecting (Ctrl-C); true: give up
 };
 
 class RosRobot final : public Robot {
@@ -65,6 +72,7 @@ class RosRobot final : public Robot {
 // Initialises roscpp in this process once (node `name`, anonymous, no SIGINT handler:
 // spbd handles its signals itself); later calls do nothing. False, with `error`, when
 // the master does not answer within `timeout` wall seconds.
-bool ros_init_once(const std::string& name, double timeout, std::string& error);
+bool ros_init_once(const std::string& name, double timeout, std::string& error,
+                   const std::function<bool()>& cancelled = {});
 
 }  // namespace spbd::robot

@@ -5,6 +5,8 @@
 // program) opens its robot through open_backend(), so `--robot` means the same everywhere.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,6 +43,7 @@ struct BackendOptions {
   uint64_t seed = 1;                   // all the simulator's randomness
   // ros: seconds without odometry or laser data before playback stops (and the robot with it)
   double sensor_timeout = 0.5;
+  std::function<bool()> cancelled;     // polled while connecting to a robot (Ctrl-C): true gives up
 };
 
 class Backend {

@@ -2,7 +2,8 @@
 // robot as stage_ros offers it, so that ROS nodes, RViz and scripts made for Stage work
 // unchanged: cmd_vel in; odom, base_pose_ground_truth, base_scan and fiducials
 // (spbd_msgs/FiducialArray) out; TF odom -> base_footprint -> base_link -> base_laser_link;
-// /clock, with /use_sim_time set; a latched /map as map_server publishes it. With several
+// /clock, with /use_sim_time set; a latched /map as map_server publishes it, and map ->
+// odom (the identity: the simulator's odometry is in the world's frame) as a static transform. With several
 // robots, each in robot_N/ (its frames robot_N/odom, ...), N its order in the world file.
 #pragma once
 
@@ -15,7 +16,9 @@ namespace spbd::world {
 
 struct RosServeOptions {
   double rate = 1;         // simulated seconds per wall second; 0: as fast as it goes
-  double watchdog = 0.2;   // simulated seconds without cmd_vel before a robot is stopped (stage_ros's)
+  // Simulated seconds without cmd_vel before a robot is stopped (stage_ros's 0.2), and at
+  // least 0.25 s of wall time, for clients that republish at 10 Hz while it runs faster.
+  double watchdog = 0.2;
   double max_time = 0;     // simulated seconds, then it ends; 0: until stopped
   double connect_timeout = 5;  // wall seconds to wait for the master
 };
