@@ -24,7 +24,8 @@ constexpr int kExitFailed = 4;
 constexpr size_t kMaxInputBytes = size_t{256} << 20;
 
 struct RecordOptions {
-  std::string world, robot = "sim", waypoints, drive, velocity_log, out;
+  std::string world, robot = "sim", waypoints, drive, velocity_log, rosbag, out;
+  robot::BagTopics bag_topics;
   std::vector<std::string> models;
   std::vector<double> start;
   std::vector<double> going, turning;  // the classifier's thresholds, entering and leaving; empty: its defaults
@@ -48,7 +49,7 @@ struct StepOptions {
 std::unique_ptr<demo::Driver> make_driver(const RecordOptions& o, session::Backend& backend) {
   int given = !o.waypoints.empty() + !o.drive.empty() + !o.velocity_log.empty();
   if (given != 1)
-    return std::cerr << "spbd demo record: give one of --waypoints, --drive or --velocity-log\n", nullptr;
+    return std::cerr << "spbd demo record: give one of --waypoints, --drive, --velocity-log or --rosbag\n", nullptr;
   std::vector<syntax::Diagnostic> ds;
   if (!o.waypoints.empty()) {
     auto points = demo::parse_waypoints(o.waypoints, ds);
@@ -103,18 +104,44 @@ int exit_status(demo::Recorder::Ending ending) {
   }
 }
 
+// The robot and its driver: a bag's (--rosbag: its commands drive the recorder, its frames
+// are what the robot sensed), or the robot --robot names with the driver the options ask for.
+struct Demonstrated {
+  std::unique_ptr<session::Backend> backend;
+  std::unique_ptr<demo::Driver> driver;
+  int status = kExitOk;
+};
+
+Demonstrated robot_and_driver(const RecordOptions& o) {
+  Demonstrated d;
+  if (!o.rosbag.empty()) {
+    if (!o.waypoints.empty() || !o.drive.empty() || !o.velocity_log.empty() || o.robot != "sim")
+      return std::cerr << "spbd demo record: --rosbag is the whole demonstration: no --waypoints, --drive, "
+                          "--velocity-log or --robot with it\n", d.status = kExitUsage, std::move(d);
+    std::string error;
+    auto bag = session::open_bag(o.rosbag, o.bag_topics, o.world, error);
+    if (!bag) return std::cerr << "spbd demo record: " << error, d.status = kExitDiagnostics, std::move(d);
+    d.backend = std::move(bag->backend);
+    d.driver = demo::drive_by_log(std::move(bag->commands));
+    return d;
+  }
+  std::optional<session::BackendOptions> wanted = backend_options("demo record", {o.robot, o.world, o.start, o.seed});
+  if (!wanted) return d.status = kExitUsage, std::move(d);
+  if (!(d.backend = open_robot(*wanted))) return d.status = kExitDiagnostics, std::move(d);
+  if (!(d.driver = make_driver(o, *d.backend))) d.status = kExitUsage;
+  return d;
+}
+
 int record(const RecordOptions& o) {
   std::optional<demo::ClassifierOptions> classifier = classifier_of(o);
   if (!classifier) return kExitUsage;
   std::optional<perception::Perception> perception = load_perception(o.models);
   if (!perception) return kExitDiagnostics;
   stop_on_signals();
-  std::optional<session::BackendOptions> wanted = backend_options("demo record", {o.robot, o.world, o.start, o.seed});
-  if (!wanted) return kExitUsage;
-  std::unique_ptr<session::Backend> backend = open_robot(*wanted);
-  if (!backend) return kExitDiagnostics;
-  std::unique_ptr<demo::Driver> driver = make_driver(o, *backend);
-  if (!driver) return kExitUsage;
+  Demonstrated d = robot_and_driver(o);
+  if (d.status != kExitOk) return d.status;
+  std::unique_ptr<session::Backend>& backend = d.backend;
+  std::unique_ptr<demo::Driver>& driver = d.driver;
   demo::RecordingWriter writer(o.out);
   if (!writer.error().empty()) return std::cerr << "spbd demo record: " << writer.error() << "\n", kExitUsage;
 
@@ -222,6 +249,14 @@ void add_record(CLI::App& demo, std::shared_ptr<RecordOptions> o) {
   cmd->add_option("--waypoints", o->waypoints, "\"x,y x,y ...\": drive to each place in turn (metres), through goto");
   cmd->add_option("--drive", o->drive, "a drive script: lines 'STATE SECONDS', e.g. 'forward 2.5'");
   cmd->add_option("--velocity-log", o->velocity_log, "a velocity log: lines 't linear angular' (s, m/s, rad/s)");
+  cmd->add_option("--rosbag", o->rosbag,
+                  "a ROS bag of a demonstration on a robot: its cmd_vel drives the recording, its own sensor data "
+                  "give the predicates (with --world: the room's map and things)");
+  cmd->add_option("--cmd-vel", o->bag_topics.cmd_vel, "the bag's velocity commands (default /cmd_vel)");
+  cmd->add_option("--odom", o->bag_topics.odom, "the bag's odometry (default /odom)");
+  cmd->add_option("--scan", o->bag_topics.scan, "the bag's laser (default /base_scan)");
+  cmd->add_option("--truth", o->bag_topics.ground_truth, "the bag's true pose (default /base_pose_ground_truth)");
+  cmd->add_option("--fiducials", o->bag_topics.fiducials, "the bag's spbd_msgs/FiducialArray (default /fiducials)");
   cmd->add_option("--start", o->start, "x,y,a: where the robot starts on a map (metres, degrees)")->delimiter(',')->expected(3);
   cmd->add_option("--models", o->models, "a Lua file of predicate models; repeatable")
       ->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

@@ -93,6 +93,13 @@ std::unique_ptr<Backend> open_backend(const BackendOptions& o, std::string& erro
 #ifndef SPBD_WITH_ROS
 bool has_ros() { return false; }
 
+std::optional<BagDemonstration> open_bag(const std::string&, const robot::BagTopics&, const std::string&,
+                                         std::string& error) {
+  error = "--rosbag: this spbd was built without ROS (configure with -DSPBD_ROS=ON, with Debian's ROS packages: "
+          "./setup.sh installs them)\n";
+  return std::nullopt;
+}
+
 std::unique_ptr<Backend> open_ros_backend(const BackendOptions&, std::string& error) {
   error = "--robot " + std::string("ros") +
           ": this spbd was built without ROS (configure with -DSPBD_ROS=ON, with Debian's ROS packages: ./setup.sh "

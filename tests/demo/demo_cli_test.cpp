@@ -51,7 +51,7 @@ class DemoCli : public testing::Test {
 TEST_F(DemoCli, RecordTakesExactlyOneWayToDrive) {
   Outcome none = record("");
   EXPECT_EQ(none.status, 2);
-  EXPECT_EQ(none.err, "spbd demo record: give one of --waypoints, --drive or --velocity-log\n");
+  EXPECT_EQ(none.err, "spbd demo record: give one of --waypoints, --drive, --velocity-log or --rosbag\n");
   spit(dir_ / "d.txt", "forward 1\n");
   Outcome two = record("--waypoints 1,1 --drive d.txt");
   EXPECT_EQ(two.status, 2);

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -76,7 +77,7 @@ class OverRos : public testing::Test {
   void TearDown() override {
     server_.reset();
     master_.reset();
-    fs::remove_all(dir_);
+    if (!getenv("SPBD_KEEP")) fs::remove_all(dir_);
   }
 
   void serve(const std::string& world, const std::string& extra = "") {
@@ -214,6 +215,77 @@ TEST_F(OverRos, AKilledPlaybackLeavesTheRobotStillWithinTheWatchdog) {
   EXPECT_EQ(run.stop(SIGKILL), 128 + SIGKILL);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // 2.5 s simulated
   EXPECT_EQ(turning_speed(dir_), 0.0);
+}
+
+// A compiled task's motions: "forward movedBy" and its amount, in the text's units.
+struct Motion {
+  std::string what;
+  double amount = 0;
+};
+
+std::vector<Motion> motions_of(const std::string& task) {
+  std::vector<Motion> out;
+  std::smatch m;
+  for (const std::string& line : lines_of(task))
+    if (std::regex_search(line, m, std::regex(R"(^\s+(\w+) until (\w+)\(([-0-9.]+)\))")))
+      out.push_back({m[1].str() + " " + m[2].str(), std::stod(m[3].str())});
+  return out;
+}
+
+// A demonstration on a ROS robot, kept by `rosbag record` (ROS's own tool), becomes a
+// recording from the bag's own data, compiles to a task of the same motions, and plays back.
+TEST_F(OverRos, ARosbagDemonstrationBecomesATaskThatPlaysBack) {
+  serve(kHall);
+  Child bag({"/usr/bin/python3", "/usr/bin/rosbag", "record", "-O", (dir_ / "demo.bag").string(), "/cmd_vel", "/odom",
+             "/base_scan", "/base_pose_ground_truth", "/fiducials"},
+            dir_ / "bag.log");
+  auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  fs::path active = dir_ / "demo.bag.active";  // the bag while rosbag writes it
+  while (!fs::exists(active) && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // until rosbag records
+  ASSERT_TRUE(fs::exists(active)) << slurp(dir_ / "bag.log");
+  spit(dir_ / "drive.txt", "forward 2\nturn_left 3\nforward 1.5\n");
+  Ran live = spbd("demo record --robot ros --world '" + kHall + "' --drive drive.txt -o live.json");
+  ASSERT_EQ(live.status, 0) << live.out << live.err;
+  EXPECT_EQ(bag.stop(SIGINT), 0) << slurp(dir_ / "bag.log");  // rosbag closes the bag on SIGINT
+
+  Ran imported = spbd("demo record --rosbag demo.bag --world '" + kHall + "' -o bag.json");
+  ASSERT_EQ(imported.status, 0) << imported.out << imported.err;
+  EXPECT_NE(imported.out.find("(the velocity log ended)"), std::string::npos) << imported.out;
+  Ran compiled = spbd("demo compile bag.json --name from_bag -o from_bag.task");
+  ASSERT_EQ(compiled.status, 0) << compiled.err;
+  ASSERT_EQ(spbd("demo compile live.json --name live -o live.task").status, 0);
+  // The bag's data are the live recording's: the same motions, to within a tick of each.
+  std::vector<Motion> from_bag = motions_of(slurp(dir_ / "from_bag.task"));
+  std::vector<Motion> live_motions = motions_of(slurp(dir_ / "live.task"));
+  ASSERT_EQ(from_bag.size(), 3u) << slurp(dir_ / "from_bag.task");
+  ASSERT_EQ(live_motions.size(), 3u) << slurp(dir_ / "live.task");
+  const char* expected[] = {"forward movedBy", "turn_left turnedBy", "forward movedBy"};
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(from_bag[k].what, expected[k]) << slurp(dir_ / "from_bag.task");
+    EXPECT_EQ(live_motions[k].what, expected[k]);
+    EXPECT_NEAR(from_bag[k].amount, live_motions[k].amount, k == 1 ? 10 : 0.1)
+        << slurp(dir_ / "from_bag.task") << slurp(dir_ / "live.task");
+  }
+  EXPECT_NEAR(from_bag[0].amount, 0.5, 0.2);  // 2 s at 0.3 m/s, less the start
+  EXPECT_NEAR(from_bag[1].amount, 80, 15);    // 3 s at 0.5 rad/s, less the start
+  Ran played = spbd("run from_bag.task --world '" + kHall + "' --max-time 60");
+  EXPECT_EQ(played.status, 0) << played.out << played.err;
+  EXPECT_NE(played.out.find("completed"), std::string::npos) << played.out;
+}
+
+TEST_F(OverRos, ABagWithoutTheTopicSaysWhichTopicsItHas) {
+  spit(dir_ / "not.bag", "this is not a bag\n");
+  Ran r = spbd("demo record --rosbag not.bag -o r.json");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("spbd demo record: not.bag: not a ROS bag that can be read"), std::string::npos) << r.err;
+  int written = run_shell("cd '" + dir_.string() + "' && /usr/bin/python3 -c \"import rosbag; from geometry_msgs.msg import "
+                          "Twist; b = rosbag.Bag('t.bag', 'w'); import rospy; b.write('/cmd_vel', Twist(), "
+                          "rospy.Time(1)); b.close()\"");
+  ASSERT_EQ(written, 0);
+  r = spbd("demo record --rosbag t.bag -o r.json");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, "spbd demo record: t.bag: no odometry on /odom (the bag has /cmd_vel; --odom names another)\n");
 }
 
 TEST_F(OverRos, NoMasterIsAClearErrorNotAHang) {

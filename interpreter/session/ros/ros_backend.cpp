@@ -3,9 +3,11 @@
 // mounts) is that of the world's robot of the same number (robot_1: the second), or its
 // first; with no world, a Pioneer 2-DX's.
 #include <charconv>
+#include <cstdio>
 
 #include "session/backend_impl.h"
 #include "spbd/perception/world_objects.h"
+#include "spbd/robot/ros_bag.h"
 #include "spbd/robot/ros_robot.h"
 #include "spbd/world/loader.h"
 
@@ -71,9 +73,69 @@ robot::RobotDescription pioneer() {
   return d;
 }
 
+// A bag's robot: its frames at the time playback or the recorder has got to.
+class BagBackend final : public Backend {
+ public:
+  BagBackend(std::unique_ptr<robot::BagRobot> r, std::optional<world::World> w) : robot_(std::move(r)), world_(std::move(w)) {
+    if (!world_) return;
+    map_ = world::map_of(*world_);
+    objects_ = perception::objects_of(*world_);
+  }
+  robot::Robot& robot() override { return *robot_; }
+  const world::OccupancyGrid* map() const override { return world_ ? &map_ : nullptr; }
+  const std::vector<perception::WorldObject>& objects() const override { return objects_; }
+  double time() const override { return robot_->time(); }
+  robot::Pose2D pose() const override {
+    robot::SensorFrame f = robot_->latest();
+    return f.true_pose.value_or(f.odometry);
+  }
+  robot::SensorFrame frame() const override { return robot_->latest(); }
+  const world::World* world() const override { return world_ ? &*world_ : nullptr; }
+  robot::Pose2D object_pose(size_t index) const override {
+    return world_ && index < world_->objects.size() ? world_->objects[index].pose : robot::Pose2D{};
+  }
+  std::string label() const override { return "rosbag"; }
+
+ private:
+  std::unique_ptr<robot::BagRobot> robot_;
+  std::optional<world::World> world_;
+  world::OccupancyGrid map_;
+  std::vector<perception::WorldObject> objects_;
+};
+
+// The velocity log of a bag's commands: "t linear angular" lines, as --velocity-log takes.
+demo::VelocityLog log_of(const std::vector<robot::BagCommand>& commands) {
+  demo::VelocityLog log;
+  log.text = "# cmd_vel of a ROS bag: seconds since its first odometry, m/s, rad/s\n";
+  char line[96];
+  for (const robot::BagCommand& c : commands) {
+    log.samples.push_back({c.time, c.velocity});
+    std::snprintf(line, sizeof line, "%.3f %.4f %.4f\n", c.time, c.velocity.linear, c.velocity.angular);
+    log.text += line;
+  }
+  return log;
+}
+
 }  // namespace
 
 bool has_ros() { return true; }
+
+std::optional<BagDemonstration> open_bag(const std::string& path, const robot::BagTopics& topics,
+                                         const std::string& world, std::string& error) {
+  std::optional<world::World> w;
+  BackendOptions o;
+  o.world = world;
+  if (!world.empty() && !(w = load_backend_world(o, error))) return std::nullopt;
+  robot::RobotDescription d = w && !w->robots.empty() ? w->robots.front().description : pioneer();
+  std::string why;
+  std::unique_ptr<robot::BagRobot> r = robot::BagRobot::open(path, topics, d, why);
+  if (!r) return error += why + "\n", std::nullopt;
+  BagDemonstration b;
+  b.commands = log_of(r->commands());
+  b.duration = r->duration();
+  b.backend = std::make_unique<BagBackend>(std::move(r), std::move(w));
+  return b;
+}
 
 std::unique_ptr<Backend> open_ros_backend(const BackendOptions& o, std::string& error) {
   std::optional<world::World> w;

@@ -12,8 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "spbd/demo/recorder.h"
 #include "spbd/perception/perception.h"
 #include "spbd/robot/robot.h"
+#include "spbd/robot/ros_bag.h"
 #include "spbd/world/occupancy_grid.h"
 #include "spbd/world/world.h"
 
@@ -81,5 +83,17 @@ std::unique_ptr<Backend> open_backend(const BackendOptions& options, std::string
 
 // Whether this build has the ROS backend (CMake's SPBD_ROS).
 bool has_ros();
+
+// A demonstration recorded on a ROS robot and kept in a bag (`demo record --rosbag`): the
+// bag's robot as a backend (its frames the bag's own sensor data; the room's map and
+// things from `world`, optional), and the velocities it was commanded, as a velocity log
+// whose text the recording keeps.
+struct BagDemonstration {
+  std::unique_ptr<Backend> backend;
+  demo::VelocityLog commands;
+  double duration = 0;  // seconds of the bag from its first odometry
+};
+std::optional<BagDemonstration> open_bag(const std::string& path, const robot::BagTopics& topics,
+                                         const std::string& world, std::string& error);
 
 }  // namespace spbd::session
