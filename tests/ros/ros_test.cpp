@@ -15,7 +15,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <sstream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -103,14 +104,32 @@ class OverRos : public testing::Test {
   std::unique_ptr<Child> master_, server_;
 };
 
+// (No std::regex here: GCC 12 warns inside it under the sanitizers, and warnings are errors.)
+
+// A trace line "  12.30  (1.02, -0.50, 90)  where  text": its time, its pose's x, and what
+// follows the pose with its runs of spaces made one; nullopt for another line.
+struct TraceLine {
+  double time = 0, x = 0;
+  std::string event;
+};
+
+std::optional<TraceLine> trace_line(const std::string& line) {
+  std::istringstream in(line);
+  TraceLine t;
+  char open = 0;
+  if (!(in >> t.time >> open) || open != '(' || !(in >> t.x)) return std::nullopt;
+  size_t close = line.find(')');
+  if (close == std::string::npos) return std::nullopt;
+  std::istringstream rest(line.substr(close + 1));
+  for (std::string word; rest >> word;) t.event += (t.event.empty() ? "" : " ") + word;
+  return t;
+}
+
 // A trace's events without their times and poses: what happened, where in the text, in order.
 std::vector<std::string> events_of(const std::string& trace) {
   std::vector<std::string> out;
-  static const std::regex line(R"(^\s*[0-9.]+\s+\([^)]*\)\s+(.*)$)");
-  for (const std::string& l : lines_of(trace)) {
-    std::smatch m;
-    if (std::regex_match(l, m, line)) out.push_back(std::regex_replace(m[1].str(), std::regex(R"(\s+)"), " "));
-  }
+  for (const std::string& l : lines_of(trace))
+    if (auto t = trace_line(l)) out.push_back(t->event);
   return out;
 }
 
@@ -127,8 +146,8 @@ Golden golden(const std::string& name) {
   while (!g.args.empty() && (g.args.back() == '\n' || g.args.back() == ' ')) g.args.pop_back();
   std::string trace = slurp(fs::path(kSource) / "tests" / "runs" / (name + ".trace"));
   g.events = events_of(trace);
-  std::smatch m;
-  if (std::regex_search(trace, m, std::regex(R"(exit: (\d+))"))) g.status = std::stoi(m[1].str());
+  size_t exit = trace.find("exit: ");
+  if (exit != std::string::npos) g.status = std::stoi(trace.substr(exit + 6));
   return g;
 }
 
@@ -137,6 +156,7 @@ class PaperExperiment : public OverRos, public testing::WithParamInterface<const
 TEST_P(PaperExperiment, PlaysOverRosToItsOutcomeAndEventsInProcess) {
   serve(kHall);
   Golden g = golden(GetParam());
+  ASSERT_GE(g.events.size(), 3u) << "tests/runs/" << GetParam() << ".trace has no events";
   Ran r = spbd("run " + g.args + " --robot ros", kSource);
   EXPECT_EQ(r.status, g.status) << r.out << r.err << "\nthe server said:\n" << slurp(dir_ / "serve.log");
   EXPECT_EQ(events_of(r.out), g.events) << r.out << r.err;
@@ -149,6 +169,7 @@ class Chase : public OverRos, public testing::WithParamInterface<const char*> {}
 TEST_P(Chase, EndsOverRosAsInProcess) {
   serve(kHall);
   Golden g = golden(GetParam());
+  ASSERT_GE(g.events.size(), 3u) << "tests/runs/" << GetParam() << ".trace has no events";
   Ran r = spbd("run " + g.args + " --robot ros", kSource);
   EXPECT_EQ(r.status, g.status) << r.out << r.err;
   std::vector<std::string> got = events_of(r.out);
@@ -163,9 +184,8 @@ INSTANTIATE_TEST_SUITE_P(Runs, Chase, testing::Values("t03_naive_tracking", "t04
 
 // The x at which a run's last trace line leaves its robot: "  12.30  (1.02, -0.50, 90)  ...".
 double last_x(const std::string& trace) {
-  std::smatch m;
-  std::string last = lines_of(trace).empty() ? "" : lines_of(trace).back();
-  return std::regex_search(last, m, std::regex(R"(\((-?[0-9.]+), )")) ? std::stod(m[1].str()) : 1e9;
+  std::optional<TraceLine> last = lines_of(trace).empty() ? std::nullopt : trace_line(lines_of(trace).back());
+  return last ? last->x : 1e9;
 }
 
 // Two spbd processes, one robot each, one master: each drives at the other until it is
@@ -223,12 +243,17 @@ struct Motion {
   double amount = 0;
 };
 
+// "  forward until movedBy(0.55) @(...) ..." -> {"forward movedBy", 0.55}.
 std::vector<Motion> motions_of(const std::string& task) {
   std::vector<Motion> out;
-  std::smatch m;
-  for (const std::string& line : lines_of(task))
-    if (std::regex_search(line, m, std::regex(R"(^\s+(\w+) until (\w+)\(([-0-9.]+)\))")))
-      out.push_back({m[1].str() + " " + m[2].str(), std::stod(m[3].str())});
+  for (const std::string& line : lines_of(task)) {
+    std::istringstream in(line);
+    std::string state, until, guard;
+    if (!(in >> state >> until >> guard) || until != "until") continue;
+    size_t open = guard.find('(');
+    if (open == std::string::npos) continue;
+    out.push_back({state + " " + guard.substr(0, open), std::stod(guard.substr(open + 1))});
+  }
   return out;
 }
 
@@ -312,10 +337,11 @@ TEST_F(OverRos, StaleSensorDataEndPlaybackAndSayWhich) {
   spit(dir_ / "far.task", "task far { turn_left until turnedBy(3600) }\n");
   Ran r = spbd("run far.task --robot ros --world '" + kHall + "'");
   EXPECT_EQ(r.status, 1) << r.out << r.err;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"(\s([0-9.]+)\s+\([^)]*\)\s+error: sensor data stale: no /odom for)")))
-      << r.out << r.err;
-  EXPECT_GT(std::stod(m[1].str()), 8.0) << "it should have turned for a while first:\n" << r.out;
+  std::optional<TraceLine> stale;
+  for (const std::string& l : lines_of(r.out))
+    if (auto t = trace_line(l); t && t->event.rfind("error: sensor data stale: no /odom for", 0) == 0) stale = t;
+  ASSERT_TRUE(stale) << r.out << r.err;
+  EXPECT_GT(stale->time, 8.0) << "it should have turned for a while first:\n" << r.out;
 }
 
 }  // namespace
