@@ -6,8 +6,6 @@
 //   - the server's pace: simulated seconds of /clock per wall second, one Pioneer;
 //   - RosRobot's own cost per tick: the CPU time of sense() and act() on this thread.
 // Prints medians and percentiles; bench/README.md keeps the figures.
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -28,18 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-int free_port() {
-  int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t n = sizeof a;
-  ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &n);
-  ::close(s);
-  return ntohs(a.sin_port);
-}
 
 double thread_cpu_seconds() {
   timespec t{};
@@ -102,7 +88,7 @@ std::vector<double> tick_costs(spbd::robot::RosRobot& robot, int n) {
 int main() {
   fs::path home = fs::temp_directory_path() / ("spbd_bench_ros_" + std::to_string(::getpid()));
   fs::create_directories(home / "log");
-  int port = free_port();
+  int port = spbd::tests::free_port();
   ::setenv("ROS_MASTER_URI", ("http://127.0.0.1:" + std::to_string(port)).c_str(), 1);
   ::setenv("ROS_IP", "127.0.0.1", 1);
   ::setenv("ROS_HOME", home.c_str(), 1);

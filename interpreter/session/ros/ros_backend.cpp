@@ -15,10 +15,14 @@ namespace spbd::session {
 
 namespace {
 
-class RosBackend final : public Backend {
+// A robot that is not simulated (a ROS robot, a bag's), in a room that a world file
+// describes, or none: the map and things are the file's, and a real room's things are
+// where the file puts them (moving ones are not tracked).
+template <typename RobotKind>
+class RoomBackend final : public Backend {
  public:
-  RosBackend(std::unique_ptr<robot::RosRobot> r, std::optional<world::World> w)
-      : robot_(std::move(r)), world_(std::move(w)) {
+  RoomBackend(std::unique_ptr<RobotKind> r, std::optional<world::World> w, std::string label)
+      : robot_(std::move(r)), world_(std::move(w)), label_(std::move(label)) {
     if (!world_) return;
     map_ = world::map_of(*world_);
     objects_ = perception::objects_of(*world_);
@@ -34,17 +38,17 @@ class RosBackend final : public Backend {
   }
   robot::SensorFrame frame() const override { return robot_->latest(); }
   const world::World* world() const override { return world_ ? &*world_ : nullptr; }
-  // A real room's things are where the world file puts them: moving ones are not tracked.
   robot::Pose2D object_pose(size_t index) const override {
     return world_ && index < world_->objects.size() ? world_->objects[index].pose : robot::Pose2D{};
   }
-  std::string label() const override { return robot_->label(); }
+  std::string label() const override { return label_; }
 
  private:
-  std::unique_ptr<robot::RosRobot> robot_;
+  std::unique_ptr<RobotKind> robot_;
   std::optional<world::World> world_;
   world::OccupancyGrid map_;
   std::vector<perception::WorldObject> objects_;
+  std::string label_;
 };
 
 // "robot_3" -> 3: the stage_ros name of the world's fourth robot.
@@ -72,36 +76,6 @@ robot::RobotDescription pioneer() {
   d.sensors.push_back(laser);
   return d;
 }
-
-// A bag's robot: its frames at the time playback or the recorder has got to.
-class BagBackend final : public Backend {
- public:
-  BagBackend(std::unique_ptr<robot::BagRobot> r, std::optional<world::World> w) : robot_(std::move(r)), world_(std::move(w)) {
-    if (!world_) return;
-    map_ = world::map_of(*world_);
-    objects_ = perception::objects_of(*world_);
-  }
-  robot::Robot& robot() override { return *robot_; }
-  const world::OccupancyGrid* map() const override { return world_ ? &map_ : nullptr; }
-  const std::vector<perception::WorldObject>& objects() const override { return objects_; }
-  double time() const override { return robot_->time(); }
-  robot::Pose2D pose() const override {
-    robot::SensorFrame f = robot_->latest();
-    return f.true_pose.value_or(f.odometry);
-  }
-  robot::SensorFrame frame() const override { return robot_->latest(); }
-  const world::World* world() const override { return world_ ? &*world_ : nullptr; }
-  robot::Pose2D object_pose(size_t index) const override {
-    return world_ && index < world_->objects.size() ? world_->objects[index].pose : robot::Pose2D{};
-  }
-  std::string label() const override { return "rosbag"; }
-
- private:
-  std::unique_ptr<robot::BagRobot> robot_;
-  std::optional<world::World> world_;
-  world::OccupancyGrid map_;
-  std::vector<perception::WorldObject> objects_;
-};
 
 // The velocity log of a bag's commands: "t linear angular" lines, as --velocity-log takes.
 demo::VelocityLog log_of(const std::vector<robot::BagCommand>& commands) {
@@ -133,7 +107,7 @@ std::optional<BagDemonstration> open_bag(const std::string& path, const robot::B
   BagDemonstration b;
   b.commands = log_of(r->commands());
   b.duration = r->duration();
-  b.backend = std::make_unique<BagBackend>(std::move(r), std::move(w));
+  b.backend = std::make_unique<RoomBackend<robot::BagRobot>>(std::move(r), std::move(w), "rosbag");
   return b;
 }
 
@@ -155,7 +129,8 @@ std::unique_ptr<Backend> open_ros_backend(const BackendOptions& o, std::string& 
   std::string why;
   std::unique_ptr<robot::RosRobot> r = robot::RosRobot::connect(ro, why);
   if (!r) return error += "--robot " + o.robot.text() + ": " + why + "\n", nullptr;
-  return std::make_unique<RosBackend>(std::move(r), std::move(w));
+  std::string label = r->label();
+  return std::make_unique<RoomBackend<robot::RosRobot>>(std::move(r), std::move(w), label);
 }
 
 }  // namespace spbd::session
