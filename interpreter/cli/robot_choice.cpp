@@ -18,15 +18,20 @@ std::optional<session::BackendOptions> backend_options(const std::string& comman
   o.robot = *choice;
   o.world = w.world;
   o.seed = w.seed;
+  o.ros_topics = w.ros_topics;
   o.cancelled = [] { return stop_signal() != 0; };
   if (w.start.size() == 3) o.start = robot::Pose2D{w.start[0], w.start[1], w.start[2] * std::numbers::pi / 180};
   return o;
 }
 
-void add_robot_option(CLI::App* cmd, std::string& robot) {
+void add_robot_option(CLI::App* cmd, std::string& robot, std::string& topics) {
   cmd->add_option("--robot", robot,
                   "sim (default: the world's first robot, simulated), ros (a ROS robot: cmd_vel, odom, base_scan "
                   "of the master at ROS_MASTER_URI) or ros:NAMESPACE (robot_0/cmd_vel, ...)");
+  cmd->add_option("--ros-topics", topics,
+                  "a ROS robot's topic names: stage_ros (default, as spbd ros serve: cmd_vel, odom, base_scan), "
+                  "rosaria (RosAria/cmd_vel, RosAria/pose, scan) or p2os (cmd_vel, pose, scan)")
+      ->check(CLI::IsMember({"stage_ros", "rosaria", "p2os"}));
 }
 
 std::optional<perception::Perception> load_perception(const std::vector<std::string>& model_files) {
@@ -48,6 +53,7 @@ std::unique_ptr<session::Session> open_session(const session::BackendOptions& o,
                                                const std::vector<std::string>& model_files) {
   session::Options so;
   so.robot = o.robot;
+  so.ros_topics = o.ros_topics;
   so.world = o.world;
   so.start = o.start;
   so.model_files = model_files;

@@ -16,14 +16,16 @@
 
 namespace spbd::cli {
 
-// Adds --robot sim|ros|ros:NAMESPACE to `cmd`, into `robot`.
-void add_robot_option(CLI::App* cmd, std::string& robot);
+// Adds --robot sim|ros|ros:NAMESPACE to `cmd`, into `robot`, and --ros-topics
+// stage_ros|rosaria|p2os (the names of a ROS robot's topics), into `topics`.
+void add_robot_option(CLI::App* cmd, std::string& robot, std::string& topics);
 
 // The standard models and the user's files; nullopt (errors printed) if one fails.
 std::optional<perception::Perception> load_perception(const std::vector<std::string>& model_files);
 
 struct RobotWanted {
   std::string robot = "sim";  // as --robot took it
+  std::string ros_topics = "stage_ros";  // as --ros-topics took it
   std::string world;          // sim: required; ros: the room, optional
   std::vector<double> start;  // x, y, degrees; empty: the world's
   uint64_t seed = 1;

@@ -81,6 +81,7 @@ std::unique_ptr<Session> Session::open(const Options& options, Reply& reply) {
   if (!models) return nullptr;
   BackendOptions bo;
   bo.robot = options.robot;
+  bo.ros_topics = options.ros_topics;
   bo.world = options.world;
   bo.start = options.start;
   bo.seed = options.seed;

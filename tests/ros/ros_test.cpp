@@ -302,6 +302,11 @@ TEST_F(OverRos, NoRobotOnTheTopicsSaysWhichTopic) {
   Ran r = spbd("run a.task --robot ros:robot_7");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("no odometry on /robot_7/odom within 5 s"), std::string::npos) << r.err;
+  serve(kHall);  // a stage_ros robot is there; RosAria's topics are not
+  r = spbd("run a.task --robot ros --ros-topics rosaria");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("no odometry on /RosAria/pose within 5 s"), std::string::npos) << r.err;
+  EXPECT_EQ(spbd("run a.task --robot ros --ros-topics stage").status, 2);
 }
 
 // The server ends after 15 simulated seconds (3 s of wall time): its odometry stops, and

@@ -121,6 +121,9 @@ std::unique_ptr<Backend> open_ros_backend(const BackendOptions& o, std::string& 
   ro.ns = o.robot.ros_namespace;
   ro.stale_after = o.sensor_timeout;
   ro.cancelled = o.cancelled;
+  std::optional<robot::RosTopics> topics = robot::RosTopics::preset(o.ros_topics);
+  if (!topics) return error += "--ros-topics takes stage_ros, rosaria or p2os, not '" + o.ros_topics + "'\n", nullptr;
+  ro.topics = *topics;
   ro.description = pioneer();
   if (w && !w->robots.empty()) {
     size_t k = robot_number(ro.ns).value_or(0);

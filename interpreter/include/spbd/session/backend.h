@@ -45,6 +45,7 @@ struct BackendOptions {
   uint64_t seed = 1;                   // all the simulator's randomness
   // ros: seconds without odometry or laser data before playback stops (and the robot with it)
   double sensor_timeout = 0.5;
+  std::string ros_topics = "stage_ros";  // ros: the topics' names, a robot::RosTopics preset
   std::function<bool()> cancelled;     // polled while connecting to a robot (Ctrl-C): true gives up
 };
 
