@@ -52,7 +52,7 @@ class OverRos : public testing::Test {
   void TearDown() override {
     server_.reset();
     master_.reset();
-    if (!getenv("SPBD_KEEP")) fs::remove_all(dir_);
+    if (!getenv("SPBD_KEEP")) fs::remove_all(dir_);  // SPBD_KEEP=1: the logs and files stay, to look into
   }
 
   void serve(const std::string& world, const std::string& extra = "") {
