@@ -287,6 +287,22 @@ TEST_F(OverRos, ABagWithoutTheTopicSaysWhichTopicsItHas) {
   EXPECT_EQ(r.err, "spbd demo record: t.bag: no odometry on /odom (the bag has /cmd_vel; --odom names another)\n");
 }
 
+// The REPL on a ROS robot: a drive command moves it, and show says where it got to.
+TEST_F(OverRos, TheReplDrivesARosRobot) {
+  serve(kHall);
+  spit(dir_ / "commands.txt", "forward 0.5\nshow\n");
+  Ran r = spbd("repl --robot ros --world '" + kHall + "' --echo -e commands.txt");
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("move_by(0.5) done"), std::string::npos) << r.out << r.err;
+  size_t at = r.out.find("robot pioneer at (");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  std::istringstream pose(r.out.substr(at + 18));
+  double x = 0, y = 0;
+  char comma = 0;
+  pose >> x >> comma >> y;
+  EXPECT_NEAR(y, 0.5, 0.1) << r.out;  // the hall's robot starts at the origin, facing north
+}
+
 TEST_F(OverRos, NoMasterIsAClearErrorNotAHang) {
   master_->stop(SIGTERM);
   spit(dir_ / "a.task", "task a { forward until movedBy(1) }\n");
