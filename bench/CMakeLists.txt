@@ -47,3 +47,10 @@ if(SPBD_WITH_ROS)
   target_link_libraries(spbd_bench_ros PRIVATE spbd_interpreter spbd_warnings)
   add_dependencies(spbd_bench_ros spbd)
 endif()
+
+# Navigation where the robot fits (issue 21): gotos in Stage's UoA lab and hospital,
+# planned and followed on the simulator, against the exhaustive lattice search.
+add_executable(spbd_bench_navigation navigation_bench.cpp)
+target_compile_definitions(spbd_bench_navigation PRIVATE SPBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(spbd_bench_navigation PRIVATE ${PROJECT_SOURCE_DIR}/interpreter)
+target_link_libraries(spbd_bench_navigation PRIVATE spbd_interpreter spbd_warnings)

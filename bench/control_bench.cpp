@@ -30,11 +30,12 @@ const spbd::world::OccupancyGrid& hall_map() {
 }
 
 constexpr double kPioneer = 0.329;
+const spbd::control::Footprint kPioneerDisc = spbd::control::Footprint::disc(kPioneer);
 
 // The clearance field of the whole hall (810 x 560 cells of 2 cm).
 void BM_PlannerMap(benchmark::State& state) {
   for (auto _ : state) {
-    Planner planner(hall_map(), kPioneer);
+    Planner planner(hall_map(), kPioneerDisc);
     benchmark::DoNotOptimize(planner.clearance({0, 0}));
   }
 }
@@ -42,14 +43,14 @@ BENCHMARK(BM_PlannerMap)->Unit(benchmark::kMillisecond)->Repetitions(7)->ReportA
 
 // A goal across the hall on a free straight line: the fast check alone.
 void BM_PlanStraight(benchmark::State& state) {
-  Planner planner(hall_map(), kPioneer);
+  Planner planner(hall_map(), kPioneerDisc);
   for (auto _ : state) benchmark::DoNotOptimize(planner.plan({0, 0}, {10, 0.5}));
 }
 BENCHMARK(BM_PlanStraight)->Unit(benchmark::kMillisecond)->Repetitions(7)->ReportAggregatesOnly(true);
 
 // A goal behind the pillar: the flood fill, RRTConnect and the simplifier.
 void BM_PlanAroundPillar(benchmark::State& state) {
-  Planner planner(hall_map(), kPioneer);
+  Planner planner(hall_map(), kPioneerDisc);
   for (auto _ : state) {
     Plan plan = planner.plan({3, 2}, {7, 2});
     if (!plan.found() || plan.straight) state.SkipWithError("expected a search");
@@ -70,7 +71,7 @@ BENCHMARK(BM_FloodFill)->Unit(benchmark::kMillisecond)->Repetitions(7)->ReportAg
 
 // From the start to the far corner past the pillar and the target.
 void BM_PlanAcrossTheHall(benchmark::State& state) {
-  Planner planner(hall_map(), kPioneer);
+  Planner planner(hall_map(), kPioneerDisc);
   for (auto _ : state) {
     Plan plan = planner.plan({0, 0}, {7, 3});
     if (!plan.found()) state.SkipWithError(plan.reason.c_str());
@@ -222,11 +223,11 @@ const CaveQuery& cave_query(const Planner& planner) {
 // A goto from near the cave's lower-left corner to near its upper-right one: the path's
 // length against the shortest on the grid (Theta*; the 8-connected Dijkstra too).
 void BM_PlanAcrossTheCave(benchmark::State& state) {
-  Planner planner(cave_map(), kPioneer);
+  Planner planner(cave_map(), kPioneerDisc);
   const CaveQuery& q = cave_query(planner);
   Plan plan;
   for (auto _ : state) {
-    plan = planner.plan(q.from, q.to);
+    plan = planner.plan({q.from.x, q.from.y}, q.to);
     if (!plan.found()) state.SkipWithError(plan.reason.c_str());
     benchmark::DoNotOptimize(plan);
   }

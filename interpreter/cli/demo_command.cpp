@@ -60,7 +60,7 @@ std::unique_ptr<demo::Driver> make_driver(const RecordOptions& o, session::Backe
       return std::cerr << "spbd demo record: --waypoints plans on a map: give the robot's --world\n", nullptr;
     control::PlannerOptions po;
     po.seed = static_cast<uint32_t>(o.seed);
-    return demo::drive_to_waypoints(*points, control::Planner(*backend.map(), robot.radius, po), robot.limits);
+    return demo::drive_to_waypoints(*points, control::Planner(*backend.map(), control::Footprint::of(robot), po), robot.limits);
   }
   const std::string& path = o.drive.empty() ? o.velocity_log : o.drive;
   storage::ReadResult read = storage::read_file(path, kMaxInputBytes);

@@ -1,5 +1,7 @@
-// goto(x, y): a planned path followed by pure pursuit, replanned when the laser shows
-// something across the way ahead that the map does not have.
+// goto(x, y): a planned path followed by pure pursuit (or leg by leg, where it was
+// planned for the footprint), replanned when the laser shows something across the way
+// ahead that the map does not have.
+#include <algorithm>
 #include <cmath>
 
 #include "control/describe.h"
@@ -23,30 +25,32 @@ std::string GotoController::describe() const {
 
 std::optional<std::string> GotoController::begin(const Pose2D& pose, const robot::SensorFrame&) {
   replans_ = 0;
-  return replan(position(pose));
+  return replan(pose);
 }
 
-std::optional<std::string> GotoController::replan(Point2D from) {
+std::optional<std::string> GotoController::replan(const Pose2D& from) {
   Plan plan = planner_.plan(from, goal_);
   if (!plan.found()) return plan.reason;
   path_ = std::move(plan.path);
+  via_ = std::move(plan.via);
+  tight_ = plan.tight;
   segment_ = 0;
-  turning_in_place_ = false;
+  turning_in_place_ = squared_ = via_turned_ = false;
   return std::nullopt;
 }
 
 TickResult GotoController::steer(const Pose2D& pose, const robot::SensorFrame& frame) {
   Point2D at = position(pose);
   if (distance(at, goal_) <= options_.tolerance) return done();
-  advance(at);
+  if (!tight_) advance(at);
   std::vector<Point2D> hits = unknown_hits(pose, frame);
   if (blocks_the_way(hits, at)) {
     if (replans_ >= options_.max_replans) return failed(still_blocked());
     ++replans_;
     planner_.add_obstacles(hits);
-    if (auto why = replan(at)) return failed(*why);
+    if (auto why = replan(pose)) return failed(*why);
   }
-  return running(pursue(pose));
+  return running(tight_ ? drive_leg(pose) : pursue(pose));
 }
 
 std::string GotoController::still_blocked() const {
@@ -114,9 +118,11 @@ bool GotoController::blocks_the_way(const std::vector<Point2D>& hits, Point2D at
   if (hits.empty()) return false;
   Point2D from = lerp(path_[segment_], path_[segment_ + 1], nearest_fraction(path_[segment_], path_[segment_ + 1], at));
   double watched = 0;
+  // The footprint swept along a tight path reaches its half width to either side.
+  double reach = tight_ ? planner_.footprint().half_width() + planner_.options().footprint_margin : planner_.inflation();
   for (size_t i = segment_ + 1; i < path_.size() && watched < options_.horizon; ++i) {
     for (Point2D hit : hits)
-      if (distance_to_segment(from, path_[i], hit) < planner_.inflation()) return true;
+      if (distance_to_segment(from, path_[i], hit) < reach) return true;
     watched += distance(from, path_[i]);
     from = path_[i];
   }
@@ -142,6 +148,58 @@ robot::Velocity GotoController::pursue(const Pose2D& pose) {
   double w = curvature * v;
   if (std::abs(w) > limits().max_angular) v *= limits().max_angular / std::abs(w), w = std::copysign(limits().max_angular, w);
   return {v, w};
+}
+
+// A tight path, leg by leg: at the corner a leg starts from, turn on the spot to its
+// heading (by the corner's via heading first, where the plan has one), then drive along
+// it, steering for a point on the leg itself so that no corner is cut, and slowing to
+// stop at its end.
+robot::Velocity GotoController::drive_leg(const Pose2D& pose) {
+  Point2D at = position(pose);
+  if (next_leg(at)) squared_ = via_turned_ = false;
+  Point2D a = path_[segment_], b = path_[segment_ + 1];
+  double via = segment_ < via_.size() ? via_[segment_] : std::nan("");
+  if (!via_turned_ && !squared_ && !std::isnan(via)) {
+    double error = wrap_angle(via - pose.yaw);
+    if (std::abs(error) > options_.align) return {0, turn_rate_toward(error)};
+    via_turned_ = true;
+  }
+  double length = distance(a, b), t = nearest_fraction(a, b, at);
+  double ahead = std::min(1.0, t + std::min(options_.lookahead, 0.25) / std::max(length, 1e-9));
+  Point2D aim = segment_ + 2 == path_.size() && ahead >= 1 ? goal_ : lerp(a, b, ahead);
+  Point2D target = to_robot(pose, aim);
+  double bearing = std::atan2(target.y, target.x);
+  if (!squared_) {
+    double error = wrap_angle(std::atan2(b.y - a.y, b.x - a.x) - pose.yaw);
+    if (std::abs(error) > options_.align) return {0, turn_rate_toward(error)};
+    squared_ = true;
+  }
+  if (std::abs(bearing) > options_.turn_in_place / 2) return {0, turn_rate_toward(bearing)};  // knocked off the leg
+  const ControllerOptions& c = options_.common;
+  double left = segment_ + 2 == path_.size() ? distance(at, goal_) : (1 - t) * length;
+  double cruise = std::min(options_.speed * limits().max_linear, clearance_speed(at));
+  double v = approach_speed(left, limits().max_linear_accel, c.min_speed, cruise);
+  double d2 = target.x * target.x + target.y * target.y;
+  double w = d2 > 0 ? 2 * target.y / d2 * v : 0;
+  if (std::abs(w) > limits().max_angular) v *= limits().max_angular / std::abs(w), w = std::copysign(limits().max_angular, w);
+  return {v, w};
+}
+
+// Moves on to the next leg when the robot has come to the end of this one.
+bool GotoController::next_leg(Point2D at) {
+  if (segment_ + 2 >= path_.size()) return false;
+  Point2D a = path_[segment_], b = path_[segment_ + 1];
+  if (distance(at, b) > options_.leg_end && nearest_fraction(a, b, at) < 1) return false;
+  ++segment_;
+  return true;
+}
+
+// The top speed at this clearance: the cruise far from obstacles, down to `slowest` of it
+// as the nearest one comes to the footprint's inscribed circle.
+double GotoController::clearance_speed(Point2D at) const {
+  double room = planner_.clearance(at) - planner_.footprint().inscribed();
+  double fraction = std::clamp(room / options_.slow_clearance, options_.slowest, 1.0);
+  return fraction * options_.speed * limits().max_linear;
 }
 
 }  // namespace spbd::control

@@ -13,7 +13,7 @@ using testing::drive;
 
 struct Hall {
   world::World world = testing::patrol_world();
-  Planner planner{testing::static_map(world), world.robots.at(0).description.radius};
+  Planner planner{testing::static_map(world), Footprint::of(world.robots.at(0).description)};
 };
 
 const robot::MotionLimits& limits_of(const world::World& w) { return w.robots.at(0).description.limits; }
@@ -75,7 +75,7 @@ struct HallWithABox {
     w.objects.push_back(box);
     return w;
   }();
-  Planner planner{testing::static_map(world, {"box"}), world.robots.at(0).description.radius};
+  Planner planner{testing::static_map(world, {"box"}), Footprint::of(world.robots.at(0).description)};
 };
 
 TEST(Goto, PlansAgainAroundABoxThatIsNotOnTheMap) {
@@ -113,7 +113,7 @@ TEST(Goto, GivesUpWhenTheBoxClosesTheOnlyWay) {
   box.shapes = {{{-0.2, -0.6}, {0.2, -0.6}, {0.2, 0.6}, {-0.2, 0.6}}};
   w.objects.push_back(box);
   world::Simulator sim(w, 1);
-  GotoController go(Planner(g, w.robots[0].description.radius), {6, 0}, limits_of(w));
+  GotoController go(Planner(g, Footprint::of(w.robots[0].description)), {6, 0}, limits_of(w));
   testing::Run run = drive(sim, go, 60);
   ASSERT_EQ(run.status, Status::Failed);
   EXPECT_EQ(run.reason, "no way to (6.00, 0.00) was found: it may be enclosed");
@@ -127,7 +127,8 @@ TEST(Goto, AGoalInAWallFailsAtOnceWithTheReason) {
   GotoController go(hall.planner, {12, 3}, limits_of(hall.world));
   testing::Run run = drive(sim, go, 5);
   EXPECT_EQ(run.status, Status::Failed);
-  EXPECT_EQ(run.reason, "the goal (12.00, 3.00) is inside a wall or too close to one");
+  EXPECT_EQ(run.reason, "the goal (12.00, 3.00) is inside a wall or too close to one: "
+                        "the robot fits no nearer than (11.71, 2.99), 0.29 m away");
   EXPECT_EQ(run.seconds, 0);
 }
 

@@ -1,10 +1,13 @@
-// OMPL, and nothing else of the planner: RRTConnect in R^2 (the robot is a disc, so its
-// heading does not matter to collisions), a validity checker and a motion validator that
-// ask the FreeSpace rule at the grid's resolution, and a simplifier with fixed attempts.
+// OMPL, and nothing else of the planner: RRTConnect in R^2 (for the disc that holds the
+// robot, whose heading does not matter) or in SE(2) (for the footprint), a validity
+// checker and a motion validator that ask the FreeSpace or PoseSpace rule at the grid's
+// resolution, and a simplifier with fixed attempts.
 #include "control/ompl_search.h"
 
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -12,7 +15,10 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <cmath>
 #include <mutex>
+
+#include "control/geometry.h"
 
 namespace spbd::control {
 namespace {
@@ -58,6 +64,69 @@ class GridMotionValidator : public ob::MotionValidator {
   const FreeSpace& space_;
 };
 
+using Se2State = ob::SE2StateSpace::StateType;
+
+Pose2D pose_of(const ob::State* s) {
+  const auto* v = s->as<Se2State>();
+  return {v->getX(), v->getY(), v->getYaw()};
+}
+
+// SE(2) as a differential robot drives it: between two poses the robot faces the second
+// and drives straight to it, so a pose part of the way has the leg's heading (OMPL's own
+// SE(2) would turn the heading smoothly, which such a robot cannot do while driving).
+class DriveSpace : public ob::SE2StateSpace {
+ public:
+  void interpolate(const ob::State* from, const ob::State* to, double t, ob::State* state) const override {
+    Pose2D a = pose_of(from), b = pose_of(to);
+    if (t <= 0 || t >= 1 || control::distance(position(a), position(b)) == 0) return ob::SE2StateSpace::interpolate(from, to, t, state);
+    auto* v = state->as<Se2State>();
+    v->setXY(a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t);
+    v->setYaw(std::atan2(b.y - a.y, b.x - a.x));
+    enforceBounds(state);  // OMPL's headings are in [-pi, pi)
+  }
+};
+
+class PoseChecker : public ob::StateValidityChecker {
+ public:
+  PoseChecker(const ob::SpaceInformationPtr& si, const PoseSpace& space) : ob::StateValidityChecker(si), space_(space) {}
+  bool isValid(const ob::State* s) const override { return space_.fits(pose_of(s)); }
+
+ private:
+  const PoseSpace& space_;
+};
+
+// A leg as DriveSpace moves along it: turn to face b, drive, turn to b's heading. A leg
+// that only turns on the spot is not one: turns happen at the corners of a path.
+class LegValidator : public ob::MotionValidator {
+ public:
+  LegValidator(const ob::SpaceInformationPtr& si, const PoseSpace& space) : ob::MotionValidator(si), space_(space) {}
+
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    std::pair<ob::State*, double> ignored{nullptr, 0};
+    return checkMotion(a, b, ignored);
+  }
+
+  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last_valid) const override {
+    Pose2D from = pose_of(a), to = pose_of(b);
+    Point2D p = position(from), q = position(to);
+    double facing = std::atan2(q.y - p.y, q.x - p.x);
+    double fraction = 0;  // how much of the leg was free, when it is not all free
+    bool ok = control::distance(p, q) > 0 && space_.turn_fits(p, from.yaw, facing);
+    if (ok) fraction = space_.drive_fraction(p, q, facing), ok = fraction >= 1;
+    if (ok) ok = space_.turn_fits(q, facing, to.yaw), fraction = std::nextafter(1.0, 0.0);
+    ok ? ++valid_ : ++invalid_;
+    if (!ok && last_valid.first) {
+      if (fraction > 0) si_->getStateSpace()->interpolate(a, b, fraction, last_valid.first);
+      else si_->copyState(last_valid.first, a);
+      last_valid.second = fraction;
+    }
+    return ok;
+  }
+
+ private:
+  const PoseSpace& space_;
+};
+
 // OMPL's random numbers come from one process-wide sequence of seeds, handed to each RNG
 // as it is constructed. Restarting that sequence from the planner's seed before any OMPL
 // object of a plan exists makes the plan a function of its inputs alone. OMPL logs an
@@ -83,14 +152,18 @@ std::mutex& ompl_lock() {
   return m;
 }
 
-std::shared_ptr<ob::RealVectorStateSpace> plane_of(const world::OccupancyGrid& g) {
-  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+ob::RealVectorBounds bounds_of(const world::OccupancyGrid& g) {
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, g.origin_x());
   bounds.setHigh(0, g.origin_x() + g.width() * g.resolution());
   bounds.setLow(1, g.origin_y());
   bounds.setHigh(1, g.origin_y() + g.height() * g.resolution());
-  space->setBounds(bounds);
+  return bounds;
+}
+
+std::shared_ptr<ob::RealVectorStateSpace> plane_of(const world::OccupancyGrid& g) {
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  space->setBounds(bounds_of(g));
   return space;
 }
 
@@ -99,6 +172,26 @@ void simplify(og::PathSimplifier& simplifier, og::PathGeometric& path, unsigned 
   simplifier.reduceVertices(path, steps, patience);
   simplifier.shortcutPath(path, steps, patience);
   simplifier.reduceVertices(path, steps, patience);
+}
+
+// RRTConnect on `setup` (its space, checkers, start and goal set), to the iteration
+// count, with the time cap as a safety net; the path found, simplified.
+og::PathGeometric* solve(og::SimpleSetup& setup, const PlannerOptions& options, SearchResult& result) {
+  auto rrt = std::make_shared<og::RRTConnect>(setup.getSpaceInformation());
+  rrt->setRange(options.range);
+  setup.setPlanner(rrt);
+  ob::IterationTerminationCondition iterations(options.max_iterations);
+  ob::PlannerTerminationCondition stop =
+      ob::plannerOrTerminationCondition(iterations, ob::timedPlannerTerminationCondition(options.time_cap));
+  ob::PlannerStatus status = setup.solve(stop);
+  result.iterations = iterations.getTimesCalled();
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+    result.timed_out = result.iterations < options.max_iterations;
+    return nullptr;
+  }
+  og::PathGeometric& path = setup.getSolutionPath();
+  simplify(*setup.getPathSimplifier(), path, options.simplify_steps);
+  return &path;
 }
 
 }  // namespace
@@ -113,28 +206,46 @@ SearchResult search(const FreeSpace& space, Point2D from, Point2D to, const Plan
   const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
   setup.setStateValidityChecker(std::make_shared<FreeSpaceChecker>(si, space));
   si->setMotionValidator(std::make_shared<GridMotionValidator>(si, space));
-  auto rrt = std::make_shared<og::RRTConnect>(si);
-  rrt->setRange(options.range);
-  setup.setPlanner(rrt);
-
   ob::ScopedState<ob::RealVectorStateSpace> start(plane), goal(plane);
   start[0] = from.x, start[1] = from.y, goal[0] = to.x, goal[1] = to.y;
   setup.setStartAndGoalStates(start, goal);
 
-  ob::IterationTerminationCondition iterations(options.max_iterations);
-  ob::PlannerTerminationCondition stop =
-      ob::plannerOrTerminationCondition(iterations, ob::timedPlannerTerminationCondition(options.time_cap));
-  ob::PlannerStatus status = setup.solve(stop);
+  SearchResult result;
+  if (og::PathGeometric* path = solve(setup, options, result))
+    for (unsigned i = 0; i < static_cast<unsigned>(path->getStateCount()); ++i) result.path.push_back(point_of(path->getState(i)));
+  return result;
+}
+
+SearchResult search_poses(const PoseSpace& space, Pose2D from, const std::vector<Pose2D>& goals,
+                          const PlannerOptions& options) {
+  std::lock_guard<std::mutex> lock(ompl_lock());
+  quiet_ompl();
+  restart_random_numbers(options.seed);
+
+  auto poses = std::make_shared<DriveSpace>();
+  poses->setBounds(bounds_of(space.map().grid()));
+  og::SimpleSetup setup(poses);
+  const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
+  setup.setStateValidityChecker(std::make_shared<PoseChecker>(si, space));
+  si->setMotionValidator(std::make_shared<LegValidator>(si, space));
+  auto state_of = [&](Pose2D p) {
+    ob::ScopedState<DriveSpace> s(poses);
+    s->setXY(p.x, p.y);
+    s->setYaw(wrap_angle(p.yaw));
+    poses->enforceBounds(s.get());
+    return s;
+  };
+  setup.setStartState(state_of(from));
+  auto targets = std::make_shared<ob::GoalStates>(si);
+  for (Pose2D g : goals) targets->addState(state_of(g));
+  setup.setGoal(targets);
 
   SearchResult result;
-  result.iterations = iterations.getTimesCalled();
-  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    result.timed_out = result.iterations < options.max_iterations;
-    return result;
-  }
-  og::PathGeometric& path = setup.getSolutionPath();
-  simplify(*setup.getPathSimplifier(), path, options.simplify_steps);
-  for (unsigned i = 0; i < static_cast<unsigned>(path.getStateCount()); ++i) result.path.push_back(point_of(path.getState(i)));
+  if (og::PathGeometric* path = solve(setup, options, result))
+    for (unsigned i = 0; i < static_cast<unsigned>(path->getStateCount()); ++i) {
+      result.poses.push_back(pose_of(path->getState(i)));
+      result.path.push_back(position(result.poses.back()));
+    }
   return result;
 }
 

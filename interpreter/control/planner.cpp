@@ -1,14 +1,26 @@
-// Planner::plan: checks that say what is wrong in the user's terms, the straight segment
-// when it is free, and the search otherwise.
+// Planner::plan: checks that say what is wrong in the user's terms; the disc first, the
+// footprint where the disc does not fit; the straight segment when it is free, and the
+// search otherwise.
 #include "spbd/control/planner.h"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
+#include <numbers>
 
+#include "control/describe.h"
 #include "control/free_space.h"
 #include "control/geometry.h"
 #include "control/ompl_search.h"
+#include "control/pose_space.h"
 
 namespace spbd::control {
+namespace {
+
+constexpr size_t kGoalHeadings = 12;  // goal poses the search is given, of the headings that fit there
+constexpr double kNearestWithin = 2.0;  // metres around a blocked goal searched for a place that fits
+
+}  // namespace
 
 std::string describe_point(Point2D p) {
   auto number = [](double v) {
@@ -21,8 +33,8 @@ std::string describe_point(Point2D p) {
 
 double Plan::length() const { return path_length(path); }
 
-Planner::Planner(world::OccupancyGrid map, double robot_radius, PlannerOptions options)
-    : map_(std::make_shared<const ClearanceMap>(std::move(map))), robot_radius_(robot_radius), options_(options) {}
+Planner::Planner(world::OccupancyGrid map, Footprint footprint, PlannerOptions options)
+    : map_(std::make_shared<const ClearanceMap>(std::move(map))), footprint_(std::move(footprint)), options_(options) {}
 
 const world::OccupancyGrid& Planner::map() const { return map_->grid(); }
 
@@ -43,14 +55,31 @@ Plan Planner::fail(PlanError error, std::string reason) const {
   return p;
 }
 
-Plan Planner::plan(Point2D from, Point2D to) const {
+Plan Planner::plan(Pose2D start, Point2D to, std::optional<double> heading) const {
   const ClearanceMap& map = *map_;
+  Point2D from = position(start);
   if (!map.in_bounds(from)) return fail(PlanError::StartOutsideMap, "the robot's position " + describe_point(from) + " is outside the map");
   if (map.clearance(from) <= 0) return fail(PlanError::StartInObstacle, "the robot's position " + describe_point(from) + " is inside an obstacle");
   if (!map.in_bounds(to)) return fail(PlanError::GoalOutsideMap, "the goal " + describe_point(to) + " is outside the map");
-  if (map.clearance(to) < robot_radius_)
-    return fail(PlanError::GoalBlocked, "the goal " + describe_point(to) + " is inside a wall or too close to one");
+  if (!options_.footprint) return plan_for_disc(from, to);
+  bool disc_fits = map.clearance(from) >= robot_radius() && map.clearance(to) >= robot_radius();
+  Plan disc;
+  if (disc_fits) {
+    disc = plan_for_disc(from, to);
+    if (disc.found() || (disc.error != PlanError::Enclosed && disc.error != PlanError::NotFound)) return disc;
+  }
+  if (!fits(start)) return disc_fits ? disc : plan_for_disc(from, to);  // the footprint touches something already
+  return plan_for_footprint(start, to, heading);
+}
 
+bool Planner::fits(Pose2D pose) const { return PoseSpace(*map_, footprint_, options_.footprint_margin).fits(pose); }
+
+// The disc rule: the grid inflated by the robot's radius and the margin (eased near the
+// ends), the straight segment, the flood fill, RRTConnect in the plane.
+Plan Planner::plan_for_disc(Point2D from, Point2D to) const {
+  const ClearanceMap& map = *map_;
+  if (map.clearance(to) < robot_radius())
+    return fail(PlanError::GoalBlocked, "the goal " + describe_point(to) + " is inside a wall or too close to one");
   FreeSpace space(map, inflation());
   space.allow_near(from);
   space.allow_near(to);
@@ -62,8 +91,72 @@ Plan Planner::plan(Point2D from, Point2D to) const {
   }
   std::string no_way = "no way to " + describe_point(to) + " was found";
   if (!space.connected(from, to)) return fail(PlanError::Enclosed, no_way + ": it may be enclosed");
+  return path_found(search(space, from, to, options_), no_way);
+}
 
-  SearchResult found = search(space, from, to, options_);
+// The footprint rule: the headings at which the robot fits at the goal, a flood fill
+// over the places where it might fit (no nearer to an obstacle than its inscribed
+// circle), the straight leg, RRTConnect in SE(2).
+Plan Planner::plan_for_footprint(Pose2D start, Point2D to, std::optional<double> heading) const {
+  const ClearanceMap& map = *map_;
+  Point2D from = position(start);
+  PoseSpace poses(map, footprint_, options_.footprint_margin);
+  poses.allow_near(from);
+  poses.allow_near(to);
+  std::vector<double> headings = heading ? std::vector<double>{} : poses.headings_at(to);
+  if (heading && poses.fits({to.x, to.y, *heading})) headings.push_back(*heading);
+  if (headings.empty()) return blocked_goal(poses, to, heading);
+
+  std::string no_way = "no way to " + describe_point(to) + " was found";
+  FreeSpace might_fit(map, std::max(0.0, footprint_.inscribed() - map.grid().resolution() * std::numbers::sqrt2));
+  might_fit.allow_near(from);
+  might_fit.allow_near(to);
+  if (!might_fit.connected(from, to)) return fail(PlanError::Enclosed, no_way + ": it may be enclosed");
+
+  double facing = std::atan2(to.y - from.y, to.x - from.x);
+  if (poses.turn_fits(from, start.yaw, facing) && poses.drive_fits(from, to, facing) &&
+      (!heading || poses.turn_fits(to, facing, *heading))) {
+    Plan p;
+    p.path = {from, to};
+    p.straight = p.tight = true;
+    p.via.assign(2, std::numeric_limits<double>::quiet_NaN());
+    return p;
+  }
+  std::vector<Pose2D> goals;
+  size_t every = (headings.size() + kGoalHeadings - 1) / kGoalHeadings;  // at most kGoalHeadings, spread round
+  for (size_t i = 0; i < headings.size(); i += every) goals.push_back({to.x, to.y, headings[i]});
+  Plan p = path_found(search_poses(poses, start, goals, options_), no_way);
+  if (p.found()) drive_corners(poses, p);
+  return p;
+}
+
+// What the robot does at each corner of a path of poses: turn the shorter way to the
+// next leg, unless that is blocked; then by the corner's own heading, as the search
+// checked it.
+void Planner::drive_corners(const PoseSpace& poses, Plan& plan) const {
+  plan.tight = true;
+  plan.via.assign(plan.path.size(), std::numeric_limits<double>::quiet_NaN());
+  for (size_t i = 1; i + 1 < plan.path.size(); ++i) {
+    Point2D a = plan.path[i - 1], at = plan.path[i], b = plan.path[i + 1];
+    double in = std::atan2(at.y - a.y, at.x - a.x), out = std::atan2(b.y - at.y, b.x - at.x);
+    if (!poses.turn_fits(at, in, out)) plan.via[i] = plan.headings[i];
+  }
+}
+
+Plan Planner::blocked_goal(const PoseSpace& poses, Point2D to, std::optional<double> heading) const {
+  std::string reason = "the goal " + describe_point(to) + " is inside a wall or too close to one";
+  if (heading) reason = "the robot does not fit at the goal " + describe_point(to) + " facing " + format_degrees(*heading) + " degrees";
+  Plan p = fail(PlanError::GoalBlocked, reason);
+  p.nearest = poses.nearest_fit(to, kNearestWithin);
+  if (p.nearest) {
+    char away[32];
+    std::snprintf(away, sizeof away, "%.2f", distance(*p.nearest, to));
+    p.reason += ": the robot fits no nearer than " + describe_point(*p.nearest) + ", " + away + " m away";
+  }
+  return p;
+}
+
+Plan Planner::path_found(SearchResult found, const std::string& no_way) const {
   if (found.path.empty()) {
     Plan p = found.timed_out ? fail(PlanError::TimedOut, no_way + " in the time allowed")
                              : fail(PlanError::NotFound, no_way + ": the way may be too narrow for the robot");
@@ -72,6 +165,7 @@ Plan Planner::plan(Point2D from, Point2D to) const {
   }
   Plan p;
   p.path = std::move(found.path);
+  for (const Pose2D& pose : found.poses) p.headings.push_back(pose.yaw);
   p.iterations = found.iterations;
   return p;
 }

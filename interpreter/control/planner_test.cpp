@@ -19,6 +19,7 @@ using testing::fill;
 using testing::room;
 
 constexpr double kPioneer = 0.329;  // the Pioneer 3-DX's radius
+const Footprint kPioneerDisc = Footprint::disc(kPioneer);  // the disc the planner took it for
 
 // A 10 m x 6 m room with a wall across it from the floor to 1 m short of the ceiling.
 world::OccupancyGrid room_with_wall() {
@@ -57,7 +58,7 @@ bool same_bits(const std::vector<Point2D>& a, const std::vector<Point2D>& b) {
 }
 
 TEST(Planner, TakesTheStraightSegmentWhenItIsFree) {
-  Planner planner(room(-5, -3, 10, 6), kPioneer);
+  Planner planner(room(-5, -3, 10, 6), kPioneerDisc);
   Plan plan = planner.plan({-3, 0}, {3, 1});
   expect_path_is_free(planner, plan, {-3, 0}, {3, 1});
   EXPECT_TRUE(plan.straight);
@@ -66,7 +67,7 @@ TEST(Planner, TakesTheStraightSegmentWhenItIsFree) {
 }
 
 TEST(Planner, PlansAroundAWall) {
-  Planner planner(room_with_wall(), kPioneer);
+  Planner planner(room_with_wall(), kPioneerDisc);
   Plan plan = planner.plan({-3, 0}, {3, 0});
   expect_path_is_free(planner, plan, {-3, 0}, {3, 0});
   EXPECT_FALSE(plan.straight);
@@ -89,7 +90,7 @@ TEST(Planner, FindsTheWayThroughASerpentine) {
     if (i % 2 == 0) fill(g, -5, y - 0.05, 3.8, y + 0.05);
     else fill(g, -3.8, y - 0.05, 5, y + 0.05);
   }
-  Planner planner(g, kPioneer);
+  Planner planner(g, kPioneerDisc);
   Plan plan = planner.plan({-4, -4.3}, {4, 4.3});
   expect_path_is_free(planner, plan, {-4, -4.3}, {4, 4.3});
   EXPECT_GT(plan.length(), 40.0);
@@ -99,7 +100,7 @@ TEST(Planner, FindsTheWayThroughASerpentine) {
 TEST(Planner, AnEnclosedGoalHasNoWayWithTheReason) {
   world::OccupancyGrid g = room(-5, -3, 10, 6);
   fill(g, 1, -1, 4, -0.9), fill(g, 1, 0.9, 4, 1), fill(g, 1, -1, 1.1, 1), fill(g, 3.9, -1, 4, 1);  // a closed box
-  Planner planner(g, kPioneer);
+  Planner planner(g, kPioneerDisc);
   Plan plan = planner.plan({-3, 0}, {2.5, 0});
   EXPECT_FALSE(plan.found());
   EXPECT_EQ(plan.error, PlanError::Enclosed);
@@ -110,29 +111,32 @@ TEST(Planner, AnEnclosedGoalHasNoWayWithTheReason) {
 TEST(Planner, AGapNarrowerThanTheRobotIsNoWay) {
   world::OccupancyGrid g = room(-5, -3, 10, 6);
   fill(g, -0.1, -3, 0.1, -0.25), fill(g, -0.1, 0.25, 0.1, 3);  // a door 0.5 m wide; the robot is 0.66 m across
-  Planner planner(g, kPioneer);
+  Planner planner(g, kPioneerDisc);
   Plan plan = planner.plan({-3, 0}, {3, 0});
   EXPECT_EQ(plan.error, PlanError::Enclosed) << plan.reason;
 }
 
 TEST(Planner, AGoalInsideAWallIsRefused) {
-  Planner planner(room_with_wall(), kPioneer);
+  Planner planner(room_with_wall(), kPioneerDisc);
   Plan plan = planner.plan({-3, 0}, {0, 0});
   EXPECT_EQ(plan.error, PlanError::GoalBlocked);
-  EXPECT_EQ(plan.reason, "the goal (0.00, 0.00) is inside a wall or too close to one");
+  EXPECT_EQ(plan.reason, "the goal (0.00, 0.00) is inside a wall or too close to one: "
+                         "the robot fits no nearer than (-0.47, -0.02), 0.48 m away");
+  ASSERT_TRUE(plan.nearest);
+  EXPECT_TRUE(planner.fits({plan.nearest->x, plan.nearest->y, 0}));
   plan = planner.plan({-3, 0}, {0.3, 0});  // beside the wall: the robot would not fit
   EXPECT_EQ(plan.error, PlanError::GoalBlocked);
 }
 
 TEST(Planner, AStartInsideAnObstacleIsRefused) {
-  Planner planner(room_with_wall(), kPioneer);
+  Planner planner(room_with_wall(), kPioneerDisc);
   Plan plan = planner.plan({0, 0}, {3, 0});
   EXPECT_EQ(plan.error, PlanError::StartInObstacle);
   EXPECT_EQ(plan.reason, "the robot's position (0.00, 0.00) is inside an obstacle");
 }
 
 TEST(Planner, PlacesOffTheMapAreRefused) {
-  Planner planner(room_with_wall(), kPioneer);
+  Planner planner(room_with_wall(), kPioneerDisc);
   EXPECT_EQ(planner.plan({-3, 0}, {12, 3}).reason, "the goal (12.00, 3.00) is outside the map");
   EXPECT_EQ(planner.plan({-9, 0}, {3, 0}).error, PlanError::StartOutsideMap);
   // A huge number typed by mistake is said in a few digits, not three hundred.
@@ -142,7 +146,7 @@ TEST(Planner, PlacesOffTheMapAreRefused) {
 // A robot that stopped closer to a wall than the margin can still leave, and a goal
 // closer to a wall than the margin (but with room for the robot) can be reached.
 TEST(Planner, ARobotCloseToAWallCanLeaveAndAGoalCloseToOneCanBeReached) {
-  Planner planner(room_with_wall(), kPioneer);
+  Planner planner(room_with_wall(), kPioneerDisc);
   // Where, either side of the wall, the robot just fits: nearer than the margin asks.
   auto just_fits = [&](double from_x, double step) {
     Point2D p{from_x, -2};
@@ -152,11 +156,11 @@ TEST(Planner, ARobotCloseToAWallCanLeaveAndAGoalCloseToOneCanBeReached) {
   Point2D start = just_fits(-0.1, -0.01), goal = just_fits(0.1, 0.01);
   ASSERT_LT(planner.clearance(start), planner.inflation());
   ASSERT_LT(planner.clearance(goal), planner.inflation());
-  expect_path_is_free(planner, planner.plan(start, goal), start, goal);
+  expect_path_is_free(planner, planner.plan({start.x, start.y}, goal), start, goal);
 }
 
 TEST(Planner, PlansAroundObstaclesAddedLater) {
-  Planner planner(room(-5, -3, 10, 6), kPioneer);
+  Planner planner(room(-5, -3, 10, 6), kPioneerDisc);
   ASSERT_TRUE(planner.plan({-3, 0}, {3, 0}).straight);
   Planner blocked = planner;  // the copy sees the new obstacle, the original does not
   std::vector<Point2D> box;
@@ -169,12 +173,12 @@ TEST(Planner, PlansAroundObstaclesAddedLater) {
 }
 
 TEST(Planner, SamePlanBitForBitWhateverWasPlannedBefore) {
-  Planner first(room_with_wall(), kPioneer);
+  Planner first(room_with_wall(), kPioneerDisc);
   Plan a = first.plan({-3, 0}, {3, 0});
-  Planner other(room_with_wall(), kPioneer, {.seed = 99});
+  Planner other(room_with_wall(), kPioneerDisc, {.seed = 99});
   Plan between = other.plan({-4, -2}, {4, -2});  // uses OMPL's random numbers in between
   ASSERT_TRUE(between.found());
-  Planner second(room_with_wall(), kPioneer);
+  Planner second(room_with_wall(), kPioneerDisc);
   Plan b = second.plan({-3, 0}, {3, 0});
   ASSERT_TRUE(a.found() && b.found());
   EXPECT_TRUE(same_bits(a.path, b.path));
@@ -183,7 +187,7 @@ TEST(Planner, SamePlanBitForBitWhateverWasPlannedBefore) {
 }
 
 TEST(Planner, AnotherSeedStillFindsAFreePath) {
-  Planner planner(room_with_wall(), kPioneer, {.seed = 12345});
+  Planner planner(room_with_wall(), kPioneerDisc, {.seed = 12345});
   expect_path_is_free(planner, planner.plan({-3, 0}, {3, 0}), {-3, 0}, {3, 0});
 }
 

@@ -21,7 +21,7 @@ using testing::states;
 struct Live {
   FakeRobot robot;
   world::OccupancyGrid room{160, 160, 0.05, -4, -4};
-  LiveDriver driver{control::Planner(room, robot.description().radius), robot.description().limits};
+  LiveDriver driver{control::Planner(room, control::Footprint::of(robot.description())), robot.description().limits};
   perception::Context context = [this] {
     perception::Context c;
     c.robot = &robot.description();

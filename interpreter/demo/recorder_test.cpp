@@ -172,7 +172,7 @@ TEST(Recorder, TheTrackingStepCompilesToThePapersChoice) {
 TEST(Recorder, WaypointsAreReachedByGotoAndMarked) {
   FakeRobot robot;
   world::OccupancyGrid room(160, 160, 0.05, -4, -4);
-  control::Planner planner(room, robot.description().radius);
+  control::Planner planner(room, control::Footprint::of(robot.description()));
   Recorder recorder(robot, models(), context_for(robot));
   auto driver = drive_to_waypoints({{1, 0}, {1, 1}}, planner, robot.description().limits);
   const Recording& r = recorder.record(*driver, {});

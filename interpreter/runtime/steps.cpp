@@ -143,7 +143,7 @@ const control::Planner& Playback::Impl::planner() {
   if (!planner_) {
     control::PlannerOptions o;
     o.seed = static_cast<uint32_t>(options_.seed);
-    planner_.emplace(*options_.map, robot_.description().radius, o);
+    planner_.emplace(*options_.map, control::Footprint::of(robot_.description()), o);
   }
   return *planner_;
 }

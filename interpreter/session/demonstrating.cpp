@@ -52,7 +52,7 @@ Reply Session::demo_start(const std::string& requested) {
   const robot::RobotDescription& description = robot.description();
   control::PlannerOptions po;
   po.seed = static_cast<uint32_t>(impl_->options.seed);
-  d->driver = std::make_unique<demo::LiveDriver>(control::Planner(map_or_none(*impl_->backend), description.radius, po), description.limits,
+  d->driver = std::make_unique<demo::LiveDriver>(control::Planner(map_or_none(*impl_->backend), control::Footprint::of(description), po), description.limits,
                                                  description.motor_speeds.value_or(robot::MotorSpeeds{}));
   demo::RecorderOptions ro;
   ro.max_time = 0;  // the user ends it; the live driver stands still between commands

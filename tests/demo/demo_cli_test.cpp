@@ -150,7 +150,9 @@ TEST_F(DemoCli, AFailedGotoEndsTheRecordingWhichIsKept) {
   Outcome r = record("--waypoints '0,1 5,2'");  // (5, 2) is inside the pillar
   EXPECT_EQ(r.status, 4) << r.err;
   std::string rec = slurp(dir_ / "rec.json");
-  EXPECT_NE(rec.find("\"reason\":\"goto(5, 2) failed: the goal (5.00, 2.00) is inside a wall or too close to one\""), std::string::npos) << rec;
+  EXPECT_NE(rec.find("\"reason\":\"goto(5, 2) failed: the goal (5.00, 2.00) is inside a wall or too close to one: "
+                     "the robot fits no nearer than (4.49, 1.99), 0.51 m away\""),
+            std::string::npos) << rec;
   EXPECT_NE(rec.find("\"waypoint\":0"), std::string::npos);
 }
 

@@ -156,11 +156,18 @@ struct GotoOptions {
   int max_replans = 5;           // replans for obstacles not on the map before the command fails
   double horizon = 3.0;          // metres of the path ahead that the laser watches
   double map_tolerance = 0.10;   // metres: a laser hit this close to the map's obstacles is one of them
+  // On a path planned for the footprint (Plan::tight):
+  double align = 0.035;          // radians (2 degrees): how square the robot turns to a leg before driving it
+  double leg_end = 0.03;         // metres short of a corner at which a leg is done
+  double slow_clearance = 0.5;   // metres beyond the inscribed circle below which the robot slows ...
+  double slowest = 0.3;          // ... down to this fraction of its cruise
   ControllerOptions common = {};
 };
 
 // goto(x, y): plan a path, follow it by pure pursuit, slow down for the goal, and plan
-// again when the laser shows something that is not on the map across the way ahead.
+// again when the laser shows something that is not on the map across the way ahead. A
+// path planned for the footprint through a tight place is driven leg by leg instead:
+// square to each leg on the spot, along it, slower near obstacles.
 class GotoController : public Controller {
  public:
   // `planner` is copied cheaply (its map is shared until the controller adds obstacles).
@@ -179,7 +186,7 @@ class GotoController : public Controller {
   TickResult steer(const Pose2D& pose, const robot::SensorFrame& frame) override;
 
  private:
-  std::optional<std::string> replan(Point2D from);
+  std::optional<std::string> replan(const Pose2D& from);
   std::string still_blocked() const;
   void advance(Point2D at);
   Point2D lookahead_point(Point2D at) const;
@@ -187,6 +194,9 @@ class GotoController : public Controller {
   std::vector<Point2D> unknown_hits(const Pose2D& pose, const robot::SensorFrame& frame) const;
   bool blocks_the_way(const std::vector<Point2D>& hits, Point2D at) const;
   robot::Velocity pursue(const Pose2D& pose);
+  robot::Velocity drive_leg(const Pose2D& pose);
+  bool next_leg(Point2D at);
+  double clearance_speed(Point2D at) const;
 
   Planner planner_;
   Point2D goal_;
@@ -195,6 +205,10 @@ class GotoController : public Controller {
   size_t segment_ = 0;  // the path segment the robot is on; it only moves forward
   int replans_ = 0;
   bool turning_in_place_ = false;
+  bool tight_ = false;          // the path is driven leg by leg (Plan::tight)
+  std::vector<double> via_;     // of the plan
+  bool squared_ = false;        // to the current leg, on a tight path
+  bool via_turned_ = false;     // to the via heading of the corner the leg starts at
 };
 
 }  // namespace spbd::control

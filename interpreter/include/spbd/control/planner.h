@@ -1,6 +1,9 @@
-// Path planning for goto(x, y): a way for the robot's centre across an occupancy grid
-// inflated by the robot's radius and a margin. The straight segment when it is free;
-// otherwise a search (OMPL's RRTConnect over the plane) and a simplified path.
+// Path planning for goto(x, y): a way for the robot across an occupancy grid. First for
+// the disc that holds the robot, inflated by a margin (where that fits the robot can
+// turn anywhere); where it does not, for the robot's footprint itself, heading and all,
+// through narrow passages and up to walls. The straight segment when it is free;
+// otherwise a search (OMPL's RRTConnect over the plane, or over SE(2)) and a simplified
+// path.
 //
 // Deterministic: the same map, robot, options (seed included) and query give the same
 // path, bit for bit, whatever was planned before in the process (see README.md).
@@ -8,20 +11,27 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "spbd/control/footprint.h"
 #include "spbd/robot/robot.h"
 #include "spbd/world/occupancy_grid.h"
 
 namespace spbd::control {
 
 using robot::Point2D;
+using robot::Pose2D;
 
 class ClearanceMap;  // control/free_space.h
+class PoseSpace;     // control/pose_space.h
+struct SearchResult; // control/ompl_search.h
 
 struct PlannerOptions {
-  double margin = 0.05;            // metres of room kept beyond the robot's radius
+  double margin = 0.05;            // metres of room kept beyond the robot's radius where the disc fits
+  double footprint_margin = 0.02;  // metres the footprint keeps from obstacles where only it fits
+  bool footprint = true;           // plan for the footprint where the disc does not fit (false: the disc alone)
   uint32_t seed = 1;               // of OMPL's random numbers (OMPL takes 0 as 1)
   unsigned max_iterations = 20000; // of the search: it ends on this count, never on the clock alone
   double time_cap = 10.0;          // seconds: a safety net only; a plan it stops says so
@@ -34,7 +44,7 @@ enum class PlanError {
   StartOutsideMap,   // the robot is not on the map
   StartInObstacle,   // the robot's centre is in an occupied cell
   GoalOutsideMap,
-  GoalBlocked,       // the goal is in an obstacle, or the robot would not fit there
+  GoalBlocked,       // the goal is in an obstacle, or the robot fits there at no heading
   Enclosed,          // no chain of free cells joins the robot and the goal
   NotFound,          // the search ran all its iterations without finding a way
   TimedOut,          // the safety-net time cap stopped the search (never on a healthy machine)
@@ -46,6 +56,15 @@ struct Plan {
   std::string reason;         // for a user, naming the goal: "the goal (12.00, 3.00) is inside a wall or too close to one"
   bool straight = false;      // the straight segment was free, so there was no search
   unsigned iterations = 0;    // that the search used
+  // Planned for the footprint, because the disc does not fit somewhere on the way. Such
+  // a path is driven leg by leg, each at its own heading, turning on the spot at every
+  // corner, the shorter way, to the next leg: first to via[i] at corner i where that is
+  // a number (not NaN), because turning the shorter way there is blocked.
+  bool tight = false;
+  std::vector<double> via;    // one per corner of the path, when tight
+  std::vector<double> headings;  // of the search in SE(2): the robot's heading at each corner as it checked them
+  // Where a goal is blocked: the nearest place where the robot fits, if one is near.
+  std::optional<Point2D> nearest;
 
   bool found() const { return error == PlanError::None; }
   double length() const;
@@ -54,10 +73,11 @@ struct Plan {
 class Planner {
  public:
   // `map` holds what is known to be occupied; its extent bounds every path.
-  Planner(world::OccupancyGrid map, double robot_radius, PlannerOptions options = {});
+  Planner(world::OccupancyGrid map, Footprint footprint, PlannerOptions options = {});
 
-  // A path from `from` to `to`, or a failure with its reason.
-  Plan plan(Point2D from, Point2D to) const;
+  // A path from the robot's pose to `to`, arriving at `heading` when one is given (any
+  // heading at which the robot fits otherwise), or a failure with its reason.
+  Plan plan(Pose2D from, Point2D to, std::optional<double> heading = std::nullopt) const;
 
   // Obstacles the robot has seen that the map lacks (laser hits): their cells are
   // occupied for every later plan of this planner and its copies made from now on.
@@ -68,20 +88,29 @@ class Planner {
   double clearance(Point2D p) const;
   // Whether the robot's centre could move straight from a to b, keeping inflation() clear.
   bool segment_free(Point2D a, Point2D b) const;
-  // The clearance every path keeps (the robot's radius plus the margin), except near a
-  // start or goal that is itself closer to an obstacle than that: there a path is only
-  // kept no closer than the endpoint.
-  double inflation() const { return robot_radius_ + options_.margin; }
-  double robot_radius() const { return robot_radius_; }
+  // Whether the robot fits at `pose` (its footprint clear of obstacles by the footprint
+  // margin), as a plan's poses do.
+  bool fits(Pose2D pose) const;
+  // The clearance a path planned for the disc keeps (the robot's radius plus the
+  // margin), except near a start or goal that is itself closer to an obstacle than that:
+  // there a path is only kept no closer than the endpoint.
+  double inflation() const { return robot_radius() + options_.margin; }
+  double robot_radius() const { return footprint_.circumscribed(); }
+  const Footprint& footprint() const { return footprint_; }
   const PlannerOptions& options() const { return options_; }
   // The map with the obstacles added.
   const world::OccupancyGrid& map() const;
 
  private:
   Plan fail(PlanError error, std::string reason) const;
+  Plan plan_for_disc(Point2D from, Point2D to) const;
+  Plan plan_for_footprint(Pose2D from, Point2D to, std::optional<double> heading) const;
+  Plan blocked_goal(const PoseSpace& poses, Point2D to, std::optional<double> heading) const;
+  Plan path_found(SearchResult found, const std::string& no_way) const;
+  void drive_corners(const PoseSpace& poses, Plan& plan) const;
 
   std::shared_ptr<const ClearanceMap> map_;  // shared by copies until one adds obstacles
-  double robot_radius_;
+  Footprint footprint_;
   PlannerOptions options_;
 };
 

@@ -1,0 +1,179 @@
+// Navigation where the robot fits (issue 21): a corpus of gotos in Stage's model of the
+// UoA robotics lab (with its tables) and in everything.world's hospital, each planned
+// and then followed on the simulator, by the planner as it is (the footprint where the
+// disc does not fit) and by the disc alone (the planner before the footprint), side by
+// side. Only pairs that the exhaustive lattice search (control/lattice_search.h) can
+// join count. Two bands of goal: 0.22-0.40 m from the nearest obstacle, and farther.
+//
+//   spbd_bench_navigation [--pairs N] [--world uoa|hospital|all] [--seed S]
+//
+// Prints, per world, band and planner: reached (followed to within 0.10 m, no
+// collision), collisions, planning time p50 and p99, and the path's length against the
+// lattice's shortest (median and worst).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "control/geometry.h"
+#include "control/lattice_search.h"
+#include "control/pose_space.h"
+#include "spbd/control/controller.h"
+#include "spbd/control/planner.h"
+#include "spbd/world/loader.h"
+#include "spbd/world/simulator.h"
+#include "spbd/world/world.h"
+
+namespace {
+
+using namespace spbd;
+using control::Point2D;
+using control::Pose2D;
+
+struct Query {
+  Pose2D start;
+  Point2D goal;
+  double shortest;  // metres, the lattice's way
+  bool tight;       // the goal is 0.22-0.40 m from the nearest obstacle
+};
+
+struct Outcome {
+  bool planned = false, reached = false, collided = false;
+  double plan_ms = 0, ratio = 0;
+  std::string reason;
+};
+
+world::World load(const std::string& name) {
+  std::filesystem::path dir = std::filesystem::path(SPBD_SOURCE_DIR) / "../shared/stage-worlds";
+  world::WorldDiagnostics diagnostics;
+  auto w = world::load_world((dir / (name + ".world")).string(), {}, diagnostics);
+  if (!w) std::fprintf(stderr, "%s\n", diagnostics.render().c_str()), std::exit(1);
+  return std::move(*w);
+}
+
+// Random pairs the lattice joins, `pairs` per band, from a seeded generator.
+std::vector<Query> corpus(const control::ClearanceMap& map, const control::PoseSpace& space, int pairs, unsigned seed) {
+  control::testing::Lattice lattice(space, 0.04);
+  std::mt19937 rng(seed);
+  std::vector<Query> out;
+  int tight = 0, open = 0;
+  for (int attempt = 0; attempt < 400 && (tight < pairs || open < pairs); ++attempt) {
+    int x = static_cast<int>(rng() % static_cast<unsigned>(lattice.nx())), y = static_cast<int>(rng() % static_cast<unsigned>(lattice.ny()));
+    int k = static_cast<int>(rng() % 8);
+    if (!lattice.fits(x, y, k)) continue;
+    std::vector<double> d = lattice.distances_from(x, y, k);
+    std::vector<size_t> reachable[2];
+    for (size_t i = 0; i < d.size(); ++i) {
+      if (!std::isfinite(d[i]) || d[i] < 1.0) continue;
+      Point2D p = lattice.point(static_cast<int>(i % static_cast<size_t>(lattice.nx())), static_cast<int>(i / static_cast<size_t>(lattice.nx())));
+      double c = map.clearance(p);
+      if (c >= 0.22) reachable[c < 0.40 ? 0 : 1].push_back(i);
+    }
+    for (int band = 0; band < 2; ++band) {
+      int& have = band == 0 ? tight : open;
+      for (int n = 0; n < 2 && have < pairs && !reachable[band].empty(); ++n, ++have) {
+        size_t i = reachable[band][rng() % reachable[band].size()];
+        Point2D goal = lattice.point(static_cast<int>(i % static_cast<size_t>(lattice.nx())), static_cast<int>(i / static_cast<size_t>(lattice.nx())));
+        out.push_back({lattice.pose(x, y, k), goal, d[i], band == 0});
+      }
+    }
+  }
+  return out;
+}
+
+// Plans the query, then follows the plan on the simulator for at most 120 s.
+Outcome run(const world::World& world, const control::Planner& planner, const Query& q) {
+  Outcome o;
+  auto t0 = std::chrono::steady_clock::now();
+  control::Plan plan = planner.plan(q.start, q.goal);
+  o.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  o.planned = plan.found();
+  o.reason = plan.reason;
+  if (!o.planned) return o;
+  o.ratio = plan.length() / q.shortest;
+  world::World w = world;
+  w.robots.at(0).start = q.start;
+  w.robots.at(0).odometry_error = {0, 0, 0};
+  world::Simulator sim(std::move(w), 1);
+  robot::Robot& robot = sim.robot(0);
+  control::GotoController go(planner, q.goal, robot.description().limits);
+  for (double begin = sim.time(); sim.time() - begin < 120;) {
+    robot::SensorFrame frame = robot.sense();
+    o.collided = o.collided || frame.stalled;
+    control::TickResult t = go.tick(frame);
+    robot.act(t.velocity);
+    if (t.status != control::Status::Running) {
+      o.reached = t.status == control::Status::Done && !o.collided;
+      if (t.status == control::Status::Failed) o.reason = t.reason;
+      break;
+    }
+    robot.wait(sim.world().step);
+  }
+  robot.stop();
+  return o;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(std::min<double>(static_cast<double>(v.size()) - 1, std::floor(p * static_cast<double>(v.size()))))];
+}
+
+void report(const char* world, const char* band, const char* planner, const std::vector<Outcome>& outcomes) {
+  int reached = 0, collided = 0;
+  std::vector<double> ms, ratio;
+  for (const Outcome& o : outcomes) {
+    reached += o.reached, collided += o.collided;
+    ms.push_back(o.plan_ms);
+    if (o.planned) ratio.push_back(o.ratio);
+  }
+  std::printf("| %s | %s | %s | %d/%zu | %d | %.1f | %.1f | %.3f | %.3f |\n", world, band, planner, reached, outcomes.size(),
+              collided, percentile(ms, 0.5), percentile(ms, 0.99), percentile(ratio, 0.5), percentile(ratio, 1.0));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int pairs = 100;
+  unsigned seed = 7;
+  std::string which = "all";
+  bool verbose = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc) pairs = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--world") && i + 1 < argc) which = argv[++i];
+    else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
+    else return std::fprintf(stderr, "usage: %s [--pairs N] [--world uoa|hospital|all] [--seed S] [--verbose]\n", argv[0]), 2;
+  }
+  std::printf("| world | goals | planner | reached | collisions | plan p50 ms | plan p99 ms | length p50 | length max |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (const char* name : {"uoa", "hospital"}) {
+    if (which != "all" && which != name) continue;
+    world::World w = load(std::string(name) == "uoa" ? "uoa_robotics_lab" : "everything");
+    world::OccupancyGrid map = world::map_of(w);
+    control::Footprint footprint = control::Footprint::of(w.robots.at(0).description);
+    control::ClearanceMap clearance(map);
+    control::PoseSpace space(clearance, footprint, control::PlannerOptions{}.footprint_margin);
+    std::vector<Query> queries = corpus(clearance, space, pairs, seed);
+    control::Planner with_footprint(map, footprint), disc_alone(map, footprint, {.footprint = false});
+    for (int band = 0; band < 2; ++band) {
+      std::vector<Outcome> now, before;
+      for (const Query& q : queries) {
+        if (q.tight != (band == 0)) continue;
+        now.push_back(run(w, with_footprint, q));
+        before.push_back(run(w, disc_alone, q));
+        if (verbose && !now.back().reached)
+          std::fprintf(stderr, "%s: (%.2f, %.2f, %.0f) -> (%.2f, %.2f): %s%s\n", name, q.start.x, q.start.y, q.start.yaw * 180 / M_PI,
+                       q.goal.x, q.goal.y, now.back().reason.c_str(), now.back().collided ? " (collided)" : "");
+      }
+      const char* label = band == 0 ? "0.22-0.40 m" : "over 0.40 m";
+      report(name, label, "footprint", now);
+      report(name, label, "disc alone", before);
+    }
+  }
+}
