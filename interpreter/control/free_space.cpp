@@ -97,8 +97,10 @@ Point2D ClearanceMap::cell_centre(int cx, int cy) const {
 
 void FreeSpace::allow_near(Point2D p) {
   double c = map_.clearance(p);
-  if (c < inflation_) eased_.push_back({p, c});
+  if (c < inflation_) eased_.push_back({p, c, inflation_});
 }
+
+void FreeSpace::allow_near(Point2D p, double threshold, double within) { eased_.push_back({p, threshold, within}); }
 
 bool FreeSpace::free_cell(int cx, int cy) const {
   if (!map_.grid().in_bounds(cx, cy)) return false;
@@ -106,7 +108,7 @@ bool FreeSpace::free_cell(int cx, int cy) const {
   if (c >= inflation_) return true;
   if (c <= 0) return false;
   for (const Eased& e : eased_)
-    if (c >= e.threshold && distance(map_.cell_centre(cx, cy), e.centre) <= inflation_) return true;
+    if (c >= e.threshold && distance(map_.cell_centre(cx, cy), e.centre) <= e.within) return true;
   return false;
 }
 
@@ -138,27 +140,36 @@ double FreeSpace::free_fraction(Point2D a, Point2D b) const {
   return free_cell(ex, ey) ? 1 : std::clamp((entered + 1) / 2, 0.0, 1.0);
 }
 
-// Breadth-first over the free cells from a's cell until b's is reached.
-bool FreeSpace::connected(Point2D a, Point2D b) const {
+// Breadth-first over the free cells from a's cell until b's is reached, then back along
+// the cells each was reached from.
+std::vector<Point2D> FreeSpace::chain(Point2D a, Point2D b) const {
   const world::OccupancyGrid& g = map_.grid();
   int ax = g.cell_x(a.x), ay = g.cell_y(a.y), bx = g.cell_x(b.x), by = g.cell_y(b.y);
-  if (!free_cell(ax, ay) || !free_cell(bx, by)) return false;
-  std::vector<uint8_t> seen(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), 0);
-  auto mark = [&](int x, int y) { seen[static_cast<size_t>(y) * static_cast<size_t>(g.width()) + static_cast<size_t>(x)] = 1; };
-  auto was_seen = [&](int x, int y) { return seen[static_cast<size_t>(y) * static_cast<size_t>(g.width()) + static_cast<size_t>(x)] != 0; };
+  if (!free_cell(ax, ay) || !free_cell(bx, by)) return {};
+  auto index = [&](int x, int y) { return static_cast<int32_t>(y * g.width() + x); };
+  std::vector<int32_t> from(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), -1);
   std::deque<std::pair<int, int>> frontier{{ax, ay}};
-  mark(ax, ay);
+  from[static_cast<size_t>(index(ax, ay))] = index(ax, ay);
   while (!frontier.empty()) {
     auto [x, y] = frontier.front();
     frontier.pop_front();
-    if (x == bx && y == by) return true;
+    if (x == bx && y == by) break;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         int nx = x + dx, ny = y + dy;
-        if (g.in_bounds(nx, ny) && !was_seen(nx, ny) && free_cell(nx, ny)) mark(nx, ny), frontier.emplace_back(nx, ny);
+        if (!g.in_bounds(nx, ny) || from[static_cast<size_t>(index(nx, ny))] >= 0 || !free_cell(nx, ny)) continue;
+        from[static_cast<size_t>(index(nx, ny))] = index(x, y);
+        frontier.emplace_back(nx, ny);
       }
   }
-  return false;
+  if (from[static_cast<size_t>(index(bx, by))] < 0) return {};
+  std::vector<Point2D> cells;
+  for (int32_t i = index(bx, by);; i = from[static_cast<size_t>(i)]) {
+    cells.push_back(map_.cell_centre(i % g.width(), i / g.width()));
+    if (i == index(ax, ay)) break;
+  }
+  std::reverse(cells.begin(), cells.end());
+  return cells;
 }
 
 }  // namespace spbd::control

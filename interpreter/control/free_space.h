@@ -52,6 +52,9 @@ class FreeSpace {
 
   // Eases the rule around `p` (a start or goal), as above.
   void allow_near(Point2D p);
+  // Eases it otherwise: within `within` of p, a cell is also free when its clearance is
+  // at least `threshold`.
+  void allow_near(Point2D p, double threshold, double within);
 
   bool free_cell(int cx, int cy) const;
   bool free(Point2D p) const;
@@ -62,7 +65,10 @@ class FreeSpace {
   // Whether some chain of free cells, neighbours by an edge or a corner, joins the cells
   // of a and b. Every segment the checks above accept runs along such a chain, so false
   // means that no search can succeed.
-  bool connected(Point2D a, Point2D b) const;
+  bool connected(Point2D a, Point2D b) const { return !chain(a, b).empty(); }
+  // That chain (the centres of its cells, from a's to b's), one of the fewest cells;
+  // empty when there is none.
+  std::vector<Point2D> chain(Point2D a, Point2D b) const;
 
   const ClearanceMap& map() const { return map_; }
   double inflation() const { return inflation_; }
@@ -71,6 +77,7 @@ class FreeSpace {
   struct Eased {
     Point2D centre;
     double threshold;  // the clearance a cell needs near this endpoint
+    double within;     // metres from the endpoint
   };
   const ClearanceMap& map_;
   double inflation_;

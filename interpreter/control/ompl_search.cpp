@@ -86,6 +86,48 @@ class DriveSpace : public ob::SE2StateSpace {
   }
 };
 
+// Poses drawn near the corridor, facing along it (with a fraction drawn over the whole
+// map, so that the search is not bound to the corridor), from OMPL's random numbers.
+class CorridorSampler : public ob::StateSampler {
+ public:
+  static constexpr double kUniform = 0.2;   // of the poses drawn over the whole map
+  static constexpr double kSpread = 0.08;   // metres about the corridor
+  static constexpr double kTurn = 0.4;      // radians about its direction
+
+  CorridorSampler(const ob::StateSpace* space, std::shared_ptr<const std::vector<Pose2D>> corridor)
+      : ob::StateSampler(space), uniform_(space->allocDefaultStateSampler()), corridor_(std::move(corridor)) {}
+
+  void sampleUniform(ob::State* state) override {
+    if (corridor_->empty() || rng_.uniform01() < kUniform) return uniform_->sampleUniform(state);
+    const Pose2D& c = (*corridor_)[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(corridor_->size()) - 1))];
+    auto* v = state->as<Se2State>();
+    v->setXY(c.x + rng_.gaussian(0, kSpread), c.y + rng_.gaussian(0, kSpread));
+    v->setYaw(c.yaw + rng_.gaussian(0, kTurn));
+    space_->enforceBounds(state);
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    uniform_->sampleUniformNear(state, near, distance);
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double deviation) override {
+    uniform_->sampleGaussian(state, mean, deviation);
+  }
+
+ private:
+  ob::StateSamplerPtr uniform_;
+  std::shared_ptr<const std::vector<Pose2D>> corridor_;
+};
+
+// The corridor's cells as poses facing along it (toward the cell a few ahead).
+std::shared_ptr<const std::vector<Pose2D>> facing_along(const std::vector<Point2D>& corridor) {
+  constexpr size_t kAhead = 5;
+  auto poses = std::make_shared<std::vector<Pose2D>>();
+  for (size_t i = 0; i < corridor.size(); ++i) {
+    Point2D a = corridor[i >= kAhead ? i - kAhead : 0], b = corridor[std::min(corridor.size() - 1, i + kAhead)];
+    poses->push_back({corridor[i].x, corridor[i].y, std::atan2(b.y - a.y, b.x - a.x)});
+  }
+  return poses;
+}
+
 class PoseChecker : public ob::StateValidityChecker {
  public:
   PoseChecker(const ob::SpaceInformationPtr& si, const PoseSpace& space) : ob::StateValidityChecker(si), space_(space) {}
@@ -217,13 +259,15 @@ SearchResult search(const FreeSpace& space, Point2D from, Point2D to, const Plan
 }
 
 SearchResult search_poses(const PoseSpace& space, Pose2D from, const std::vector<Pose2D>& goals,
-                          const PlannerOptions& options) {
+                          const std::vector<Point2D>& corridor, const PlannerOptions& options) {
   std::lock_guard<std::mutex> lock(ompl_lock());
   quiet_ompl();
   restart_random_numbers(options.seed);
 
   auto poses = std::make_shared<DriveSpace>();
   poses->setBounds(bounds_of(space.map().grid()));
+  auto along = facing_along(corridor);
+  poses->setStateSamplerAllocator([along](const ob::StateSpace* s) { return std::make_shared<CorridorSampler>(s, along); });
   og::SimpleSetup setup(poses);
   const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
   setup.setStateValidityChecker(std::make_shared<PoseChecker>(si, space));

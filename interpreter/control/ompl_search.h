@@ -23,8 +23,10 @@ SearchResult search(const FreeSpace& space, Point2D from, Point2D to, const Plan
 
 // A path of poses through `space` from `from` to any of `goals` (all of which fit). Each
 // leg between two poses is driven as the robot would: a turn on the spot to face the
-// next pose, the straight leg, and a turn to that pose's heading.
+// next pose, the straight leg, and a turn to that pose's heading. Most of the poses
+// tried are drawn near `corridor` (a chain of places from the start to the goal where
+// the robot might fit), facing along it, so that narrow passages are found.
 SearchResult search_poses(const PoseSpace& space, Pose2D from, const std::vector<Pose2D>& goals,
-                          const PlannerOptions& options);
+                          const std::vector<Point2D>& corridor, const PlannerOptions& options);
 
 }  // namespace spbd::control

@@ -108,10 +108,8 @@ Plan Planner::plan_for_footprint(Pose2D start, Point2D to, std::optional<double>
   if (headings.empty()) return blocked_goal(poses, to, heading);
 
   std::string no_way = "no way to " + describe_point(to) + " was found";
-  FreeSpace might_fit(map, std::max(0.0, footprint_.inscribed() - map.grid().resolution() * std::numbers::sqrt2));
-  might_fit.allow_near(from);
-  might_fit.allow_near(to);
-  if (!might_fit.connected(from, to)) return fail(PlanError::Enclosed, no_way + ": it may be enclosed");
+  std::vector<Point2D> corridor;
+  if (auto enclosed = enclosed_for_footprint(from, to, no_way, corridor)) return *enclosed;
 
   double facing = std::atan2(to.y - from.y, to.x - from.x);
   if (poses.turn_fits(from, start.yaw, facing) && poses.drive_fits(from, to, facing) &&
@@ -125,9 +123,29 @@ Plan Planner::plan_for_footprint(Pose2D start, Point2D to, std::optional<double>
   std::vector<Pose2D> goals;
   size_t every = (headings.size() + kGoalHeadings - 1) / kGoalHeadings;  // at most kGoalHeadings, spread round
   for (size_t i = 0; i < headings.size(); i += every) goals.push_back({to.x, to.y, headings[i]});
-  Plan p = path_found(search_poses(poses, start, goals, options_), no_way);
+  Plan p = path_found(search_poses(poses, start, goals, corridor, options_), no_way);
   if (p.found()) drive_corners(poses, p);
   return p;
+}
+
+// Whether the robot's centre can get from `from` to `to` at all, at the clearance the
+// footprint needs at least (its inscribed circle and the margin, less what the clearance
+// field understates; no margin near the ends): if not, no search could succeed. Said
+// as too narrow when the place is reachable for a point but not for the robot. The
+// chain of cells found is the corridor the search samples along.
+std::optional<Plan> Planner::enclosed_for_footprint(Point2D from, Point2D to, const std::string& no_way,
+                                                   std::vector<Point2D>& corridor) const {
+  const ClearanceMap& map = *map_;
+  double understated = map.grid().resolution() * std::numbers::sqrt2;  // two half diagonals
+  FreeSpace might_fit(map, std::max(0.0, footprint_.inscribed() + options_.footprint_margin - understated));
+  for (Point2D end : {from, to}) might_fit.allow_near(end, footprint_.inscribed() - understated, footprint_.circumscribed());
+  corridor = might_fit.chain(from, to);
+  if (!corridor.empty()) return std::nullopt;
+  char wide[32];
+  std::snprintf(wide, sizeof wide, "%.2f", 2 * footprint_.half_width());
+  if (FreeSpace(map, 1e-9).connected(from, to))
+    return fail(PlanError::NotFound, no_way + ": the way is too narrow for the robot (" + wide + " m wide)");
+  return fail(PlanError::Enclosed, no_way + ": it may be enclosed");
 }
 
 // What the robot does at each corner of a path of poses: turn the shorter way to the

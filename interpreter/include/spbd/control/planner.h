@@ -107,6 +107,8 @@ class Planner {
   Plan plan_for_footprint(Pose2D from, Point2D to, std::optional<double> heading) const;
   Plan blocked_goal(const PoseSpace& poses, Point2D to, std::optional<double> heading) const;
   Plan path_found(SearchResult found, const std::string& no_way) const;
+  std::optional<Plan> enclosed_for_footprint(Point2D from, Point2D to, const std::string& no_way,
+                                             std::vector<Point2D>& corridor) const;
   void drive_corners(const PoseSpace& poses, Plan& plan) const;
 
   std::shared_ptr<const ClearanceMap> map_;  // shared by copies until one adds obstacles

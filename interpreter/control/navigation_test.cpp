@@ -1,0 +1,199 @@
+// Navigation where the robot fits (issue 21): the Pioneer 3-DX (0.38 m wide) through
+// doorways, up to walls, refused with the nearest place where it fits, the same plan bit
+// for bit, and gotos in Stage's UoA robotics lab, with its tables, followed on the
+// simulator with no collision.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+#include "control/lattice_search.h"
+#include "control/pose_space.h"
+#include "control/testing.h"
+#include "spbd/control/controller.h"
+#include "spbd/control/planner.h"
+#include "spbd/world/loader.h"
+
+namespace spbd::control {
+namespace {
+
+using testing::fill;
+using testing::room;
+
+// An 8 m x 4 m room of 2 cm cells, a wall 0.1 m thick across it at x = 0 with a doorway
+// `width` wide about y = 0.
+world::OccupancyGrid room_with_doorway(double width) {
+  world::OccupancyGrid g = room(-4, -2, 8, 4, 0.02);
+  fill(g, -0.05, -2, 0.05, -width / 2 - 0.001);
+  fill(g, -0.05, width / 2 + 0.001, 0.05, 2);
+  return g;
+}
+
+const robot::RobotDescription& pioneer() {
+  static const robot::RobotDescription d = world::pioneer3dx("robot");
+  return d;
+}
+
+// Follows a goto on the simulator: the run, and whether the robot ever collided.
+struct Followed {
+  testing::Run run;
+  bool collided = false;
+};
+
+Followed follow(world::OccupancyGrid map, Pose2D start, Point2D goal) {
+  world::Simulator sim(testing::world_with(map, start), 1);
+  GotoController go(Planner(map, Footprint::of(pioneer())), goal, pioneer().limits);
+  Followed f;
+  robot::Robot& robot = sim.robot(0);
+  go.start(robot.sense());
+  for (double t = 0; t < 90; t += sim.world().step) {
+    robot::SensorFrame frame = robot.sense();
+    f.collided = f.collided || frame.stalled;
+    TickResult r = go.tick(frame);
+    robot.act(r.velocity);
+    if (r.status != Status::Running) {
+      f.run.status = r.status, f.run.reason = r.reason;
+      break;
+    }
+    robot.wait(sim.world().step);
+  }
+  f.run.pose = sim.true_pose(0);
+  return f;
+}
+
+// Every leg of a plan, as the robot drives it, keeps the footprint clear.
+void expect_drivable(const Planner& planner, const Plan& plan, Pose2D start) {
+  ASSERT_TRUE(plan.found()) << plan.reason;
+  ClearanceMap map(planner.map());
+  PoseSpace space(map, planner.footprint(), planner.options().footprint_margin);
+  space.allow_near(position(start));
+  space.allow_near(plan.path.back());
+  double heading = start.yaw;
+  for (size_t i = 0; i + 1 < plan.path.size(); ++i) {
+    double leg = std::atan2(plan.path[i + 1].y - plan.path[i].y, plan.path[i + 1].x - plan.path[i].x);
+    if (plan.tight && !std::isnan(plan.via[i])) {
+      EXPECT_TRUE(space.turn_fits(plan.path[i], heading, plan.via[i])) << "corner " << i;
+      heading = plan.via[i];
+    }
+    if (plan.tight) {
+      EXPECT_TRUE(space.turn_fits(plan.path[i], heading, leg)) << "corner " << i;
+    }
+    EXPECT_TRUE(space.drive_fits(plan.path[i], plan.path[i + 1], leg)) << "leg " << i;
+    heading = leg;
+  }
+}
+
+TEST(Navigation, ThroughADoorwayHalfAMetreWide) {
+  world::OccupancyGrid map = room_with_doorway(0.50);
+  Planner planner(map, Footprint::of(pioneer()));
+  Pose2D start{-2, 0.7, 0};
+  Plan plan = planner.plan(start, {2, -0.6});
+  expect_drivable(planner, plan, start);
+  EXPECT_TRUE(plan.tight) << "the disc of 0.33 m does not pass";
+  EXPECT_FALSE(Planner(map, Footprint::of(pioneer()), {.footprint = false}).plan(start, {2, -0.6}).found());
+  Followed f = follow(map, start, {2, -0.6});
+  EXPECT_EQ(f.run.status, Status::Done) << f.run.reason;
+  EXPECT_FALSE(f.collided);
+}
+
+TEST(Navigation, NotThroughADoorwayNarrowerThanTheRobot) {
+  Planner planner(room_with_doorway(0.36), Footprint::of(pioneer()));
+  Plan plan = planner.plan({-2, 0.7, 0}, {2, -0.6});
+  EXPECT_EQ(plan.error, PlanError::NotFound);
+  EXPECT_EQ(plan.reason, "no way to (2.00, -0.60) was found: the way is too narrow for the robot (0.38 m wide)");
+  EXPECT_EQ(plan.iterations, 0u) << "known before any search";
+}
+
+// 0.25 m from the wall's face, in a slot 0.5 m wide between the wall and a crate: the
+// disc (0.33 m) would not fit there; the robot does, driven in alongside the wall.
+TEST(Navigation, UpToAWallAlongsideIt) {
+  world::OccupancyGrid map = room(-4, -2, 8, 4, 0.02);  // the walls' faces at y = -1.98 and 1.98
+  fill(map, 0.5, -1.48, 2.5, -1.0);                     // the crate
+  Point2D goal{1.5, -1.98 + 0.25};
+  Followed f = follow(map, {-2, -1.0, 0}, goal);
+  EXPECT_EQ(f.run.status, Status::Done) << f.run.reason;
+  EXPECT_FALSE(f.collided);
+  EXPECT_LT(distance(position(f.run.pose), goal), 0.1);
+  EXPECT_LT(std::abs(std::sin(f.run.pose.yaw)), std::sin(10 * std::numbers::pi / 180)) << "parallel to the wall";
+}
+
+world::World uoa_lab() {
+  auto path = std::filesystem::path(SPBD_SOURCE_DIR) / "../shared/stage-worlds/uoa_robotics_lab.world";
+  world::WorldDiagnostics diagnostics;
+  auto w = world::load_world(path.lexically_normal().string(), {}, diagnostics);
+  if (!w) throw std::runtime_error(diagnostics.render());
+  return std::move(*w);
+}
+
+TEST(Navigation, AGoalInsideATableIsRefusedWithTheNearestPlace) {
+  world::World lab = uoa_lab();
+  Planner planner(world::map_of(lab), Footprint::of(lab.robots.at(0).description));
+  Plan plan = planner.plan({0, 0, 0}, {-1.398, 0.160});  // the middle of a table
+  EXPECT_EQ(plan.error, PlanError::GoalBlocked);
+  ASSERT_TRUE(plan.nearest);
+  EXPECT_NE(plan.reason.find("the goal (-1.40, 0.16) is inside a wall or too close to one: the robot fits no nearer than ("),
+            std::string::npos) << plan.reason;
+  EXPECT_TRUE(planner.plan({0, 0, 0}, *plan.nearest).found()) << "the place named can be gone to";
+}
+
+TEST(Navigation, TheSamePlanBitForBitWhateverWasPlannedBefore) {
+  world::OccupancyGrid map = room_with_doorway(0.50);
+  Plan a = Planner(map, Footprint::of(pioneer())).plan({-2, 0.7, 0}, {2, -0.6});
+  Plan between = Planner(map, Footprint::of(pioneer()), {.seed = 99}).plan({-3, -1, 1}, {3, 1});
+  ASSERT_TRUE(between.found());
+  Plan b = Planner(map, Footprint::of(pioneer())).plan({-2, 0.7, 0}, {2, -0.6});
+  ASSERT_TRUE(a.found() && b.found() && a.tight);
+  ASSERT_EQ(a.path.size(), b.path.size());
+  EXPECT_EQ(std::memcmp(a.path.data(), b.path.data(), a.path.size() * sizeof(Point2D)), 0);
+  EXPECT_EQ(a.iterations, b.iterations);
+}
+
+// A few random pairs of the benchmark's corpus (bench/navigation_bench.cpp) in the lab:
+// goals 0.22-0.40 m from the nearest obstacle, which the lattice search joins to the
+// start, each reached with no collision.
+TEST(Navigation, TightGoalsInTheUoaLabAreReached) {
+  world::World lab = uoa_lab();
+  world::OccupancyGrid map = world::map_of(lab);
+  Footprint footprint = Footprint::of(lab.robots.at(0).description);
+  ClearanceMap clearance(map);
+  PoseSpace space(clearance, footprint, PlannerOptions{}.footprint_margin);
+  testing::Lattice lattice(space, 0.04);
+  Planner planner(map, footprint);
+  std::mt19937 rng(11);
+  int tried = 0;
+  while (tried < 4) {
+    int x = static_cast<int>(rng() % static_cast<unsigned>(lattice.nx())), y = static_cast<int>(rng() % static_cast<unsigned>(lattice.ny()));
+    if (!lattice.fits(x, y, 0)) continue;
+    std::vector<double> d = lattice.distances_from(x, y, 0);
+    std::vector<Point2D> goals;
+    for (size_t i = 0; i < d.size(); ++i) {
+      Point2D p = lattice.point(static_cast<int>(i % static_cast<size_t>(lattice.nx())), static_cast<int>(i / static_cast<size_t>(lattice.nx())));
+      if (std::isfinite(d[i]) && d[i] > 1 && clearance.clearance(p) >= 0.22 && clearance.clearance(p) < 0.40) goals.push_back(p);
+    }
+    if (goals.empty()) continue;
+    Point2D goal = goals[rng() % goals.size()];
+    Pose2D start = lattice.pose(x, y, 0);
+    ++tried;
+    world::World w = lab;
+    w.robots.at(0).start = start;
+    world::Simulator sim(std::move(w), 1);
+    GotoController go(planner, goal, sim.robot(0).description().limits);
+    bool collided = false;
+    Status status = Status::Running;
+    std::string reason;
+    for (double t = 0; t < 120 && status == Status::Running; t += sim.world().step) {
+      robot::SensorFrame frame = sim.robot(0).sense();
+      collided = collided || frame.stalled;
+      TickResult r = go.tick(frame);
+      sim.robot(0).act(r.velocity);
+      status = r.status, reason = r.reason;
+      sim.robot(0).wait(sim.world().step);
+    }
+    EXPECT_EQ(status, Status::Done) << "(" << start.x << ", " << start.y << ") to (" << goal.x << ", " << goal.y << "): " << reason;
+    EXPECT_FALSE(collided) << "(" << start.x << ", " << start.y << ") to (" << goal.x << ", " << goal.y << ")";
+  }
+}
+
+}  // namespace
+}  // namespace spbd::control
