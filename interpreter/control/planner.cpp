@@ -19,6 +19,9 @@ namespace {
 
 constexpr size_t kGoalHeadings = 12;  // goal poses the search is given, of the headings that fit there
 constexpr double kNearestWithin = 2.0;  // metres around a blocked goal searched for a place that fits
+// Metres of clearance a way needs to be a way at all (too narrow for the robot, rather
+// than enclosed): not the gaps between the laser's hits on something across the way.
+constexpr double kNarrowest = 0.1;
 
 }  // namespace
 
@@ -143,7 +146,7 @@ std::optional<Plan> Planner::enclosed_for_footprint(Point2D from, Point2D to, co
   if (!corridor.empty()) return std::nullopt;
   char wide[32];
   std::snprintf(wide, sizeof wide, "%.2f", 2 * footprint_.half_width());
-  if (FreeSpace(map, 1e-9).connected(from, to))
+  if (FreeSpace(map, kNarrowest).connected(from, to))
     return fail(PlanError::NotFound, no_way + ": the way is too narrow for the robot (" + wide + " m wide)");
   return fail(PlanError::Enclosed, no_way + ": it may be enclosed");
 }

@@ -113,7 +113,9 @@ TEST(Planner, AGapNarrowerThanTheRobotIsNoWay) {
   fill(g, -0.1, -3, 0.1, -0.25), fill(g, -0.1, 0.25, 0.1, 3);  // a door 0.5 m wide; the robot is 0.66 m across
   Planner planner(g, kPioneerDisc);
   Plan plan = planner.plan({-3, 0}, {3, 0});
-  EXPECT_EQ(plan.error, PlanError::Enclosed) << plan.reason;
+  EXPECT_EQ(plan.error, PlanError::NotFound) << plan.reason;
+  EXPECT_EQ(plan.reason, "no way to (3.00, 0.00) was found: the way is too narrow for the robot (0.66 m wide)");
+  EXPECT_EQ(plan.iterations, 0u) << "known before any search";
 }
 
 TEST(Planner, AGoalInsideAWallIsRefused) {
