@@ -11,6 +11,7 @@
 #include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -65,6 +66,8 @@ class GridMotionValidator : public ob::MotionValidator {
 };
 
 using Se2State = ob::SE2StateSpace::StateType;
+
+constexpr double kGoalBias = 0.1;  // of the poses RRT tries in SE(2), the fraction that are goals
 
 Pose2D pose_of(const ob::State* s) {
   const auto* v = s->as<Se2State>();
@@ -216,12 +219,17 @@ void simplify(og::PathSimplifier& simplifier, og::PathGeometric& path, unsigned 
   simplifier.reduceVertices(path, steps, patience);
 }
 
+og::PathGeometric* solve_with(og::SimpleSetup& setup, const PlannerOptions& options, SearchResult& result);
+
 // RRTConnect on `setup` (its space, checkers, start and goal set), to the iteration
 // count, with the time cap as a safety net; the path found, simplified.
 og::PathGeometric* solve(og::SimpleSetup& setup, const PlannerOptions& options, SearchResult& result) {
-  auto rrt = std::make_shared<og::RRTConnect>(setup.getSpaceInformation());
-  rrt->setRange(options.range);
-  setup.setPlanner(rrt);
+  setup.setPlanner(std::make_shared<og::RRTConnect>(setup.getSpaceInformation()));
+  setup.getPlanner()->as<og::RRTConnect>()->setRange(options.range);
+  return solve_with(setup, options, result);
+}
+
+og::PathGeometric* solve_with(og::SimpleSetup& setup, const PlannerOptions& options, SearchResult& result) {
   ob::IterationTerminationCondition iterations(options.max_iterations);
   ob::PlannerTerminationCondition stop =
       ob::plannerOrTerminationCondition(iterations, ob::timedPlannerTerminationCondition(options.time_cap));
@@ -284,8 +292,23 @@ SearchResult search_poses(const PoseSpace& space, Pose2D from, const std::vector
   for (Pose2D g : goals) targets->addState(state_of(g));
   setup.setGoal(targets);
 
+  // RRTConnect first, as in the plane. Its tree grown from the goal gives the poses it
+  // adds the heading away from the goal (DriveSpace's), so each asks for a half turn,
+  // which a tight place may not allow: where it fails, RRT, whose one tree grows from
+  // the start, each pose with the heading the robot arrives with.
   SearchResult result;
-  if (og::PathGeometric* path = solve(setup, options, result))
+  og::PathGeometric* path = solve(setup, options, result);
+  if (!path && !result.timed_out) {
+    unsigned before = result.iterations;
+    setup.clear();
+    auto rrt = std::make_shared<og::RRT>(si);
+    rrt->setRange(options.range);
+    rrt->setGoalBias(kGoalBias);
+    setup.setPlanner(rrt);
+    path = solve_with(setup, options, result);
+    result.iterations += before;
+  }
+  if (path)
     for (unsigned i = 0; i < static_cast<unsigned>(path->getStateCount()); ++i) {
       result.poses.push_back(pose_of(path->getState(i)));
       result.path.push_back(position(result.poses.back()));
