@@ -97,6 +97,8 @@ Outcome run(const world::World& world, const control::Planner& planner, const Qu
   if (!o.planned) return o;
   o.ratio = plan.length() / q.shortest;
   world::World w = world;
+  w.robots.resize(1);  // alone, with nothing moving: the corpus measures planning and following
+  std::erase_if(w.objects, [](const world::WorldObject& object) { return object.motion.has_value(); });
   w.robots.at(0).start = q.start;
   w.robots.at(0).odometry_error = {0, 0, 0};
   world::Simulator sim(std::move(w), 1);
