@@ -247,6 +247,12 @@ TEST_F(OverRos, ARosbagDemonstrationBecomesATaskThatPlaysBack) {
   Ran live = spbd("demo record --robot ros --world '" + kHall + "' --drive drive.txt -o live.json");
   ASSERT_EQ(live.status, 0) << live.out << live.err;
   EXPECT_EQ(bag.stop(SIGINT), 0) << slurp(dir_ / "bag.log");  // rosbag closes the bag on SIGINT
+  // ... in its recorder, a child that may still be closing it when `rosbag` has exited:
+  // the bag is whole once demo.bag.active has become demo.bag.
+  until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while ((fs::exists(active) || !fs::exists(dir_ / "demo.bag")) && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(dir_ / "demo.bag")) << slurp(dir_ / "bag.log");
 
   Ran imported = spbd("demo record --rosbag demo.bag --world '" + kHall + "' -o bag.json");
   ASSERT_EQ(imported.status, 0) << imported.out << imported.err;
