@@ -67,7 +67,8 @@ void expect_drivable(const Planner& planner, const Plan& plan, Pose2D start) {
   ASSERT_TRUE(plan.found()) << plan.reason;
   ClearanceMap map(planner.map());
   PoseSpace space(map, planner.footprint(), planner.options().footprint_margin);
-  space.allow_near(position(start));
+  space.allow_near(position(start));  // eased as the planner eases them (Planner::pose_space)
+  space.allow_near(start);
   space.allow_near(plan.path.back());
   double heading = start.yaw;
   for (size_t i = 0; i + 1 < plan.path.size(); ++i) {
@@ -116,6 +117,20 @@ TEST(Navigation, UpToAWallAlongsideIt) {
   EXPECT_FALSE(f.collided);
   EXPECT_LT(distance(position(f.run.pose), goal), 0.1);
   EXPECT_LT(std::abs(std::sin(f.run.pose.yaw)), std::sin(10 * std::numbers::pi / 180)) << "parallel to the wall";
+}
+
+// A robot that stopped a centimetre from a wall, closer than the footprint margin, can
+// still plan with its footprint: near its start the footprint need only not touch.
+TEST(Navigation, FromACentimetreOffAWall) {
+  world::OccupancyGrid map = room(-4, -2, 8, 4, 0.02);
+  fill(map, 0.5, -1.48, 2.5, -1.0);  // the crate of the slot above
+  Pose2D start{-2, -1.98 + pioneer().footprint[1].y + 0.01, 0};
+  Planner planner(map, Footprint::of(pioneer()));
+  Plan plan = planner.plan(start, {1.5, -1.73});
+  expect_drivable(planner, plan, start);
+  Followed f = follow(map, start, {1.5, -1.73});
+  EXPECT_EQ(f.run.status, Status::Done) << f.run.reason;
+  EXPECT_FALSE(f.collided);
 }
 
 world::World uoa_lab() {

@@ -71,8 +71,18 @@ Plan Planner::plan(Pose2D start, Point2D to, std::optional<double> heading) cons
     disc = plan_for_disc(from, to);
     if (disc.found() || (disc.error != PlanError::Enclosed && disc.error != PlanError::NotFound)) return disc;
   }
-  if (!fits(start)) return disc_fits ? disc : plan_for_disc(from, to);  // the footprint touches something already
-  return plan_for_footprint(start, to, heading);
+  PoseSpace poses = pose_space(start, to);
+  if (!poses.fits(start)) return disc_fits ? disc : plan_for_disc(from, to);  // the footprint touches something already
+  return plan_for_footprint(poses, start, to, heading);
+}
+
+// Where the footprint fits on this map, easing the margin near the ends.
+PoseSpace Planner::pose_space(const Pose2D& start, Point2D to) const {
+  PoseSpace poses(*map_, footprint_, options_.footprint_margin);
+  poses.allow_near(position(start));  // no margin right by the start; the start's own farther out
+  poses.allow_near(start);
+  poses.allow_near(to);
+  return poses;
 }
 
 bool Planner::fits(Pose2D pose) const { return PoseSpace(*map_, footprint_, options_.footprint_margin).fits(pose); }
@@ -99,13 +109,9 @@ Plan Planner::plan_for_disc(Point2D from, Point2D to) const {
 
 // The footprint rule: the headings at which the robot fits at the goal, a flood fill
 // over the places where it might fit (no nearer to an obstacle than its inscribed
-// circle), the straight leg, RRTConnect in SE(2).
-Plan Planner::plan_for_footprint(Pose2D start, Point2D to, std::optional<double> heading) const {
-  const ClearanceMap& map = *map_;
+// circle), the straight leg, the search in SE(2).
+Plan Planner::plan_for_footprint(const PoseSpace& poses, Pose2D start, Point2D to, std::optional<double> heading) const {
   Point2D from = position(start);
-  PoseSpace poses(map, footprint_, options_.footprint_margin);
-  poses.allow_near(from);
-  poses.allow_near(to);
   std::vector<double> headings = heading ? std::vector<double>{} : poses.headings_at(to);
   if (heading && poses.fits({to.x, to.y, *heading})) headings.push_back(*heading);
   if (headings.empty()) return blocked_goal(poses, to, heading);

@@ -37,20 +37,29 @@ PoseSpace::PoseSpace(const ClearanceMap& map, Footprint footprint, double margin
     : map_(map), footprint_(std::move(footprint)), margin_(margin),
       half_diagonal_(map.grid().resolution() * std::numbers::sqrt2 / 2) {}
 
-void PoseSpace::allow_near(Point2D p) { eased_.push_back(p); }
+void PoseSpace::allow_near(Point2D p) { eased_.push_back({p, 0, footprint_.circumscribed()}); }
+
+void PoseSpace::allow_near(const Pose2D& pose) {
+  double room = margin_;
+  while (room > kLeastRoom && !fits_with(pose, room)) room /= 2;
+  if (room < margin_) eased_.push_back({position(pose), room > kLeastRoom ? room : 0, 2 * footprint_.circumscribed()});
+}
 
 double PoseSpace::margin_at(Point2D p) const {
-  for (Point2D e : eased_)
-    if (distance(p, e) <= footprint_.circumscribed()) return 0;
-  return margin_;
+  double m = margin_;
+  for (const Eased& e : eased_)
+    if (distance(p, e.centre) <= e.within) m = std::min(m, e.margin);
+  return m;
 }
+
+bool PoseSpace::fits(Pose2D pose) const { return map_.in_bounds(position(pose)) && fits_with(pose, margin_at(position(pose))); }
 
 // The clearance field is a lower bound: an occupied cell is no nearer to p than
 // clearance - half a diagonal, and one is within clearance + a diagonal.
-bool PoseSpace::fits(Pose2D pose) const {
+bool PoseSpace::fits_with(Pose2D pose, double m) const {
   Point2D at = position(pose);
   if (!map_.in_bounds(at)) return false;
-  double m = margin_at(at), c = map_.clearance(at);
+  double c = map_.clearance(at);
   if (c + 2 * half_diagonal_ < footprint_.inscribed() + m) return false;
   const world::OccupancyGrid& g = map_.grid();
   double reach = footprint_.circumscribed() + m;

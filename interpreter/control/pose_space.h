@@ -25,6 +25,11 @@ class PoseSpace {
   // not touch an obstacle: a robot that stopped close to a wall can leave it, and a goal
   // close to one can be reached.
   void allow_near(Point2D p);
+  // Within twice the circumscribed radius of a robot's pose (its start), the margin is
+  // only what the robot has there (the largest of the margin, a half, a quarter ... of
+  // it, down to 0, at which it fits): a robot that stopped a centimetre from a wall can
+  // drive away along it and turn off it.
+  void allow_near(const Pose2D& pose);
 
   bool fits(Pose2D pose) const;
   // Turning on the spot at `at` from heading `from` to `to`, the shorter way.
@@ -46,14 +51,21 @@ class PoseSpace {
   double step() const { return map_.grid().resolution() / 2; }
 
  private:
+  static constexpr double kLeastRoom = 0.002;  // metres: less than this margin is none
+  struct Eased {
+    Point2D centre;
+    double margin;  // within `within` of the centre
+    double within;
+  };
   double margin_at(Point2D p) const;
+  bool fits_with(Pose2D pose, double margin) const;
   bool touches(Pose2D pose, double margin, double free_radius) const;
 
   const ClearanceMap& map_;
   Footprint footprint_;
   double margin_;
   double half_diagonal_;     // of a cell
-  std::vector<Point2D> eased_;
+  std::vector<Eased> eased_;
 };
 
 }  // namespace spbd::control

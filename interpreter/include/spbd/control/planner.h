@@ -104,7 +104,8 @@ class Planner {
  private:
   Plan fail(PlanError error, std::string reason) const;
   Plan plan_for_disc(Point2D from, Point2D to) const;
-  Plan plan_for_footprint(Pose2D from, Point2D to, std::optional<double> heading) const;
+  PoseSpace pose_space(const Pose2D& start, Point2D to) const;
+  Plan plan_for_footprint(const PoseSpace& poses, Pose2D from, Point2D to, std::optional<double> heading) const;
   Plan blocked_goal(const PoseSpace& poses, Point2D to, std::optional<double> heading) const;
   Plan path_found(SearchResult found, const std::string& no_way) const;
   std::optional<Plan> enclosed_for_footprint(Point2D from, Point2D to, const std::string& no_way,
