@@ -23,6 +23,7 @@
 #include "control/geometry.h"
 #include "control/lattice_search.h"
 #include "control/pose_space.h"
+#include "control/testing.h"
 #include "spbd/control/controller.h"
 #include "spbd/control/planner.h"
 #include "spbd/world/loader.h"
@@ -102,21 +103,11 @@ Outcome run(const world::World& world, const control::Planner& planner, const Qu
   w.robots.at(0).start = q.start;
   w.robots.at(0).odometry_error = {0, 0, 0};
   world::Simulator sim(std::move(w), 1);
-  robot::Robot& robot = sim.robot(0);
-  control::GotoController go(planner, q.goal, robot.description().limits);
-  for (double begin = sim.time(); sim.time() - begin < 120;) {
-    robot::SensorFrame frame = robot.sense();
-    o.collided = o.collided || frame.stalled;
-    control::TickResult t = go.tick(frame);
-    robot.act(t.velocity);
-    if (t.status != control::Status::Running) {
-      o.reached = t.status == control::Status::Done && !o.collided;
-      if (t.status == control::Status::Failed) o.reason = t.reason;
-      break;
-    }
-    robot.wait(sim.world().step);
-  }
-  robot.stop();
+  control::GotoController go(planner, q.goal, sim.robot(0).description().limits);
+  control::testing::Run followed = control::testing::drive(sim, go, 120);
+  o.collided = followed.collided;
+  o.reached = followed.status == control::Status::Done && !o.collided;
+  if (followed.status == control::Status::Failed) o.reason = followed.reason;
   return o;
 }
 

@@ -35,31 +35,11 @@ const robot::RobotDescription& pioneer() {
   return d;
 }
 
-// Follows a goto on the simulator: the run, and whether the robot ever collided.
-struct Followed {
-  testing::Run run;
-  bool collided = false;
-};
-
-Followed follow(world::OccupancyGrid map, Pose2D start, Point2D goal) {
+// Follows a goto on the simulator for at most 90 s.
+testing::Run follow(world::OccupancyGrid map, Pose2D start, Point2D goal) {
   world::Simulator sim(testing::world_with(map, start), 1);
   GotoController go(Planner(map, Footprint::of(pioneer())), goal, pioneer().limits);
-  Followed f;
-  robot::Robot& robot = sim.robot(0);
-  go.start(robot.sense());
-  for (double t = 0; t < 90; t += sim.world().step) {
-    robot::SensorFrame frame = robot.sense();
-    f.collided = f.collided || frame.stalled;
-    TickResult r = go.tick(frame);
-    robot.act(r.velocity);
-    if (r.status != Status::Running) {
-      f.run.status = r.status, f.run.reason = r.reason;
-      break;
-    }
-    robot.wait(sim.world().step);
-  }
-  f.run.pose = sim.true_pose(0);
-  return f;
+  return testing::drive(sim, go, 90);
 }
 
 // Every leg of a plan, as the robot drives it, keeps the footprint clear.
@@ -93,8 +73,8 @@ TEST(Navigation, ThroughADoorwayHalfAMetreWide) {
   expect_drivable(planner, plan, start);
   EXPECT_TRUE(plan.tight) << "the disc of 0.33 m does not pass";
   EXPECT_FALSE(Planner(map, Footprint::of(pioneer()), {.footprint = false}).plan(start, {2, -0.6}).found());
-  Followed f = follow(map, start, {2, -0.6});
-  EXPECT_EQ(f.run.status, Status::Done) << f.run.reason;
+  testing::Run f = follow(map, start, {2, -0.6});
+  EXPECT_EQ(f.status, Status::Done) << f.reason;
   EXPECT_FALSE(f.collided);
 }
 
@@ -112,11 +92,11 @@ TEST(Navigation, UpToAWallAlongsideIt) {
   world::OccupancyGrid map = room(-4, -2, 8, 4, 0.02);  // the walls' faces at y = -1.98 and 1.98
   fill(map, 0.5, -1.48, 2.5, -1.0);                     // the crate
   Point2D goal{1.5, -1.98 + 0.25};
-  Followed f = follow(map, {-2, -1.0, 0}, goal);
-  EXPECT_EQ(f.run.status, Status::Done) << f.run.reason;
+  testing::Run f = follow(map, {-2, -1.0, 0}, goal);
+  EXPECT_EQ(f.status, Status::Done) << f.reason;
   EXPECT_FALSE(f.collided);
-  EXPECT_LT(distance(position(f.run.pose), goal), 0.1);
-  EXPECT_LT(std::abs(std::sin(f.run.pose.yaw)), std::sin(10 * std::numbers::pi / 180)) << "parallel to the wall";
+  EXPECT_LT(distance(position(f.pose), goal), 0.1);
+  EXPECT_LT(std::abs(std::sin(f.pose.yaw)), std::sin(10 * std::numbers::pi / 180)) << "parallel to the wall";
 }
 
 // A robot that stopped a centimetre from a wall, closer than the footprint margin, can
@@ -128,8 +108,8 @@ TEST(Navigation, FromACentimetreOffAWall) {
   Planner planner(map, Footprint::of(pioneer()));
   Plan plan = planner.plan(start, {1.5, -1.73});
   expect_drivable(planner, plan, start);
-  Followed f = follow(map, start, {1.5, -1.73});
-  EXPECT_EQ(f.run.status, Status::Done) << f.run.reason;
+  testing::Run f = follow(map, start, {1.5, -1.73});
+  EXPECT_EQ(f.status, Status::Done) << f.reason;
   EXPECT_FALSE(f.collided);
 }
 
@@ -194,19 +174,9 @@ TEST(Navigation, TightGoalsInTheUoaLabAreReached) {
     w.robots.at(0).start = start;
     world::Simulator sim(std::move(w), 1);
     GotoController go(planner, goal, sim.robot(0).description().limits);
-    bool collided = false;
-    Status status = Status::Running;
-    std::string reason;
-    for (double t = 0; t < 120 && status == Status::Running; t += sim.world().step) {
-      robot::SensorFrame frame = sim.robot(0).sense();
-      collided = collided || frame.stalled;
-      TickResult r = go.tick(frame);
-      sim.robot(0).act(r.velocity);
-      status = r.status, reason = r.reason;
-      sim.robot(0).wait(sim.world().step);
-    }
-    EXPECT_EQ(status, Status::Done) << "(" << start.x << ", " << start.y << ") to (" << goal.x << ", " << goal.y << "): " << reason;
-    EXPECT_FALSE(collided) << "(" << start.x << ", " << start.y << ") to (" << goal.x << ", " << goal.y << ")";
+    testing::Run run = testing::drive(sim, go, 120);
+    EXPECT_EQ(run.status, Status::Done) << "(" << start.x << ", " << start.y << ") to (" << goal.x << ", " << goal.y << "): " << run.reason;
+    EXPECT_FALSE(run.collided) << "(" << start.x << ", " << start.y << ") to (" << goal.x << ", " << goal.y << ")";
   }
 }
 

@@ -219,24 +219,31 @@ void simplify(og::PathSimplifier& simplifier, og::PathGeometric& path, unsigned 
   simplifier.reduceVertices(path, steps, patience);
 }
 
-og::PathGeometric* solve_with(og::SimpleSetup& setup, const PlannerOptions& options, SearchResult& result);
-
-// RRTConnect on `setup` (its space, checkers, start and goal set), to the iteration
-// count, with the time cap as a safety net; the path found, simplified.
-og::PathGeometric* solve(og::SimpleSetup& setup, const PlannerOptions& options, SearchResult& result) {
-  setup.setPlanner(std::make_shared<og::RRTConnect>(setup.getSpaceInformation()));
-  setup.getPlanner()->as<og::RRTConnect>()->setRange(options.range);
-  return solve_with(setup, options, result);
+ob::PlannerPtr rrt_connect(const ob::SpaceInformationPtr& si, const PlannerOptions& options) {
+  auto planner = std::make_shared<og::RRTConnect>(si);
+  planner->setRange(options.range);
+  return planner;
 }
 
-og::PathGeometric* solve_with(og::SimpleSetup& setup, const PlannerOptions& options, SearchResult& result) {
+ob::PlannerPtr rrt(const ob::SpaceInformationPtr& si, const PlannerOptions& options) {
+  auto planner = std::make_shared<og::RRT>(si);
+  planner->setRange(options.range);
+  planner->setGoalBias(kGoalBias);
+  return planner;
+}
+
+// `planner` on `setup` (its space, checkers, start and goal set), to the iteration
+// count, with the time cap as a safety net; the path found, simplified. The
+// iterations add up over the solves of one search.
+og::PathGeometric* solve(og::SimpleSetup& setup, ob::PlannerPtr planner, const PlannerOptions& options, SearchResult& result) {
+  setup.setPlanner(std::move(planner));
   ob::IterationTerminationCondition iterations(options.max_iterations);
   ob::PlannerTerminationCondition stop =
       ob::plannerOrTerminationCondition(iterations, ob::timedPlannerTerminationCondition(options.time_cap));
   ob::PlannerStatus status = setup.solve(stop);
-  result.iterations = iterations.getTimesCalled();
+  result.iterations += iterations.getTimesCalled();
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    result.timed_out = result.iterations < options.max_iterations;
+    result.timed_out = iterations.getTimesCalled() < options.max_iterations;
     return nullptr;
   }
   og::PathGeometric& path = setup.getSolutionPath();
@@ -261,7 +268,7 @@ SearchResult search(const FreeSpace& space, Point2D from, Point2D to, const Plan
   setup.setStartAndGoalStates(start, goal);
 
   SearchResult result;
-  if (og::PathGeometric* path = solve(setup, options, result))
+  if (og::PathGeometric* path = solve(setup, rrt_connect(si, options), options, result))
     for (unsigned i = 0; i < static_cast<unsigned>(path->getStateCount()); ++i) result.path.push_back(point_of(path->getState(i)));
   return result;
 }
@@ -297,16 +304,10 @@ SearchResult search_poses(const PoseSpace& space, Pose2D from, const std::vector
   // which a tight place may not allow: where it fails, RRT, whose one tree grows from
   // the start, each pose with the heading the robot arrives with.
   SearchResult result;
-  og::PathGeometric* path = solve(setup, options, result);
+  og::PathGeometric* path = solve(setup, rrt_connect(si, options), options, result);
   if (!path && !result.timed_out) {
-    unsigned before = result.iterations;
     setup.clear();
-    auto rrt = std::make_shared<og::RRT>(si);
-    rrt->setRange(options.range);
-    rrt->setGoalBias(kGoalBias);
-    setup.setPlanner(rrt);
-    path = solve_with(setup, options, result);
-    result.iterations += before;
+    path = solve(setup, rrt(si, options), options, result);
   }
   if (path)
     for (unsigned i = 0; i < static_cast<unsigned>(path->getStateCount()); ++i) {

@@ -25,14 +25,18 @@ constexpr double kNarrowest = 0.1;
 
 }  // namespace
 
-std::string describe_point(Point2D p) {
-  auto number = [](double v) {
-    char text[48];
-    std::snprintf(text, sizeof text, std::abs(v) >= 1e9 ? "%.6g" : "%.2f", v);
-    return std::string(text);
-  };
-  return "(" + number(p.x) + ", " + number(p.y) + ")";
+namespace {
+
+// Two decimals, as a user reads a place or a distance (six figures when huge).
+std::string two_decimals(double v) {
+  char text[48];
+  std::snprintf(text, sizeof text, std::abs(v) >= 1e9 ? "%.6g" : "%.2f", v);
+  return text;
 }
+
+}  // namespace
+
+std::string describe_point(Point2D p) { return "(" + two_decimals(p.x) + ", " + two_decimals(p.y) + ")"; }
 
 double Plan::length() const { return path_length(path); }
 
@@ -150,10 +154,8 @@ std::optional<Plan> Planner::enclosed_for_footprint(Point2D from, Point2D to, co
   for (Point2D end : {from, to}) might_fit.allow_near(end, footprint_.inscribed() - understated, footprint_.circumscribed());
   corridor = might_fit.chain(from, to);
   if (!corridor.empty()) return std::nullopt;
-  char wide[32];
-  std::snprintf(wide, sizeof wide, "%.2f", 2 * footprint_.half_width());
   if (FreeSpace(map, kNarrowest).connected(from, to))
-    return fail(PlanError::NotFound, no_way + ": the way is too narrow for the robot (" + wide + " m wide)");
+    return fail(PlanError::NotFound, no_way + ": the way is too narrow for the robot (" + two_decimals(2 * footprint_.half_width()) + " m wide)");
   return fail(PlanError::Enclosed, no_way + ": it may be enclosed");
 }
 
@@ -175,11 +177,8 @@ Plan Planner::blocked_goal(const PoseSpace& poses, Point2D to, std::optional<dou
   if (heading) reason = "the robot does not fit at the goal " + describe_point(to) + " facing " + format_degrees(*heading) + " degrees";
   Plan p = fail(PlanError::GoalBlocked, reason);
   p.nearest = poses.nearest_fit(to, kNearestWithin);
-  if (p.nearest) {
-    char away[32];
-    std::snprintf(away, sizeof away, "%.2f", distance(*p.nearest, to));
-    p.reason += ": the robot fits no nearer than " + describe_point(*p.nearest) + ", " + away + " m away";
-  }
+  if (p.nearest)
+    p.reason += ": the robot fits no nearer than " + describe_point(*p.nearest) + ", " + two_decimals(distance(*p.nearest, to)) + " m away";
   return p;
 }
 

@@ -31,6 +31,7 @@ struct Run {
   Pose2D pose;            // where the robot is when the command ends, at rest
   bool within_limits = true;
   bool stopped_at_end = false;  // the last command was zero
+  bool collided = false;        // some step ended in a collision (frame.stalled)
 };
 
 // Drives robot 0 with `controller` every world step until the command ends or
@@ -43,7 +44,9 @@ inline Run drive(world::Simulator& sim, Controller& controller, double max_secon
   double begin = sim.time();
   controller.start(robot.sense());
   while (sim.time() - begin < max_seconds) {
-    TickResult t = controller.tick(robot.sense());
+    robot::SensorFrame frame = robot.sense();
+    run.collided = run.collided || frame.stalled;
+    TickResult t = controller.tick(frame);
     if (each_tick) each_tick(t);
     run.within_limits = run.within_limits && std::abs(t.velocity.linear) <= limits.max_linear &&
                         std::abs(t.velocity.angular) <= limits.max_angular;
