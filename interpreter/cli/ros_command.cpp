@@ -31,7 +31,8 @@ int serve(const ServeOptions& o) {
   std::signal(SIGINT, on_serve_signal);
   std::signal(SIGTERM, on_serve_signal);
   std::cout << "spbd ros serve: " << o.world << ", " << sim.robot_count() << (sim.robot_count() == 1 ? " robot" : " robots")
-            << (sim.robot_count() > 1 ? " (robot_0/ ...)" : "") << ", at " << o.serve.rate << "x (Ctrl-C stops it)"
+            << (sim.robot_count() > 1 ? " (robot_0/ ...)" : "") << ", at " << o.serve.rate << "x" << (o.serve.lockstep ? ", in lockstep with its clients" : "")
+            << " (Ctrl-C stops it)"
             << std::endl;
   std::string error;
   if (!world::serve_over_ros(sim, o.serve, [] { return stopping.load(); }, error))
@@ -55,6 +56,9 @@ Run add_ros(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-time", o->serve.max_time, "end after this many simulated seconds (default: at Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--lockstep", o->serve.lockstep,
+                "step only as far as every robot's spbd client allows (spbd_msgs/Lockstep): playback over ROS "
+                "then ticks exactly as in process; the world waits for a client for each robot");
   cmd->add_option("--seed", o->seed, "the seed of all randomness (default 1)");
   cmd->footer("The master is ROS_MASTER_URI's. With several robots, robot N's topics are robot_N/cmd_vel, ...\n"
               "Exit status: 0 after Ctrl-C or --max-time, 1 world errors, 2 no master or usage.");

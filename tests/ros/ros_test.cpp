@@ -1,7 +1,8 @@
 // End to end through a real ROS master: `rosmaster --core` on a free loopback port,
 // `spbd ros serve` of the example hall, and `spbd run --robot ros` playing the paper's
-// experiments against it; each must reach the outcome and the events of its golden trace
-// in process (tests/runs/NAME.trace). Also: a master that is not there, and sensor data
+// experiments against it. In lockstep each must give its golden trace in process
+// (tests/runs/NAME.trace): the same events at the same times, poses within 5 cm; running
+// free, as Stage does, the same events. Also: a master that is not there, and sensor data
 // that stop coming. Each process is started by the test and stopped by its own pid.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -55,11 +56,13 @@ class OverRos : public testing::Test {
     if (!getenv("SPBD_KEEP")) fs::remove_all(dir_);  // SPBD_KEEP=1: the logs and files stay, to look into
   }
 
-  void serve(const std::string& world, const std::string& extra = "") {
-    std::vector<std::string> argv{SPBD_EXE, "ros", "serve", world, "--rate", "5"};
-    if (!extra.empty()) argv.insert(argv.end(), {"--max-time", extra});
+  // `spbd ros serve WORLD` at 5x real time, or with `options` (e.g. {"--lockstep"}).
+  void serve(const std::string& world, std::vector<std::string> options = {"--rate", "5"}) {
+    std::vector<std::string> argv{SPBD_EXE, "ros", "serve", world};
+    argv.insert(argv.end(), options.begin(), options.end());
     server_ = std::make_unique<Child>(argv, dir_ / "serve.log");
   }
+  void serve_in_lockstep(const std::string& world) { serve(world, {"--lockstep", "--rate", "0"}); }
 
   // `spbd ARGS` in the test's folder, to its end: status, standard output, standard error.
   struct Ran {
@@ -83,7 +86,7 @@ class OverRos : public testing::Test {
 // A trace line "  12.30  (1.02, -0.50, 90)  where  text": its time, its pose's x, and what
 // follows the pose with its runs of spaces made one; nullopt for another line.
 struct TraceLine {
-  double time = 0, x = 0;
+  double time = 0, x = 0, y = 0;
   std::string event;
 };
 
@@ -91,7 +94,8 @@ std::optional<TraceLine> trace_line(const std::string& line) {
   std::istringstream in(line);
   TraceLine t;
   char open = 0;
-  if (!(in >> t.time >> open) || open != '(' || !(in >> t.x)) return std::nullopt;
+  char comma = 0;
+  if (!(in >> t.time >> open) || open != '(' || !(in >> t.x >> comma >> t.y) || comma != ',') return std::nullopt;
   size_t close = line.find(')');
   if (close == std::string::npos) return std::nullopt;
   std::istringstream rest(line.substr(close + 1));
@@ -99,17 +103,24 @@ std::optional<TraceLine> trace_line(const std::string& line) {
   return t;
 }
 
-// A trace's events without their times and poses: what happened, where in the text, in order.
-std::vector<std::string> events_of(const std::string& trace) {
-  std::vector<std::string> out;
+std::vector<TraceLine> trace_lines(const std::string& trace) {
+  std::vector<TraceLine> out;
   for (const std::string& l : lines_of(trace))
-    if (auto t = trace_line(l)) out.push_back(t->event);
+    if (auto t = trace_line(l)) out.push_back(*t);
   return out;
 }
 
-// The golden trace's command line and expected events for tests/runs/NAME.
+// A trace's events without their times and poses: what happened, where in the text, in order.
+std::vector<std::string> events_of(const std::string& trace) {
+  std::vector<std::string> out;
+  for (const TraceLine& t : trace_lines(trace)) out.push_back(t.event);
+  return out;
+}
+
+// The golden trace's command line, lines and expected events for tests/runs/NAME.
 struct Golden {
   std::string args;
+  std::vector<TraceLine> lines;
   std::vector<std::string> events;
   int status = 0;
 };
@@ -119,15 +130,41 @@ Golden golden(const std::string& name) {
   g.args = slurp(fs::path(kSource) / "tests" / "runs" / (name + ".args"));
   while (!g.args.empty() && (g.args.back() == '\n' || g.args.back() == ' ')) g.args.pop_back();
   std::string trace = slurp(fs::path(kSource) / "tests" / "runs" / (name + ".trace"));
+  g.lines = trace_lines(trace);
   g.events = events_of(trace);
   size_t exit = trace.find("exit: ");
   if (exit != std::string::npos) g.status = std::stoi(trace.substr(exit + 6));
   return g;
 }
 
-class PaperExperiment : public OverRos, public testing::WithParamInterface<const char*> {};
+// In lockstep the simulator steps as spbd's playback ticks: the run over ROS is the run
+// in process, line by line (a pose's round trip through ROS messages aside).
+class InLockstep : public OverRos, public testing::WithParamInterface<const char*> {};
 
-TEST_P(PaperExperiment, PlaysOverRosToItsOutcomeAndEventsInProcess) {
+TEST_P(InLockstep, APaperExperimentOverRosIsItsRunInProcess) {
+  serve_in_lockstep(kHall);
+  Golden g = golden(GetParam());
+  ASSERT_GE(g.events.size(), 3u) << "tests/runs/" << GetParam() << ".trace has no events";
+  Ran r = spbd("run " + g.args + " --robot ros", kSource);
+  EXPECT_EQ(r.status, g.status) << r.out << r.err << "\nthe server said:\n" << slurp(dir_ / "serve.log");
+  std::vector<TraceLine> got = trace_lines(r.out);
+  ASSERT_EQ(got.size(), g.lines.size()) << r.out << r.err;
+  for (size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].event, g.lines[k].event) << "line " << k + 1 << " of\n" << r.out;
+    EXPECT_NEAR(got[k].time, g.lines[k].time, 1e-9) << "line " << k + 1 << " of\n" << r.out;
+    EXPECT_LE(std::hypot(got[k].x - g.lines[k].x, got[k].y - g.lines[k].y), 0.05) << "line " << k + 1 << " of\n" << r.out;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Runs, InLockstep,
+                         testing::Values("t01_move_until_obstacle", "t02_trajectory_following", "t03_naive_tracking",
+                                         "t04_brave_patrolling", "t05_square"));
+
+// Running free, as Stage does, the simulator does not wait for spbd's ticks, so times and
+// poses differ by a tick or so: the same outcome and events (for tasks that do not chase).
+class RunningFree : public OverRos, public testing::WithParamInterface<const char*> {};
+
+TEST_P(RunningFree, APaperExperimentOverRosHasItsEventsInProcess) {
   serve(kHall);
   Golden g = golden(GetParam());
   ASSERT_GE(g.events.size(), 3u) << "tests/runs/" << GetParam() << ".trace has no events";
@@ -136,25 +173,7 @@ TEST_P(PaperExperiment, PlaysOverRosToItsOutcomeAndEventsInProcess) {
   EXPECT_EQ(events_of(r.out), g.events) << r.out << r.err;
 }
 
-// A chase's steps depend on where the robot meets what it chases, and over ROS the
-// simulator does not wait for spbd's ticks (as Stage does not): the outcome, and how it ends.
-class Chase : public OverRos, public testing::WithParamInterface<const char*> {};
-
-TEST_P(Chase, EndsOverRosAsInProcess) {
-  serve(kHall);
-  Golden g = golden(GetParam());
-  ASSERT_GE(g.events.size(), 3u) << "tests/runs/" << GetParam() << ".trace has no events";
-  Ran r = spbd("run " + g.args + " --robot ros", kSource);
-  EXPECT_EQ(r.status, g.status) << r.out << r.err;
-  std::vector<std::string> got = events_of(r.out);
-  ASSERT_GE(got.size(), 2u) << r.out << r.err;
-  EXPECT_EQ(std::vector<std::string>(got.end() - 2, got.end()),
-            std::vector<std::string>(g.events.end() - 2, g.events.end()));
-}
-
-INSTANTIATE_TEST_SUITE_P(Runs, PaperExperiment,
-                         testing::Values("t01_move_until_obstacle", "t02_trajectory_following", "t05_square"));
-INSTANTIATE_TEST_SUITE_P(Runs, Chase, testing::Values("t03_naive_tracking", "t04_brave_patrolling"));
+INSTANTIATE_TEST_SUITE_P(Runs, RunningFree, testing::Values("t01_move_until_obstacle", "t05_square"));
 
 // The x at which a run's last trace line leaves its robot: "  12.30  (1.02, -0.50, 90)  ...".
 double last_x(const std::string& trace) {
@@ -163,10 +182,11 @@ double last_x(const std::string& trace) {
 }
 
 // Two spbd processes, one robot each, one master: each drives at the other until it is
-// adjacent, so each must have seen the other in its laser (the walls are 4 m beyond).
+// adjacent, so each must have seen the other in its laser (the walls are 4 m beyond). In
+// lockstep the world waits for both, so they meet at the middle, as in one process.
 TEST_F(OverRos, TwoRobotsTwoProcessesOneMasterSeeEachOther) {
   std::string world = kSource + "/tests/ros/two_robots.world";
-  serve(world);
+  serve_in_lockstep(world);
   spit(dir_ / "meet.task", "task meet { forward until adjacent(front) }\n");
   std::vector<std::string> common{SPBD_EXE, "run", (dir_ / "meet.task").string(), "--world", world, "--max-time", "60"};
   std::vector<std::string> east = common, west = common;
@@ -180,6 +200,7 @@ TEST_F(OverRos, TwoRobotsTwoProcessesOneMasterSeeEachOther) {
   EXPECT_NE(we.find("adjacent(front) holds"), std::string::npos) << we;
   EXPECT_LT(last_x(ea), 2.0) << ea;  // short of the middle: it met the other robot, not the east wall
   EXPECT_GT(last_x(we), 2.0) << we;
+  EXPECT_NEAR(last_x(ea) + last_x(we), 4.0, 0.02) << ea << we;  // they met halfway, at the same tick
 }
 
 // The robot's turning speed now, as `rostopic echo` reads it from its odometry (a ROS tool
@@ -334,7 +355,7 @@ TEST_F(OverRos, NoRobotOnTheTopicsSaysWhichTopic) {
 // The server ends after 15 simulated seconds (3 s of wall time): its odometry stops, and
 // so does /clock. Playback turns until then, and ends with the error some ticks after.
 TEST_F(OverRos, StaleSensorDataEndPlaybackAndSayWhich) {
-  serve(kHall, "15");
+  serve(kHall, {"--rate", "5", "--max-time", "15"});
   spit(dir_ / "far.task", "task far { turn_left until turnedBy(3600) }\n");
   Ran r = spbd("run far.task --robot ros --world '" + kHall + "'");
   EXPECT_EQ(r.status, 1) << r.out << r.err;

@@ -3,6 +3,12 @@
 // set); a thread of its own republishes a moving command at 10 Hz while the caller keeps
 // commanding, so that a playback busy planning does not let the driver's watchdog stop the
 // robot, and a playback that hangs or is killed outright does.
+//
+// Against `spbd ros serve --lockstep` (it says so in /spbd/lockstep), the simulator steps
+// only as far as its clients allow: each act() and wait() sends the command and the time
+// it may advance to (spbd_msgs/Lockstep), and wait() returns once the whole frame of that
+// time has come. ROS time is then the frame's own, so that playback over ROS ticks as it
+// does in process.
 #include "spbd/robot/ros_robot.h"
 
 #include <ros/callback_queue.h>
@@ -13,6 +19,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
 #include <spbd_msgs/FiducialArray.h>
+#include <spbd_msgs/Lockstep.h>
 
 #include <algorithm>
 #include <atomic>
@@ -122,6 +129,7 @@ class RosRobot::Impl {
   // it starts, and spbd may start before the simulator sets it).
   ros::Time now() const {
     std::lock_guard lock(frame_mutex);
+    if (lockstep) return odom_at;  // the simulator waits: its time is that of the last frame
     return simulated ? clock_at : ros::Time(ros::WallTime::now().toSec());
   }
 
@@ -161,6 +169,7 @@ class RosRobot::Impl {
   void on_fiducials(const spbd_msgs::FiducialArray::ConstPtr& m) {
     std::lock_guard lock(frame_mutex);
     fiducials_at = m->header.stamp;
+    heard_fiducials = true;
     frame.fiducials.clear();
     for (const auto& f : m->fiducials) frame.fiducials.push_back({f.id, f.range, f.bearing});
   }
@@ -215,10 +224,51 @@ class RosRobot::Impl {
   // A robot whose odometry is stamped far from the wall clock (or whose master says
   // /use_sim_time) is simulated: its time is /clock's.
   void settle_clock() {
-    bool sim_time = false;
+    bool sim_time = false, in_lockstep = false;
     ros::param::get("/use_sim_time", sim_time);
+    ros::param::get("/spbd/lockstep", in_lockstep);
     std::lock_guard lock(frame_mutex);
     simulated = sim_time || std::abs(odom_at.toSec() - ros::WallTime::now().toSec()) > 86400;
+    lockstep = simulated && in_lockstep;
+    // Latched: the simulator may connect to it after the first request, and needs only the last.
+    if (lockstep) lockstep_topic = node.advertise<spbd_msgs::Lockstep>("lockstep", 10, true);
+  }
+
+  // Lets the simulator advance to `until` with the robot's command `v` (mutex held).
+  void allow(ros::Time until, Velocity v) {
+    granted = std::max(granted, until);
+    spbd_msgs::Lockstep m;
+    m.until = granted;
+    m.linear = v.linear;
+    m.angular = v.angular;
+    lockstep_topic.publish(m);
+  }
+
+  // Whether every topic of the frame has come from time `at` (the simulator publishes each
+  // step's on several connections, which need not arrive in order).
+  bool frame_at(const ros::Time& at) const {
+    std::lock_guard lock(frame_mutex);
+    auto reached = [&](const ros::Time& t) { return (at - t).toSec() < 1e-6; };
+    return reached(odom_at) && (!wants_scan() || reached(scan_at)) && (!frame.true_pose || reached(truth_at)) &&
+           (!heard_fiducials || reached(fiducials_at));
+  }
+
+  // Lockstep's wait: until the frame of `seconds` on has come, the simulator has gone
+  // silent (then sense() says why), or the caller gives up.
+  void wait_in_lockstep(double seconds) {
+    ros::Time until = now() + ros::Duration(seconds);
+    {
+      std::lock_guard lock(mutex);
+      allow(until, lockstep_held);
+    }
+    while (ros::ok() && !frame_at(until) && since(odom_wall_locked()) < options.stale_after + 1 &&
+           !(options.cancelled && options.cancelled()))
+      queue.callAvailable(ros::WallDuration(0.001));
+  }
+
+  Wall::time_point odom_wall_locked() const {
+    std::lock_guard lock(frame_mutex);
+    return odom_wall;
   }
 
   void publish(Velocity v) {
@@ -234,6 +284,7 @@ class RosRobot::Impl {
     commanded = Wall::now();
     zeros_due = v.linear == 0 && v.angular == 0 ? kZerosAfterStop : 0;
     publish(v);
+    if (lockstep) lockstep_held = v, allow(granted, v);
   }
 
   // Republishes a moving command while the caller keeps commanding, then a few zeros
@@ -262,9 +313,11 @@ class RosRobot::Impl {
   ros::CallbackQueue queue;
   ros::Publisher cmd_vel;
   ros::Subscriber clock, odom, scan, truth, fiducials;
+  ros::Publisher lockstep_topic;
 
   mutable std::mutex frame_mutex;  // what the callbacks write, read for display too
-  bool simulated = false, heard_clock = false, heard_odom = false, heard_scan = false;
+  bool simulated = false, lockstep = false;
+  bool heard_clock = false, heard_odom = false, heard_scan = false, heard_fiducials = false;
   ros::Time begun, clock_at, odom_at, scan_at, truth_at, fiducials_at;
   Wall::time_point odom_wall;
   SensorFrame frame;
@@ -272,7 +325,8 @@ class RosRobot::Impl {
   std::mutex mutex;  // the held command
   std::condition_variable woken;
   std::atomic<bool> ending{false};
-  Velocity held;
+  Velocity held, lockstep_held;  // the command republished; the one the simulator holds
+  ros::Time granted;              // lockstep: how far the simulator may advance
   Wall::time_point commanded;
   int zeros_due = 0;
   std::thread republisher;
@@ -290,7 +344,7 @@ std::unique_ptr<RosRobot> RosRobot::connect(const RosRobotOptions& options, std:
       if (options.cancelled && options.cancelled()) return error = "cancelled while connecting", nullptr;
       if (Wall::now() > until || !ros::ok()) return error = impl->missing(), nullptr;
     }
-    impl->begun = impl->odom_at;
+    impl->begun = impl->granted = impl->odom_at;
     impl->commanded = Wall::now();
     impl->republisher = std::thread([p = impl.get()] { p->republish(); });
     return std::unique_ptr<RosRobot>(new RosRobot(std::move(impl)));
@@ -334,6 +388,7 @@ void RosRobot::stop() { act({0, 0}); }
 // Sleeps `seconds` of ROS time, taking messages in as they come; bounded in wall time
 // too, so that a /clock that stops cannot hang playback (sense() then says it is stale).
 void RosRobot::wait(double seconds) {
+  if (impl_->lockstep) return impl_->wait_in_lockstep(seconds);
   ros::Time until = impl_->now() + ros::Duration(seconds);
   auto wall_until = Wall::now() + std::chrono::duration<double>(seconds + impl_->options.stale_after);
   while (ros::ok() && impl_->now() < until && Wall::now() < wall_until) impl_->queue.callAvailable(ros::WallDuration(0.001));

@@ -2,6 +2,11 @@
 // robots. One step: the robots' commands (those silent for longer than the watchdog are
 // stopped), the world stepped, /clock, then each robot's odometry, true pose, laser,
 // fiducials and TF, all stamped with the simulated time.
+//
+// With --lockstep the world waits before each step until every robot's client has allowed
+// it (spbd_msgs/Lockstep on robot_N/lockstep, with the command to hold), as a simulator in
+// lockstep with its controllers does; meanwhile the last frame is sent again at 10 Hz of
+// wall time, so that clients can connect and none takes the pause for a dead simulator.
 #include "spbd/world/ros_server.h"
 
 #include <ros/callback_queue.h>
@@ -14,12 +19,15 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
 #include <spbd_msgs/FiducialArray.h>
+#include <spbd_msgs/Lockstep.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -77,13 +85,23 @@ nav_msgs::OccupancyGrid map_msg(const OccupancyGrid& g, const ros::Time& at) {
   return m;
 }
 
+// One step's messages of one robot, kept to be sent again while a lockstep world waits.
+struct RobotMessages {
+  nav_msgs::Odometry odom, truth;
+  std::optional<sensor_msgs::LaserScan> scan;
+  spbd_msgs::FiducialArray fiducials;
+};
+
 // One robot's topics, in robot_N/ when the world has several.
 struct ServedRobot {
   size_t index = 0;
   std::string prefix;  // "" or "robot_0/": of its frames, as of its topics
   ros::Publisher odom, truth, scan, fiducials;
-  ros::Subscriber cmd_vel;
+  ros::Subscriber cmd_vel, lockstep;
+  RobotMessages last;
   robot::Velocity command;
+  double allowed = -1;  // lockstep: simulated time its client lets the world advance to
+  robot::Velocity held; // lockstep: the command its client holds meanwhile
   double heard_at = -1;  // simulated time of its last cmd_vel; -1: none yet
   std::chrono::steady_clock::time_point heard_wall;
   bool fresh = false;    // a cmd_vel came since the last step
@@ -111,9 +129,11 @@ class Server {
   void run(const std::function<bool()>& stopping) {
     auto begun = std::chrono::steady_clock::now();
     double started = sim_.time();
+    if (options_.lockstep) publish_step();  // the first frame, which the clients wait for
     while (ros::ok() && !(stopping && stopping())) {
       if (options_.max_time > 0 && sim_.time() - started >= options_.max_time - 1e-9) break;
       queue_.callAvailable();
+      if (options_.lockstep && !await_clients(stopping)) break;
       command_robots();
       sim_.step();
       publish_step();
@@ -124,6 +144,43 @@ class Server {
   }
 
  private:
+  // Lockstep: waits until every robot's client allows the next step (false: told to stop
+  // meanwhile), sending the last frame again every tenth of a second of wall time.
+  bool await_clients(const std::function<bool()>& stopping) {
+    auto sent = std::chrono::steady_clock::now(), begun = sent;
+    bool said = false;
+    while (!all_allow_a_step()) {
+      if (!ros::ok() || (stopping && stopping())) return false;
+      if (!said && std::chrono::steady_clock::now() - begun > std::chrono::seconds(2)) said = true, say_who_is_awaited();
+      queue_.callAvailable(ros::WallDuration(0.005));
+      if (std::chrono::steady_clock::now() - sent > std::chrono::milliseconds(100)) {
+        send_clock();
+        for (const ServedRobot& r : robots_) send(r);
+        sent = std::chrono::steady_clock::now();
+      }
+    }
+    return true;
+  }
+
+  // Once a pause is long: the robots whose clients the world waits for.
+  void say_who_is_awaited() const {
+    std::string who;
+    for (const ServedRobot& r : robots_)
+      if (r.allowed < sim_.time() + sim_.world().step * 1e-6)
+        who += (who.empty() ? "" : ", ") + (r.prefix.empty() ? "the robot" : r.prefix.substr(0, r.prefix.size() - 1));
+    std::printf("spbd ros serve: at %.1f s, waiting for a lockstep client of %s (spbd run --robot ros...)\n",
+                sim_.time(), who.c_str());
+    std::fflush(stdout);
+  }
+
+  // As the simulator's own robots wait: a step is due while time is short of `allowed`.
+  bool all_allow_a_step() const {
+    double due = sim_.time() + sim_.world().step * 1e-6;
+    for (const ServedRobot& r : robots_)
+      if (r.allowed < due) return false;
+    return true;
+  }
+
   void serve_robot(size_t i, const std::string& prefix) {
     ServedRobot& r = robots_[i];
     r.index = i;
@@ -140,6 +197,14 @@ class Server {
           robots_[i].fresh = true;
         },
         ros::VoidConstPtr(), fast);
+    if (!options_.lockstep) return;
+    r.lockstep = node_.subscribe<spbd_msgs::Lockstep>(
+        prefix + "lockstep", 10,
+        [this, i](const spbd_msgs::Lockstep::ConstPtr& m) {
+          robots_[i].allowed = std::max(robots_[i].allowed, m->until.toSec());
+          robots_[i].held = {m->linear, m->angular};
+        },
+        ros::VoidConstPtr(), fast);
   }
 
   // Each robot's latest command; one silent for longer than the watchdog is stopped. The
@@ -149,6 +214,10 @@ class Server {
   void command_robots() {
     auto now = std::chrono::steady_clock::now();
     for (ServedRobot& r : robots_) {
+      if (options_.lockstep) {
+        sim_.robot(r.index).act(r.held);
+        continue;
+      }
       if (r.fresh) r.heard_at = sim_.time(), r.heard_wall = now, r.fresh = false;
       bool quiet = r.heard_at < 0 || (sim_.time() - r.heard_at > options_.watchdog + 1e-9 &&
                                       now - r.heard_wall > std::chrono::milliseconds(250));
@@ -158,56 +227,70 @@ class Server {
 
   void publish_step() {
     ros::Time now(sim_.time());
-    rosgraph_msgs::Clock c;
-    c.clock = now;
-    clock_.publish(c);
-    for (const ServedRobot& r : robots_) publish_robot(r, now);
+    send_clock();
+    for (ServedRobot& r : robots_) publish_robot(r, now);
   }
 
-  void publish_robot(const ServedRobot& r, const ros::Time& now) {
+  void publish_robot(ServedRobot& r, const ros::Time& now) {
     robot::SensorFrame f = sim_.frame(r.index);
-    nav_msgs::Odometry odom;
-    odom.header.stamp = now;
-    odom.header.frame_id = r.prefix + "odom";
-    odom.child_frame_id = r.prefix + "base_footprint";
-    odom.pose.pose = pose_msg(f.odometry);
-    odom.twist.twist.linear.x = f.velocity.linear;
-    odom.twist.twist.angular.z = f.velocity.angular;
-    r.odom.publish(odom);
-    nav_msgs::Odometry truth = odom;  // stage_ros labels the world's pose "odom" too
-    truth.pose.pose = pose_msg(sim_.true_pose(r.index));
-    r.truth.publish(truth);
-    publish_scan(r, f, now);
-    spbd_msgs::FiducialArray seen;
-    seen.header.stamp = now;
-    seen.header.frame_id = r.prefix + "base_link";
+    RobotMessages& m = r.last;
+    m.odom.header.stamp = now;
+    m.odom.header.frame_id = r.prefix + "odom";
+    m.odom.child_frame_id = r.prefix + "base_footprint";
+    m.odom.pose.pose = pose_msg(f.odometry);
+    m.odom.twist.twist.linear.x = f.velocity.linear;
+    m.odom.twist.twist.angular.z = f.velocity.angular;
+    m.truth = m.odom;  // stage_ros labels the world's pose "odom" too
+    m.truth.pose.pose = pose_msg(sim_.true_pose(r.index));
+    const robot::RangeScan* laser = first_laser(f);
+    m.scan.reset();
+    if (laser) m.scan = scan_msg(*laser, r.prefix + "base_laser_link", now);
+    m.fiducials.header.stamp = now;
+    m.fiducials.header.frame_id = r.prefix + "base_link";
+    m.fiducials.fiducials.clear();
     for (const robot::FiducialDetection& d : f.fiducials) {
-      spbd_msgs::Fiducial m;
-      m.id = d.id, m.range = d.range, m.bearing = d.bearing;
-      seen.fiducials.push_back(m);
+      spbd_msgs::Fiducial seen;
+      seen.id = d.id, seen.range = d.range, seen.bearing = d.bearing;
+      m.fiducials.fiducials.push_back(seen);
     }
-    r.fiducials.publish(seen);
+    send(r);
     tf_.sendTransform(transform(now, r.prefix + "odom", r.prefix + "base_footprint", f.odometry));
     tf_.sendTransform(transform(now, r.prefix + "base_footprint", r.prefix + "base_link", {}));
+    if (laser) tf_.sendTransform(transform(now, r.prefix + "base_link", r.prefix + "base_laser_link", laser->mount));
   }
 
-  // The robot's first laser (not its sonars) as a LaserScan in base_laser_link.
-  void publish_scan(const ServedRobot& r, const robot::SensorFrame& f, const ros::Time& now) {
-    for (const robot::RangeScan& s : f.scans) {
-      if (s.sensor.rfind("sonar", 0) == 0 || s.ranges.size() < 2) continue;
-      sensor_msgs::LaserScan m;
-      m.header.stamp = now;
-      m.header.frame_id = r.prefix + "base_laser_link";
-      m.angle_min = static_cast<float>(s.angle_min);
-      m.angle_increment = static_cast<float>(s.angle_increment);
-      m.angle_max = static_cast<float>(s.angle_min + s.angle_increment * static_cast<double>(s.ranges.size() - 1));
-      m.range_min = static_cast<float>(s.range_min);
-      m.range_max = static_cast<float>(s.range_max);
-      m.ranges = s.ranges;
-      r.scan.publish(m);
-      tf_.sendTransform(transform(now, r.prefix + "base_link", r.prefix + "base_laser_link", s.mount));
-      return;
-    }
+  void send_clock() {
+    rosgraph_msgs::Clock c;
+    c.clock = ros::Time(sim_.time());
+    clock_.publish(c);
+  }
+
+  // The robot's messages of the last step (TF aside: listeners warn of repeated stamps).
+  void send(const ServedRobot& r) {
+    r.odom.publish(r.last.odom);
+    r.truth.publish(r.last.truth);
+    if (r.last.scan) r.scan.publish(*r.last.scan);
+    r.fiducials.publish(r.last.fiducials);
+  }
+
+  // The robot's first laser (not its sonars), which base_scan carries.
+  static const robot::RangeScan* first_laser(const robot::SensorFrame& f) {
+    for (const robot::RangeScan& s : f.scans)
+      if (s.sensor.rfind("sonar", 0) != 0 && s.ranges.size() >= 2) return &s;
+    return nullptr;
+  }
+
+  static sensor_msgs::LaserScan scan_msg(const robot::RangeScan& s, const std::string& frame, const ros::Time& now) {
+    sensor_msgs::LaserScan m;
+    m.header.stamp = now;
+    m.header.frame_id = frame;
+    m.angle_min = static_cast<float>(s.angle_min);
+    m.angle_increment = static_cast<float>(s.angle_increment);
+    m.angle_max = static_cast<float>(s.angle_min + s.angle_increment * static_cast<double>(s.ranges.size() - 1));
+    m.range_min = static_cast<float>(s.range_min);
+    m.range_max = static_cast<float>(s.range_max);
+    m.ranges = s.ranges;
+    return m;
   }
 
   Simulator& sim_;
@@ -227,11 +310,13 @@ bool serve_over_ros(Simulator& sim, const RosServeOptions& options, const std::f
   if (!robot::ros_init_once("spbd_ros_serve", options.connect_timeout, error)) return false;
   // Before any robot's node starts: they then keep the time of /clock (roscpp reads it once).
   ros::param::set("/use_sim_time", true);
+  ros::param::set("/spbd/lockstep", options.lockstep);  // what RosRobot looks at when connecting
   {
     Server server(sim, options);
     server.run(stopping);
   }
   ros::param::del("/use_sim_time");
+  ros::param::del("/spbd/lockstep");
   return true;
 }
 

@@ -21,6 +21,10 @@ struct RosServeOptions {
   double watchdog = 0.2;
   double max_time = 0;     // simulated seconds, then it ends; 0: until stopped
   double connect_timeout = 5;  // wall seconds to wait for the master
+  // Each step waits until every robot's client allows it (spbd_msgs/Lockstep on
+  // robot_N/lockstep; spbd's RosRobot does so when /spbd/lockstep says), so that playback
+  // over ROS ticks exactly as in process; cmd_vel and the watchdog are then not used.
+  bool lockstep = false;
 };
 
 // Serves `sim` on the master at ROS_MASTER_URI until `stopping()` says so (polled every
