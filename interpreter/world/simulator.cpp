@@ -220,6 +220,19 @@ robot::Robot& Simulator::robot(size_t index) { return *robots_.at(index); }
 Pose2D Simulator::true_pose(size_t i) const { return bodies_.at(i).pose; }
 Pose2D Simulator::object_pose(size_t i) const { return object_poses_.at(i); }
 
+void Simulator::put_robots_back() {
+  settle();
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    Body& b = bodies_[i];
+    b.pose = world_.robots[i].start;
+    b.velocity = b.command = {};
+    b.bumpers = {}, b.stalled = false;
+    positions_[i] = {b.pose.x, b.pose.y};
+    robot_shapes_[i] = transform(b.pose, world_.robots[i].description.footprint);
+    seen_at_[i].step.store(UINT64_MAX, std::memory_order_release);  // read at the old pose
+  }
+}
+
 robot::Robot* Simulator::find_robot(const std::string& name) {
   for (size_t i = 0; i < robots_.size(); ++i)
     if (world_.robots[i].description.name == name) return robots_[i].get();

@@ -110,6 +110,30 @@ TEST(Simulator, ACollisionStopsTheRobotAndPressesTheFrontBumper) {
   EXPECT_FALSE(r.sense().bumpers.any());
 }
 
+// stage_ros's reset_positions: back at the start, still and free, seen anew at once (its
+// readings of this step were found at the old pose); odometry goes on, as Stage's does.
+TEST(Simulator, PutBackARobotStandsAtItsStartUnstalledAndSeesFromThere) {
+  World w = room();
+  w.robots.push_back(instant(pioneer_at({8, 0, 0})));
+  Simulator sim(w, 1);
+  robot::Robot& r = sim.robot(0);
+  float ahead = r.sense().scans.at(0).ranges[90];
+  r.act({0.5, 0});
+  r.wait(6);
+  robot::SensorFrame crashed = r.sense();
+  ASSERT_TRUE(crashed.stalled);
+  sim.put_robots_back();
+  robot::SensorFrame f = r.sense();
+  EXPECT_FALSE(f.stalled);
+  EXPECT_FALSE(f.bumpers.any());
+  EXPECT_EQ(f.velocity.linear, 0);
+  EXPECT_NEAR(f.true_pose->x, 8, 1e-12);
+  EXPECT_EQ(f.scans.at(0).ranges[90], ahead);
+  EXPECT_NEAR(f.odometry.x, crashed.odometry.x, 1e-12);
+  r.wait(1);  // its command was taken away with it
+  EXPECT_NEAR(r.sense().true_pose->x, 8, 1e-12);
+}
+
 // Robots driving at each other, each moving in turn: none moves into where another has
 // just gone, and each stops against the other, naming it. The first to move in a step
 // closes the gap before the second is tried, so the second must see it where it now is

@@ -203,18 +203,37 @@ TEST_F(OverRos, TwoRobotsTwoProcessesOneMasterSeeEachOther) {
   EXPECT_NEAR(last_x(ea) + last_x(we), 4.0, 0.02) << ea << we;  // they met halfway, at the same tick
 }
 
-// The robot's turning speed now, as `rostopic echo` reads it from its odometry (a ROS tool
-// that only listens, so that it cannot stop the robot itself).
-double turning_speed(const fs::path& dir) {
+// A number field of a topic's next message, as `rostopic echo` reads it (a ROS tool that
+// only listens, so that it cannot stop the robot itself).
+double echoed(const fs::path& dir, const std::string& field) {
   std::string out = dir / "echo.txt";
-  run_shell("/usr/bin/python3 /usr/bin/rostopic echo -n 1 /odom/twist/twist/angular/z >'" + out + "' 2>&1");
+  run_shell("/usr/bin/python3 /usr/bin/rostopic echo -n 1 " + field + " >'" + out + "' 2>&1");
   std::string said = slurp(out);
   try {
     return std::stod(said);
   } catch (...) {
-    ADD_FAILURE() << "rostopic echo said: " << said;
+    ADD_FAILURE() << "rostopic echo " << field << " said: " << said;
     return 1e9;
   }
+}
+
+// The robot's turning speed now, from its odometry.
+double turning_speed(const fs::path& dir) { return echoed(dir, "/odom/twist/twist/angular/z"); }
+
+// stage_ros's reset_positions, called with ROS's own `rosservice`: the robot that drove a
+// metre north stands at its start again.
+TEST_F(OverRos, ResetPositionsPutsTheRobotBackAtItsStart) {
+  serve(kHall);
+  spit(dir_ / "a.task", "task a { forward until movedBy(1) }\n");
+  Ran r = spbd("run a.task --robot ros --world '" + kHall + "'");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const std::string north = "/base_pose_ground_truth/pose/pose/position/y";
+  EXPECT_GT(echoed(dir_, north), 0.95);  // a metre, and what it coasted as it stopped
+  ASSERT_EQ(run_shell("/usr/bin/python3 /usr/bin/rosservice call /reset_positions >'" + (dir_ / "call.txt").string() +
+                      "' 2>&1"),
+            0)
+      << slurp(dir_ / "call.txt");
+  EXPECT_NEAR(echoed(dir_, north), 0.0, 1e-6);
 }
 
 // Killed outright mid-motion, spbd cannot stop the robot: its commands go quiet and

@@ -20,6 +20,7 @@
 #include <sensor_msgs/LaserScan.h>
 #include <spbd_msgs/FiducialArray.h>
 #include <spbd_msgs/Lockstep.h>
+#include <std_srvs/Empty.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -113,6 +114,12 @@ class Server {
     node_.setCallbackQueue(&queue_);
     clock_ = node_.advertise<rosgraph_msgs::Clock>("/clock", 1);
     map_ = node_.advertise<nav_msgs::OccupancyGrid>("/map", 1, true);
+    // As stage_ros's: every robot back at its start (answered between two steps).
+    reset_ = node_.advertiseService<std_srvs::Empty::Request, std_srvs::Empty::Response>(
+        "/reset_positions", [this](std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+          sim_.put_robots_back();
+          return true;
+        });
     bool several = sim.robot_count() > 1;
     robots_.resize(sim.robot_count());
     for (size_t i = 0; i < robots_.size(); ++i) serve_robot(i, several ? "robot_" + std::to_string(i) + "/" : "");
@@ -298,6 +305,7 @@ class Server {
   ros::NodeHandle node_;
   ros::CallbackQueue queue_;
   ros::Publisher clock_, map_;
+  ros::ServiceServer reset_;
   std::vector<ServedRobot> robots_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;

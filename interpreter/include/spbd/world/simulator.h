@@ -53,6 +53,11 @@ class Simulator {
   // What robot `index` senses now (the same frame its Robot::sense() gives).
   robot::SensorFrame frame(size_t index) const { return sense(index); }
 
+  // Puts every robot back where the world starts it, standing still and unstalled, as
+  // stage_ros's reset_positions does (Stage's SetPose): its odometry goes on from where it
+  // was, and the objects stay where they are. The next sense() reads the world anew.
+  void put_robots_back();
+
   // Collisions since the start, in order.
   const std::vector<CollisionEvent>& collisions() const { return collisions_; }
 
