@@ -117,10 +117,11 @@ std::vector<std::string> arguments_at(lua_State* L, int index) {
 // --- spbd.open ---------------------------------------------------------------------------
 
 // spbd.open{world = "hall.world", seed = 1, models = {"mine.lua"}, max_time = 600,
-// start = {x, y, degrees}, robot = "sim" | "ros" | "ros:NAMESPACE"} -> session, or nil
-// and the reason.
+// start = {x, y, degrees}, robot = "sim" | "ros" | "ros:NAMESPACE", ros_topics =
+// "stage_ros" | "rosaria" | "p2os", map_topic = "/map"} -> session, or nil and the reason.
 // The fields of spbd.open's table, pushed at 2 (world), 3 (seed), 4 (max_time),
-// 5 (models), 6 (start) and 7 (robot), each checked; raises on a wrong one.
+// 5 (models), 6 (start), 7 (robot), 8 (ros_topics) and 9 (map_topic), each checked;
+// raises on a wrong one.
 void check_open(lua_State* L) {
   luaL_checktype(L, 1, LUA_TTABLE);
   lua_settop(L, 1);
@@ -141,6 +142,11 @@ void check_open(lua_State* L) {
   if (robot != LUA_TNIL && robot != LUA_TSTRING) luaL_argerror(L, 1, "robot = \"sim\", \"ros\" or \"ros:NAMESPACE\"");
   bool simulated = robot == LUA_TNIL || std::string_view(lua_tostring(L, 7)) == "sim";
   if (simulated && world == LUA_TNIL) luaL_argerror(L, 1, "world = \"FILE\" is needed to simulate a robot");
+  int topics = lua_getfield(L, 1, "ros_topics");
+  if (topics != LUA_TNIL && topics != LUA_TSTRING) luaL_argerror(L, 1, "ros_topics = \"stage_ros\", \"rosaria\" or \"p2os\"");
+  int map_topic = lua_getfield(L, 1, "map_topic");
+  if (map_topic != LUA_TNIL && map_topic != LUA_TSTRING) luaL_argerror(L, 1, "map_topic = \"/map\" (a ROS topic)");
+  if (map_topic != LUA_TNIL && simulated) luaL_argerror(L, 1, "map_topic is for a ROS robot (robot = \"ros\")");
 }
 
 int open(lua_State* L) {
@@ -153,6 +159,8 @@ int open(lua_State* L) {
     if (!choice) return lua_pushnil(L), lua_pushstring(L, error.c_str()), 2;
     o.robot = *choice;
   }
+  if (!lua_isnil(L, 8)) o.ros_topics = lua_tostring(L, 8);
+  if (!lua_isnil(L, 9)) o.map_topic = lua_tostring(L, 9);
   if (!lua_isnil(L, 3)) o.seed = static_cast<uint64_t>(lua_tointeger(L, 3));
   if (!lua_isnil(L, 4)) o.max_time = lua_tonumber(L, 4);
   o.model_files = strings_at(L, 5);

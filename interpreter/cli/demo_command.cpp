@@ -24,7 +24,7 @@ constexpr int kExitFailed = 4;
 constexpr size_t kMaxInputBytes = size_t{256} << 20;
 
 struct RecordOptions {
-  std::string world, robot = "sim", ros_topics = "stage_ros", waypoints, drive, velocity_log, rosbag, out;
+  std::string world, robot = "sim", ros_topics = "stage_ros", map_topic, waypoints, drive, velocity_log, rosbag, out;
   robot::BagTopics bag_topics;
   std::vector<std::string> models;
   std::vector<double> start;
@@ -126,7 +126,7 @@ Demonstrated robot_and_driver(const RecordOptions& o) {
     return d;
   }
   std::optional<session::BackendOptions> wanted =
-      backend_options("demo record", {o.robot, o.ros_topics, o.world, o.start, o.seed});
+      backend_options("demo record", {o.robot, o.ros_topics, o.map_topic, o.world, o.start, o.seed});
   if (!wanted) return d.status = kExitUsage, std::move(d);
   if (!(d.backend = open_robot(*wanted))) return d.status = kExitDiagnostics, std::move(d);
   if (!(d.driver = make_driver(o, *d.backend))) d.status = kExitUsage;
@@ -246,7 +246,7 @@ void add_record(CLI::App& demo, std::shared_ptr<RecordOptions> o) {
   auto* cmd = demo.add_subcommand("record", "Drive a robot (simulated, or over ROS) and record the demonstration.");
   cmd->add_option("--world", o->world,
                   "a Stage worldfile (.world) or a ROS map (.yaml): the world simulated, or the ROS robot's room");
-  add_robot_option(cmd, o->robot, o->ros_topics);
+  add_robot_option(cmd, o->robot, o->ros_topics, o->map_topic);
   cmd->add_option("--waypoints", o->waypoints, "\"x,y x,y ...\": drive to each place in turn (metres), through goto");
   cmd->add_option("--drive", o->drive, "a drive script: lines 'STATE SECONDS', e.g. 'forward 2.5'");
   cmd->add_option("--velocity-log", o->velocity_log, "a velocity log: lines 't linear angular' (s, m/s, rad/s)");

@@ -21,7 +21,7 @@ namespace spbd::cli {
 namespace {
 
 struct ReplOptions {
-  std::string world, robot = "sim", ros_topics = "stage_ros", script;
+  std::string world, robot = "sim", ros_topics = "stage_ros", map_topic, script;
   std::string file;  // the session edits one document
   std::vector<std::string> models;
   uint64_t seed = 1;
@@ -59,7 +59,7 @@ int session_loop(const ReplOptions& o) {
   // A simulated robot's world defaults to the example hall; a ROS robot's room to none.
   std::string world = o.world.empty() && o.robot == "sim" ? SPBD_EXAMPLE_WORLD : o.world;
   std::optional<session::BackendOptions> wanted =
-      backend_options("repl", {o.robot, o.ros_topics, world, {}, o.seed});
+      backend_options("repl", {o.robot, o.ros_topics, o.map_topic, world, {}, o.seed});
   if (!wanted) return kExitUsage;
   std::unique_ptr<session::Session> s = open_session(*wanted, o.models);
   if (!s) return kExitDiagnostics;
@@ -103,7 +103,7 @@ Run add_repl(CLI::App& app) {
   cmd->add_option("file", o->file, "the FILE.task to work on (one: load replaces it, save writes it)");
   cmd->add_option("--world", o->world,
                   "a Stage worldfile or a ROS map (default: the example hall when simulated; none for a ROS robot)");
-  add_robot_option(cmd, o->robot, o->ros_topics);
+  add_robot_option(cmd, o->robot, o->ros_topics, o->map_topic);
   cmd->add_option("-e", o->script, "read the commands from this file instead of the terminal");
   cmd->add_option("--models", o->models, "a Lua file of predicate models; repeatable")
       ->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

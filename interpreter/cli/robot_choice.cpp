@@ -19,12 +19,15 @@ std::optional<session::BackendOptions> backend_options(const std::string& comman
   o.world = w.world;
   o.seed = w.seed;
   o.ros_topics = w.ros_topics;
+  o.map_topic = w.map_topic;
+  if (!o.map_topic.empty() && o.robot.kind == session::RobotChoice::Kind::Sim)
+    return std::cerr << "spbd " << command << ": --map-topic is for a ROS robot (--robot ros); a simulated robot's map is its world's\n", std::nullopt;
   o.cancelled = [] { return stop_signal() != 0; };
   if (w.start.size() == 3) o.start = robot::Pose2D{w.start[0], w.start[1], w.start[2] * std::numbers::pi / 180};
   return o;
 }
 
-void add_robot_option(CLI::App* cmd, std::string& robot, std::string& topics) {
+void add_robot_option(CLI::App* cmd, std::string& robot, std::string& topics, std::string& map_topic) {
   cmd->add_option("--robot", robot,
                   "sim (default: the world's first robot, simulated), ros (a ROS robot: cmd_vel, odom, base_scan "
                   "of the master at ROS_MASTER_URI) or ros:NAMESPACE (robot_0/cmd_vel, ...)");
@@ -32,6 +35,9 @@ void add_robot_option(CLI::App* cmd, std::string& robot, std::string& topics) {
                   "a ROS robot's topic names: stage_ros (default, as spbd ros serve: cmd_vel, odom, base_scan), "
                   "rosaria (RosAria/cmd_vel, RosAria/pose, scan) or p2os (cmd_vel, pose, scan)")
       ->check(CLI::IsMember({"stage_ros", "rosaria", "p2os"}));
+  cmd->add_option("--map-topic", map_topic,
+                  "a ROS robot's map for goto from this topic (nav_msgs/OccupancyGrid, e.g. /map from map_server), "
+                  "instead of --world's");
 }
 
 std::optional<perception::Perception> load_perception(const std::vector<std::string>& model_files) {
@@ -54,6 +60,7 @@ std::unique_ptr<session::Session> open_session(const session::BackendOptions& o,
   session::Options so;
   so.robot = o.robot;
   so.ros_topics = o.ros_topics;
+  so.map_topic = o.map_topic;
   so.world = o.world;
   so.start = o.start;
   so.model_files = model_files;

@@ -16,9 +16,6 @@
 
 namespace spbd::cli {
 
-// Adds --robot sim|ros|ros:NAMESPACE to `cmd`, into `robot`, and --ros-topics
-// stage_ros|rosaria|p2os (the names of a ROS robot's topics), into `topics`.
-void add_robot_option(CLI::App* cmd, std::string& robot, std::string& topics);
 
 // The standard models and the user's files; nullopt (errors printed) if one fails.
 std::optional<perception::Perception> load_perception(const std::vector<std::string>& model_files);
@@ -26,10 +23,15 @@ std::optional<perception::Perception> load_perception(const std::vector<std::str
 struct RobotWanted {
   std::string robot = "sim";  // as --robot took it
   std::string ros_topics = "stage_ros";  // as --ros-topics took it
+  std::string map_topic;      // as --map-topic took it ("": the world's map)
   std::string world;          // sim: required; ros: the room, optional
   std::vector<double> start;  // x, y, degrees; empty: the world's
   uint64_t seed = 1;
 };
+
+// Adds to `cmd` --robot sim|ros|ros:NAMESPACE, --ros-topics stage_ros|rosaria|p2os (the
+// names of a ROS robot's topics) and --map-topic TOPIC (its map from a ROS topic).
+void add_robot_option(CLI::App* cmd, std::string& robot, std::string& topics, std::string& map_topic);
 
 // The backend's options as asked for; nullopt (the usage error printed) when --robot is
 // none of its forms, or a simulated robot has no --world.

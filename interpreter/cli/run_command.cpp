@@ -26,7 +26,7 @@ constexpr int kExitFailed = 4;
 constexpr size_t kMaxTaskFileBytes = size_t{64} << 20;
 
 struct RunOptions {
-  std::string file, task, world, robot = "sim", ros_topics = "stage_ros", trace = "text", trace_file, render;
+  std::string file, task, world, robot = "sim", ros_topics = "stage_ros", map_topic, trace = "text", trace_file, render;
   std::vector<std::string> args, models;
   std::vector<double> start, motors;
   uint64_t seed = 1;
@@ -94,7 +94,7 @@ int play(const RunOptions& o) {
   // with its end event, and spbd exits as killed by the signal would (128 + its number).
   stop_on_signals();
   std::optional<session::BackendOptions> wanted =
-      backend_options("run", {o.robot, o.ros_topics, o.world, o.start, o.seed});
+      backend_options("run", {o.robot, o.ros_topics, o.map_topic, o.world, o.start, o.seed});
   if (!wanted) return kExitUsage;
   std::unique_ptr<session::Backend> backend = open_robot(*wanted);
   if (!backend) return stop_signal() ? 128 + stop_signal() : kExitDiagnostics;
@@ -148,7 +148,7 @@ Run add_run(CLI::App& app) {
   cmd->add_option("--world", o->world,
                   "a Stage worldfile (.world) or a ROS map (.yaml): the world simulated, or the ROS robot's room "
                   "(its map and things; optional with --robot ros)");
-  add_robot_option(cmd, o->robot, o->ros_topics);
+  add_robot_option(cmd, o->robot, o->ros_topics, o->map_topic);
   cmd->add_option("--start", o->start, "x,y,a: where the robot starts on a map (metres, degrees)")
       ->delimiter(',')->expected(3);
   cmd->add_option("--models", o->models, "a Lua file of predicate models: tunings, your own predicates; repeatable")

@@ -15,7 +15,7 @@ namespace spbd::cli {
 namespace {
 
 struct StudioOptions {
-  std::string file, world, robot = "sim", ros_topics = "stage_ros", editor, host = "127.0.0.1";
+  std::string file, world, robot = "sim", ros_topics = "stage_ros", map_topic, editor, host = "127.0.0.1";
   std::vector<std::string> models;
   int port = 8080;
   uint64_t seed = 1;
@@ -29,7 +29,7 @@ int serve(const StudioOptions& o) {
   // A simulated robot's world defaults to the example hall; a ROS robot's room to none.
   std::string world = o.world.empty() && o.robot == "sim" ? SPBD_EXAMPLE_WORLD : o.world;
   std::optional<session::BackendOptions> wanted =
-      backend_options("studio", {o.robot, o.ros_topics, world, {}, o.seed});
+      backend_options("studio", {o.robot, o.ros_topics, o.map_topic, world, {}, o.seed});
   if (!wanted) return kExitUsage;
   std::unique_ptr<session::Session> s = open_session(*wanted, o.models);
   if (!s) return kExitDiagnostics;
@@ -68,7 +68,7 @@ Run add_studio(CLI::App& app) {
                                    "the studio reads and writes files only in its folder");
   cmd->add_option("--world", o->world,
                   "a Stage worldfile or a ROS map (default: the example hall when simulated; none for a ROS robot)");
-  add_robot_option(cmd, o->robot, o->ros_topics);
+  add_robot_option(cmd, o->robot, o->ros_topics, o->map_topic);
   cmd->add_option("--port", o->port, "the port (default 8080; 0: any free one)")->check(CLI::Range(0, 65535));
   cmd->add_option("--host", o->host, "the address to listen on (default 127.0.0.1; others need --allow-remote)");
   cmd->add_flag("--allow-remote", o->allow_remote,

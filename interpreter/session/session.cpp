@@ -82,6 +82,7 @@ std::unique_ptr<Session> Session::open(const Options& options, Reply& reply) {
   BackendOptions bo;
   bo.robot = options.robot;
   bo.ros_topics = options.ros_topics;
+  bo.map_topic = options.map_topic;
   bo.world = options.world;
   bo.start = options.start;
   bo.seed = options.seed;

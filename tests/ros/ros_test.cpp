@@ -349,6 +349,41 @@ TEST_F(OverRos, TheReplDrivesARosRobot) {
   EXPECT_NEAR(y, 0.5, 0.1) << r.out;  // the hall's robot starts at the origin, facing north
 }
 
+// --map-topic: goto plans on the map `spbd ros serve` publishes on /map, as map_server
+// would, with no world file: around the pillar that stands on the straight line.
+TEST_F(OverRos, GotoPlansOnTheMapOfAMapTopic) {
+  serve_in_lockstep(kHall);
+  spit(dir_ / "go.task", "task go { goto(10, 4) }\n");
+  Ran blind = spbd("run go.task --robot ros");
+  EXPECT_EQ(blind.status, 1);
+  EXPECT_NE(blind.out.find("error: goto needs a map of the world to plan on"), std::string::npos) << blind.out;
+  Ran r = spbd("run go.task --robot ros --map-topic /map --max-time 120");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  std::vector<TraceLine> lines = trace_lines(r.out);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back().event, "completed");
+  EXPECT_LT(std::hypot(lines.back().x - 10, lines.back().y - 4), 0.15) << r.out;
+}
+
+// A map that spbd cannot take, published latched by `rostopic pub`: the error says why.
+TEST_F(OverRos, ARotatedMapOnTheTopicIsAClearError) {
+  serve(kHall);
+  Child tilted({"/usr/bin/python3", "/usr/bin/rostopic", "pub", "-l", "/tilted", "nav_msgs/OccupancyGrid",
+                "{info: {resolution: 0.05, width: 2, height: 2, origin: {orientation: {z: 0.3826834, w: 0.9238795}}}, "
+                "data: [0, 0, 0, 0]}"},
+               dir_ / "pub.log");
+  spit(dir_ / "go.task", "task go { goto(1, 1) }\n");
+  Ran r = spbd("run go.task --robot ros --map-topic /tilted");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--map-topic /tilted: the map on /tilted: its origin is rotated (by 45 degrees), which spbd "
+                       "does not support"),
+            std::string::npos)
+      << r.err << slurp(dir_ / "pub.log");
+  r = spbd("run go.task --robot ros --map-topic /none");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--map-topic /none: no map on /none within 5 s"), std::string::npos) << r.err;
+}
+
 TEST_F(OverRos, NoMasterIsAClearErrorNotAHang) {
   master_->stop(SIGTERM);
   spit(dir_ / "a.task", "task a { forward until movedBy(1) }\n");

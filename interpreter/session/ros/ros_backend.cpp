@@ -1,7 +1,7 @@
 // The ROS backend (built with SPBD_ROS): a RosRobot, and what the room given with --world
 // says of its map and its things. The robot's description (footprint, limits, sensor
 // mounts) is that of the world's robot of the same number (robot_1: the second), or its
-// first; with no world, a Pioneer 2-DX's.
+// first; with no world, a Pioneer 2-DX's. With --map-topic, the map is the topic's.
 #include <charconv>
 #include <cstdio>
 
@@ -10,6 +10,7 @@
 #include "spbd/robot/ros_bag.h"
 #include "spbd/robot/ros_robot.h"
 #include "spbd/world/loader.h"
+#include "spbd/world/ros_map_topic.h"
 
 namespace spbd::session {
 
@@ -17,19 +18,22 @@ namespace {
 
 // A robot that is not simulated (a ROS robot, a bag's), in a room that a world file
 // describes, or none: the map and things are the file's, and a real room's things are
-// where the file puts them (moving ones are not tracked).
+// where the file puts them (moving ones are not tracked). `map`, when given, is the
+// planner's instead of the file's.
 template <typename RobotKind>
 class RoomBackend final : public Backend {
  public:
-  RoomBackend(std::unique_ptr<RobotKind> r, std::optional<world::World> w, std::string label)
-      : robot_(std::move(r)), world_(std::move(w)), label_(std::move(label)) {
+  RoomBackend(std::unique_ptr<RobotKind> r, std::optional<world::World> w, std::string label,
+              std::optional<world::OccupancyGrid> map = std::nullopt)
+      : robot_(std::move(r)), world_(std::move(w)), label_(std::move(label)), has_map_(world_ || map) {
+    if (map) map_ = std::move(*map);
     if (!world_) return;
-    map_ = world::map_of(*world_);
+    if (!map) map_ = world::map_of(*world_);
     objects_ = perception::objects_of(*world_);
   }
 
   robot::Robot& robot() override { return *robot_; }
-  const world::OccupancyGrid* map() const override { return world_ ? &map_ : nullptr; }
+  const world::OccupancyGrid* map() const override { return has_map_ ? &map_ : nullptr; }
   const std::vector<perception::WorldObject>& objects() const override { return objects_; }
   double time() const override { return robot_->time(); }
   robot::Pose2D pose() const override {
@@ -49,6 +53,7 @@ class RoomBackend final : public Backend {
   world::OccupancyGrid map_;
   std::vector<perception::WorldObject> objects_;
   std::string label_;
+  bool has_map_ = false;
 };
 
 // "robot_3" -> 3: the stage_ros name of the world's fourth robot.
@@ -124,6 +129,12 @@ std::unique_ptr<Backend> open_ros_backend(const BackendOptions& o, std::string& 
   std::optional<robot::RosTopics> topics = robot::RosTopics::preset(o.ros_topics);
   if (!topics) return error += "--ros-topics takes stage_ros, rosaria or p2os, not '" + o.ros_topics + "'\n", nullptr;
   ro.topics = *topics;
+  std::optional<world::OccupancyGrid> map;
+  if (!o.map_topic.empty()) {
+    std::string why;
+    map = world::map_from_topic(o.map_topic, ro.connect_timeout, why, o.cancelled);
+    if (!map) return error += "--map-topic " + o.map_topic + ": " + why + "\n", nullptr;
+  }
   ro.description = pioneer();
   if (w && !w->robots.empty()) {
     size_t k = robot_number(ro.ns).value_or(0);
@@ -133,7 +144,7 @@ std::unique_ptr<Backend> open_ros_backend(const BackendOptions& o, std::string& 
   std::unique_ptr<robot::RosRobot> r = robot::RosRobot::connect(ro, why);
   if (!r) return error += "--robot " + o.robot.text() + ": " + why + "\n", nullptr;
   std::string label = r->label();
-  return std::make_unique<RoomBackend<robot::RosRobot>>(std::move(r), std::move(w), label);
+  return std::make_unique<RoomBackend<robot::RosRobot>>(std::move(r), std::move(w), label, std::move(map));
 }
 
 }  // namespace spbd::session

@@ -46,6 +46,7 @@ struct BackendOptions {
   // ros: seconds without odometry or laser data before playback stops (and the robot with it)
   double sensor_timeout = 0.5;
   std::string ros_topics = "stage_ros";  // ros: the topics' names, a robot::RosTopics preset
+  std::string map_topic;               // ros: the planner's map from this topic ("/map"), not the world's
   std::function<bool()> cancelled;     // polled while connecting to a robot (Ctrl-C): true gives up
 };
 

@@ -23,6 +23,7 @@ namespace spbd::session {
 struct Options {
   RobotChoice robot;                   // --robot: sim (the world's first robot) or ros[:NAMESPACE]
   std::string ros_topics = "stage_ros";  // --ros-topics: a ROS robot's topic names
+  std::string map_topic;               // --map-topic: a ROS robot's map from a topic ("/map")
   std::string world;                   // a Stage worldfile or a ROS map (.yaml): simulated, or the ROS robot's room
   std::optional<robot::Pose2D> start;  // on a map: where the robot starts
   std::vector<std::string> model_files;
