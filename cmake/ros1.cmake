@@ -43,7 +43,7 @@ endif()
 # spbd_msgs: C++ headers for spbd, Python modules for rostopic and rosbag (PYTHONPATH=build/ros_py).
 set(SPBD_MSG_DIR ${PROJECT_SOURCE_DIR}/interpreter/robot/ros/msg/spbd_msgs/msg)
 set(_spbd_msg_outputs)
-foreach(m Fiducial FiducialArray Lockstep)
+foreach(m Bumpers Fiducial FiducialArray Lockstep)
   add_custom_command(
     OUTPUT ${SPBD_ROS_GEN}/spbd_msgs/${m}.h ${SPBD_ROS_PY}/spbd_msgs/msg/_${m}.py
     COMMAND ${SPBD_ROS_PYTHON} /usr/lib/gencpp/gen_cpp.py ${SPBD_MSG_DIR}/${m}.msg -p spbd_msgs

@@ -258,6 +258,8 @@ void add_record(CLI::App& demo, std::shared_ptr<RecordOptions> o) {
   cmd->add_option("--scan", o->bag_topics.scan, "the bag's laser (default /base_scan)");
   cmd->add_option("--truth", o->bag_topics.ground_truth, "the bag's true pose (default /base_pose_ground_truth)");
   cmd->add_option("--fiducials", o->bag_topics.fiducials, "the bag's spbd_msgs/FiducialArray (default /fiducials)");
+  cmd->add_option("--sonar", o->bag_topics.sonar, "the bag's sonars, sensor_msgs/PointCloud as RosAria's (default /sonar)");
+  cmd->add_option("--bumpers", o->bag_topics.bumpers, "the bag's spbd_msgs/Bumpers (default /bumpers)");
   cmd->add_option("--start", o->start, "x,y,a: where the robot starts on a map (metres, degrees)")->delimiter(',')->expected(3);
   cmd->add_option("--models", o->models, "a Lua file of predicate models; repeatable")
       ->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

@@ -137,28 +137,62 @@ Golden golden(const std::string& name) {
   return g;
 }
 
+// The world file of a command line's --world.
+std::string world_of(const std::string& args) {
+  std::istringstream in(args);
+  for (std::string word; in >> word;)
+    if (word == "--world" && in >> word) return word;
+  return "";
+}
+
+// Two runs are one: the same events at the same times, poses within 5 cm.
+void expect_same_run(const std::vector<TraceLine>& got, const std::vector<TraceLine>& want, const std::string& out) {
+  ASSERT_EQ(got.size(), want.size()) << out;
+  for (size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].event, want[k].event) << "line " << k + 1 << " of\n" << out;
+    EXPECT_NEAR(got[k].time, want[k].time, 1e-9) << "line " << k + 1 << " of\n" << out;
+    EXPECT_LE(std::hypot(got[k].x - want[k].x, got[k].y - want[k].y), 0.05) << "line " << k + 1 << " of\n" << out;
+  }
+}
+
 // In lockstep the simulator steps as spbd's playback ticks: the run over ROS is the run
 // in process, line by line (a pose's round trip through ROS messages aside).
 class InLockstep : public OverRos, public testing::WithParamInterface<const char*> {};
 
-TEST_P(InLockstep, APaperExperimentOverRosIsItsRunInProcess) {
-  serve_in_lockstep(kHall);
+TEST_P(InLockstep, AGoldenRunOverRosIsItsRunInProcess) {
   Golden g = golden(GetParam());
   ASSERT_GE(g.events.size(), 3u) << "tests/runs/" << GetParam() << ".trace has no events";
+  serve_in_lockstep(kSource + "/" + world_of(g.args));
   Ran r = spbd("run " + g.args + " --robot ros", kSource);
   EXPECT_EQ(r.status, g.status) << r.out << r.err << "\nthe server said:\n" << slurp(dir_ / "serve.log");
-  std::vector<TraceLine> got = trace_lines(r.out);
-  ASSERT_EQ(got.size(), g.lines.size()) << r.out << r.err;
-  for (size_t k = 0; k < got.size(); ++k) {
-    EXPECT_EQ(got[k].event, g.lines[k].event) << "line " << k + 1 << " of\n" << r.out;
-    EXPECT_NEAR(got[k].time, g.lines[k].time, 1e-9) << "line " << k + 1 << " of\n" << r.out;
-    EXPECT_LE(std::hypot(got[k].x - g.lines[k].x, got[k].y - g.lines[k].y), 0.05) << "line " << k + 1 << " of\n" << r.out;
-  }
+  expect_same_run(trace_lines(r.out), g.lines, r.out + r.err);
 }
 
+// The paper's five experiments in the hall (laser, fiducials), and a goto between the UoA
+// lab's tables (a Pioneer 2-DX with its laser and sixteen sonars).
 INSTANTIATE_TEST_SUITE_P(Runs, InLockstep,
                          testing::Values("t01_move_until_obstacle", "t02_trajectory_following", "t03_naive_tracking",
-                                         "t04_brave_patrolling", "t05_square"));
+                                         "t04_brave_patrolling", "t05_square", "lab_beside_the_table"));
+
+// Sonars (sensor_msgs/PointCloud, as RosAria's) and bumpers (spbd_msgs/Bumpers) reach a
+// ROS robot as the simulator gives them: a robot with sonars alone, and one with no range
+// sensor at all (it knows the wall by its bumper), each feel their way as in process.
+class SensedOverRos : public OverRos, public testing::WithParamInterface<const char*> {};
+
+TEST_P(SensedOverRos, OnlyByItsSonarsOrItsBumpersTheRobotFeelsItsWayAsInProcess) {
+  std::string world = kSource + "/tests/ros/" + GetParam() + ".world";
+  spit(dir_ / "feel.task", "task feel {\n  forward until adjacent(front)\n  backward until movedBy(0.3)\n"
+                           "  turn_left until turnedBy(90)\n  forward until movedBy(0.5)\n}\n");
+  Ran in_process = spbd("run feel.task --world '" + world + "' --max-time 60");
+  ASSERT_EQ(in_process.status, 0) << in_process.out << in_process.err;
+  ASSERT_NE(in_process.out.find("adjacent(front) holds"), std::string::npos) << in_process.out;
+  serve_in_lockstep(world);
+  Ran r = spbd("run feel.task --world '" + world + "' --max-time 60 --robot ros");
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  expect_same_run(trace_lines(r.out), trace_lines(in_process.out), r.out + "\nin process:\n" + in_process.out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Worlds, SensedOverRos, testing::Values("sonar_room", "blind_room"));
 
 // Running free, as Stage does, the simulator does not wait for spbd's ticks, so times and
 // poses differ by a tick or so: the same outcome and events (for tasks that do not chase).
@@ -331,6 +365,60 @@ TEST_F(OverRos, ABagWithoutTheTopicSaysWhichTopicsItHas) {
   r = spbd("demo record --rosbag t.bag -o r.json");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err, "spbd demo record: t.bag: no odometry on /odom (the bag has /cmd_vel; --odom names another)\n");
+}
+
+// A bag's sonars (RosAria's point cloud) and bumpers are what the predicates of its
+// demonstration see: the robot of the sonar room starts 5 cm from something straight
+// ahead, then, turning, has its back bumper pressed. The bag is written with
+// python3-rosbag and spbd_msgs' Python module.
+TEST_F(OverRos, ABagsSonarsAndBumpersAreWhatItsDemonstrationSees) {
+  spit(dir_ / "write.py", R"py(import math, rosbag, rospy
+from geometry_msgs.msg import Point32, Twist
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import PointCloud
+from spbd_msgs.msg import Bumpers
+# tests/ros/sonar_room.world's transducers: x, y, degrees
+ring = [(0.075, 0.130, 90), (0.115, 0.115, 50), (0.150, 0.080, 30), (0.170, 0.025, 10),
+        (0.170, -0.025, -10), (0.150, -0.080, -30), (0.115, -0.115, -50), (0.075, -0.130, -90),
+        (-0.155, -0.130, -90), (-0.195, -0.115, -130), (-0.230, -0.080, -150), (-0.250, -0.025, -170),
+        (-0.250, 0.025, 170), (-0.230, 0.080, 150), (-0.195, 0.115, 130), (-0.155, 0.130, 90)]
+bag = rosbag.Bag('sensed.bag', 'w')
+for k in range(30):
+    t = rospy.Time(1 + 0.1 * k)
+    odom = Odometry()
+    odom.header.stamp = t
+    odom.pose.pose.orientation.w = 1
+    bag.write('/odom', odom, t)
+    cloud = PointCloud()
+    cloud.header.stamp = t
+    for i, (x, y, a) in enumerate(ring):
+        r = 0.05 if i in (3, 4) else 5.0  # something 5 cm ahead; nothing else within 5 m
+        cloud.points.append(Point32(x + r * math.cos(math.radians(a)), y + r * math.sin(math.radians(a)), 0))
+    bag.write('/sonar', cloud, t)
+    bumped = Bumpers()
+    bumped.header.stamp = t
+    bumped.back = k >= 10
+    bag.write('/bumpers', bumped, t)
+    command = Twist()
+    command.angular.z = 0.5 if k >= 5 else 0.0
+    bag.write('/cmd_vel', command, t)
+bag.close()
+)py");
+  ASSERT_EQ(run_shell("cd '" + dir_.string() + "' && PYTHONPATH='" SPBD_ROS_PY "' /usr/bin/python3 write.py >py.log 2>&1"), 0)
+      << slurp(dir_ / "py.log");
+  std::string world = kSource + "/tests/ros/sonar_room.world";
+  Ran r = spbd("demo record --rosbag sensed.bag --world '" + world + "' -o sensed.json");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  std::vector<std::string> transitions;
+  for (const std::string& line : lines_of(slurp(dir_ / "sensed.json")))
+    if (line.find("\"type\":\"transition\"") != std::string::npos) transitions.push_back(line);
+  ASSERT_GE(transitions.size(), 2u) << slurp(dir_ / "sensed.json");
+  auto saw = [](const std::string& transition, const std::string& atom) {
+    return transition.find("\"text\":\"" + atom + "\"") != std::string::npos;
+  };
+  EXPECT_TRUE(saw(transitions[0], "adjacent(front)")) << transitions[0];
+  EXPECT_FALSE(saw(transitions[0], "adjacent(back)")) << transitions[0];
+  EXPECT_TRUE(saw(transitions.back(), "adjacent(back)")) << transitions.back();
 }
 
 // The REPL on a ROS robot: a drive command moves it, and show says where it got to.

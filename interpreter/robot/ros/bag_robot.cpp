@@ -2,12 +2,16 @@
 // the latest of each at or before the time reached.
 #include "spbd/robot/ros_bag.h"
 
+#include "robot/ros/ros_frames.h"
+
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/PointCloud.h>
+#include <spbd_msgs/Bumpers.h>
 #include <spbd_msgs/FiducialArray.h>
 
 #include <algorithm>
@@ -20,12 +24,9 @@ namespace spbd::robot {
 
 namespace {
 
-std::string rooted(const std::string& topic) { return topic.empty() || topic[0] == '/' ? topic : "/" + topic; }
+using ros_frames::pose_of;
 
-Pose2D pose_of(const geometry_msgs::Pose& p) {
-  const auto& q = p.orientation;
-  return {p.position.x, p.position.y, std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))};
-}
+std::string rooted(const std::string& topic) { return topic.empty() || topic[0] == '/' ? topic : "/" + topic; }
 
 template <typename T>
 struct Timed {
@@ -41,24 +42,6 @@ const T* latest(const std::vector<Timed<T>>& series, double t) {
   return after == series.begin() ? nullptr : &std::prev(after)->value;
 }
 
-RangeScan scan_of(const sensor_msgs::LaserScan& m, const RobotDescription& d) {
-  RangeScan s;
-  s.sensor = "laser";
-  for (const SensorDescription& sd : d.sensors)
-    if (sd.kind == SensorDescription::Kind::Laser) {
-      s.mount = sd.mount;
-      break;
-    }
-  s.angle_min = m.angle_min;
-  s.angle_increment = m.angle_increment;
-  s.range_min = m.range_min;
-  s.range_max = m.range_max;
-  for (float r : m.ranges)
-    s.ranges.push_back(std::isinf(r) && r < 0 ? m.range_min
-                       : !std::isfinite(r) || r < m.range_min || r > m.range_max ? m.range_max : r);
-  return s;
-}
-
 }  // namespace
 
 class BagRobot::Impl {
@@ -66,6 +49,8 @@ class BagRobot::Impl {
   RobotDescription description;
   std::vector<Timed<nav_msgs::Odometry>> odom, truth;
   std::vector<Timed<RangeScan>> scans;
+  std::vector<Timed<std::vector<RangeScan>>> sonars;
+  std::vector<Timed<spbd_msgs::Bumpers>> bumpers;
   std::vector<Timed<std::vector<FiducialDetection>>> fiducials;
   std::vector<BagCommand> commands;
   double end = 0, now = 0;
@@ -73,7 +58,8 @@ class BagRobot::Impl {
   // Reads the bag's messages of the topics; what a topic holds of another type is an error.
   std::optional<std::string> read(rosbag::Bag& bag, const BagTopics& t) {
     std::map<std::string, int> kinds{{rooted(t.cmd_vel), 0}, {rooted(t.odom), 1}, {rooted(t.scan), 2},
-                                     {rooted(t.ground_truth), 3}, {rooted(t.fiducials), 4}};
+                                     {rooted(t.ground_truth), 3}, {rooted(t.fiducials), 4}, {rooted(t.sonar), 5},
+                                     {rooted(t.bumpers), 6}};
     rosbag::View view(bag);
     for (const rosbag::MessageInstance& m : view) {
       auto kind = kinds.find(rooted(m.getTopic()));
@@ -96,8 +82,16 @@ class BagRobot::Impl {
         if (auto o = m.instantiate<nav_msgs::Odometry>()) return (kind == 1 ? odom : truth).push_back({at, *o}), std::nullopt;
         return wrong + "nav_msgs/Odometry";
       case 2:
-        if (auto s = m.instantiate<sensor_msgs::LaserScan>()) return scans.push_back({at, scan_of(*s, description)}), std::nullopt;
+        if (auto s = m.instantiate<sensor_msgs::LaserScan>())
+          return scans.push_back({at, ros_frames::laser_scan_of(*s, description)}), std::nullopt;
         return wrong + "sensor_msgs/LaserScan";
+      case 5:
+        if (auto p = m.instantiate<sensor_msgs::PointCloud>())
+          return sonars.push_back({at, ros_frames::sonar_scans_of(*p, description)}), std::nullopt;
+        return wrong + "sensor_msgs/PointCloud";
+      case 6:
+        if (auto b = m.instantiate<spbd_msgs::Bumpers>()) return bumpers.push_back({at, *b}), std::nullopt;
+        return wrong + "spbd_msgs/Bumpers";
       default:
         if (auto f = m.instantiate<spbd_msgs::FiducialArray>()) {
           std::vector<FiducialDetection> seen;
@@ -114,7 +108,7 @@ class BagRobot::Impl {
     auto shift = [t0](auto& series) {
       for (auto& e : series) e.time -= t0;
     };
-    shift(odom), shift(truth), shift(scans), shift(fiducials), shift(commands);
+    shift(odom), shift(truth), shift(scans), shift(sonars), shift(bumpers), shift(fiducials), shift(commands);
     std::erase_if(commands, [](const BagCommand& c) { return c.time < 0; });
     end -= t0;
   }
@@ -160,7 +154,11 @@ SensorFrame BagRobot::latest() const {
     f.velocity = {o->twist.twist.linear.x, o->twist.twist.angular.z};
   }
   if (const auto* t = robot::latest(b.truth, b.now)) f.true_pose = pose_of(t->pose.pose);
-  if (const auto* s = robot::latest(b.scans, b.now)) f.scans = {*s};
+  const RangeScan* laser = robot::latest(b.scans, b.now);
+  const std::vector<RangeScan>* sonars = robot::latest(b.sonars, b.now);
+  f.scans = ros_frames::scans_in_order(b.description, laser ? std::optional<RangeScan>(*laser) : std::nullopt,
+                                       sonars ? *sonars : std::vector<RangeScan>{});
+  if (const auto* m = robot::latest(b.bumpers, b.now)) f.bumpers = ros_frames::bumpers_of(*m), f.stalled = m->stalled != 0;
   if (const auto* d = robot::latest(b.fiducials, b.now)) f.fiducials = *d;
   return f;
 }

@@ -11,6 +11,8 @@
 // does in process.
 #include "spbd/robot/ros_robot.h"
 
+#include "robot/ros/ros_frames.h"
+
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
@@ -18,6 +20,8 @@
 #include <nav_msgs/Odometry.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/PointCloud.h>
+#include <spbd_msgs/Bumpers.h>
 #include <spbd_msgs/FiducialArray.h>
 #include <spbd_msgs/Lockstep.h>
 
@@ -29,10 +33,14 @@
 #include <cstdio>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 namespace spbd::robot {
 
 namespace {
+
+using ros_frames::first_laser;
+using ros_frames::pose_of;
 
 using Wall = std::chrono::steady_clock;
 
@@ -42,28 +50,6 @@ constexpr double kCallerSilence = 0.5;
 // may be lost when the publisher goes at once).
 constexpr int kZerosAfterStop = 3;
 
-double yaw_of(const geometry_msgs::Quaternion& q) {
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-}
-
-Pose2D pose_of(const geometry_msgs::Pose& p) { return {p.position.x, p.position.y, yaw_of(p.orientation)}; }
-
-// The mount of the robot's first laser in its description (the scan's frame on the robot).
-const SensorDescription* first_laser(const RobotDescription& d) {
-  for (const SensorDescription& s : d.sensors)
-    if (s.kind == SensorDescription::Kind::Laser) return &s;
-  return nullptr;
-}
-
-// REP 117: -Inf is nearer than range_min, +Inf nothing within range_max, NaN (and a
-// reading below range_min, as some drivers send 0) no reading; spbd's scans say "nothing
-// hit" with range_max.
-float range_of(float r, float range_min, float range_max) {
-  if (std::isinf(r) && r < 0) return range_min;
-  if (!std::isfinite(r) || r < range_min || r > range_max) return range_max;
-  return r;
-}
-
 std::string seconds_text(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2g", v);
@@ -72,6 +58,11 @@ std::string seconds_text(double v) {
 
 double since(Wall::time_point t) { return std::chrono::duration<double>(Wall::now() - t).count(); }
 
+bool has_sonars(const RobotDescription& d) {
+  return std::any_of(d.sensors.begin(), d.sensors.end(),
+                     [](const SensorDescription& s) { return s.kind == SensorDescription::Kind::Sonar; });
+}
+
 }  // namespace
 
 std::optional<RosTopics> RosTopics::preset(const std::string& name) {
@@ -79,10 +70,12 @@ std::optional<RosTopics> RosTopics::preset(const std::string& name) {
   if (name == "stage_ros") return t;
   if (name == "rosaria") {
     t.cmd_vel = "RosAria/cmd_vel", t.odom = "RosAria/pose", t.scan = "scan", t.ground_truth = "", t.fiducials = "";
+    t.sonar = "RosAria/sonar", t.bumpers = "";  // its bumper_state is a message of its own
     return t;
   }
   if (name == "p2os") {
     t.cmd_vel = "cmd_vel", t.odom = "pose", t.scan = "scan", t.ground_truth = "", t.fiducials = "";
+    t.sonar = "", t.bumpers = "";  // p2os_msgs of its own
     return t;
   }
   return std::nullopt;
@@ -120,6 +113,8 @@ class RosRobot::Impl {
     if (wants_scan()) scan = node.subscribe(t.scan, 2, &Impl::on_scan, this, fast);
     if (!t.ground_truth.empty()) truth = node.subscribe(t.ground_truth, 5, &Impl::on_truth, this, fast);
     if (!t.fiducials.empty()) fiducials = node.subscribe(t.fiducials, 2, &Impl::on_fiducials, this, fast);
+    if (!t.sonar.empty() && has_sonars(options.description)) sonar = node.subscribe(t.sonar, 2, &Impl::on_sonar, this, fast);
+    if (!t.bumpers.empty()) bumpers = node.subscribe(t.bumpers, 2, &Impl::on_bumpers, this, fast);
   }
 
   bool wants_scan() const { return !options.topics.scan.empty() && first_laser(options.description); }
@@ -152,19 +147,27 @@ class RosRobot::Impl {
     frame.true_pose = pose_of(m->pose.pose);
   }
   void on_scan(const sensor_msgs::LaserScan::ConstPtr& m) {
-    RangeScan s;
-    s.sensor = "laser";
-    s.mount = first_laser(options.description)->mount;
-    s.angle_min = m->angle_min;
-    s.angle_increment = m->angle_increment;
-    s.range_min = m->range_min;
-    s.range_max = m->range_max;
-    s.ranges.reserve(m->ranges.size());
-    for (float r : m->ranges) s.ranges.push_back(range_of(r, m->range_min, m->range_max));
+    RangeScan s = ros_frames::laser_scan_of(*m, options.description);
     std::lock_guard lock(frame_mutex);
     scan_at = m->header.stamp;
     heard_scan = true;
-    frame.scans.assign(1, std::move(s));
+    laser = std::move(s);
+    frame.scans = ros_frames::scans_in_order(options.description, laser, sonars);
+  }
+  void on_sonar(const sensor_msgs::PointCloud::ConstPtr& m) {
+    std::vector<RangeScan> s = ros_frames::sonar_scans_of(*m, options.description);
+    std::lock_guard lock(frame_mutex);
+    sonar_at = m->header.stamp;
+    heard_sonar = true;
+    sonars = std::move(s);
+    frame.scans = ros_frames::scans_in_order(options.description, laser, sonars);
+  }
+  void on_bumpers(const spbd_msgs::Bumpers::ConstPtr& m) {
+    std::lock_guard lock(frame_mutex);
+    bumpers_at = m->header.stamp;
+    heard_bumpers = true;
+    frame.bumpers = ros_frames::bumpers_of(*m);
+    frame.stalled = m->stalled != 0;
   }
   void on_fiducials(const spbd_msgs::FiducialArray::ConstPtr& m) {
     std::lock_guard lock(frame_mutex);
@@ -199,6 +202,8 @@ class RosRobot::Impl {
     if (wants_scan() && stale(scan_at)) return "sensor data stale: no " + scan.getTopic() + " for " + seconds_text((t - scan_at).toSec()) + " s";
     if (frame.true_pose && stale(truth_at))
       return "sensor data stale: no " + truth.getTopic() + " for " + seconds_text((t - truth_at).toSec()) + " s";
+    if (heard_sonar && stale(sonar_at))
+      return "sensor data stale: no " + sonar.getTopic() + " for " + seconds_text((t - sonar_at).toSec()) + " s";
     return "";
   }
 
@@ -250,7 +255,8 @@ class RosRobot::Impl {
     std::lock_guard lock(frame_mutex);
     auto reached = [&](const ros::Time& t) { return (at - t).toSec() < 1e-6; };
     return reached(odom_at) && (!wants_scan() || reached(scan_at)) && (!frame.true_pose || reached(truth_at)) &&
-           (!heard_fiducials || reached(fiducials_at));
+           (!heard_fiducials || reached(fiducials_at)) && (!heard_sonar || reached(sonar_at)) &&
+           (!heard_bumpers || reached(bumpers_at));
   }
 
   // Lockstep's wait: until the frame of `seconds` on has come, the simulator has gone
@@ -312,13 +318,16 @@ class RosRobot::Impl {
   ros::NodeHandle node;
   ros::CallbackQueue queue;
   ros::Publisher cmd_vel;
-  ros::Subscriber clock, odom, scan, truth, fiducials;
+  ros::Subscriber clock, odom, scan, truth, fiducials, sonar, bumpers;
   ros::Publisher lockstep_topic;
 
   mutable std::mutex frame_mutex;  // what the callbacks write, read for display too
   bool simulated = false, lockstep = false;
   bool heard_clock = false, heard_odom = false, heard_scan = false, heard_fiducials = false;
-  ros::Time begun, clock_at, odom_at, scan_at, truth_at, fiducials_at;
+  bool heard_sonar = false, heard_bumpers = false;
+  ros::Time begun, clock_at, odom_at, scan_at, truth_at, fiducials_at, sonar_at, bumpers_at;
+  std::optional<RangeScan> laser;
+  std::vector<RangeScan> sonars;
   Wall::time_point odom_wall;
   SensorFrame frame;
 

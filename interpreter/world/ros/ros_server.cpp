@@ -18,12 +18,15 @@
 #include <nav_msgs/Odometry.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/PointCloud.h>
+#include <spbd_msgs/Bumpers.h>
 #include <spbd_msgs/FiducialArray.h>
 #include <spbd_msgs/Lockstep.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -90,14 +93,16 @@ nav_msgs::OccupancyGrid map_msg(const OccupancyGrid& g, const ros::Time& at) {
 struct RobotMessages {
   nav_msgs::Odometry odom, truth;
   std::optional<sensor_msgs::LaserScan> scan;
+  std::optional<sensor_msgs::PointCloud> sonar;
   spbd_msgs::FiducialArray fiducials;
+  spbd_msgs::Bumpers bumpers;
 };
 
 // One robot's topics, in robot_N/ when the world has several.
 struct ServedRobot {
   size_t index = 0;
   std::string prefix;  // "" or "robot_0/": of its frames, as of its topics
-  ros::Publisher odom, truth, scan, fiducials;
+  ros::Publisher odom, truth, scan, sonar, fiducials, bumpers;
   ros::Subscriber cmd_vel, lockstep;
   RobotMessages last;
   robot::Velocity command;
@@ -197,6 +202,12 @@ class Server {
     r.truth = node_.advertise<nav_msgs::Odometry>(prefix + "base_pose_ground_truth", 10);
     r.scan = node_.advertise<sensor_msgs::LaserScan>(prefix + "base_scan", 10);
     r.fiducials = node_.advertise<spbd_msgs::FiducialArray>(prefix + "fiducials", 10);
+    r.bumpers = node_.advertise<spbd_msgs::Bumpers>(prefix + "bumpers", 10);
+    for (const robot::SensorDescription& s : sim_.world().robots[i].description.sensors)
+      if (s.kind == robot::SensorDescription::Kind::Sonar) {
+        r.sonar = node_.advertise<sensor_msgs::PointCloud>(prefix + "sonar", 10);
+        break;
+      }
     r.cmd_vel = node_.subscribe<geometry_msgs::Twist>(
         prefix + "cmd_vel", 10,
         [this, i](const geometry_msgs::Twist::ConstPtr& t) {
@@ -252,6 +263,13 @@ class Server {
     const robot::RangeScan* laser = first_laser(f);
     m.scan.reset();
     if (laser) m.scan = scan_msg(*laser, r.prefix + "base_laser_link", now);
+    m.sonar.reset();
+    if (r.sonar) m.sonar = sonar_msg(f, r.prefix + "base_link", now);
+    m.bumpers.header.stamp = now;
+    m.bumpers.header.frame_id = r.prefix + "base_link";
+    m.bumpers.front = f.bumpers.front, m.bumpers.back = f.bumpers.back;
+    m.bumpers.left = f.bumpers.left, m.bumpers.right = f.bumpers.right;
+    m.bumpers.stalled = f.stalled;
     m.fiducials.header.stamp = now;
     m.fiducials.header.frame_id = r.prefix + "base_link";
     m.fiducials.fiducials.clear();
@@ -277,7 +295,9 @@ class Server {
     r.odom.publish(r.last.odom);
     r.truth.publish(r.last.truth);
     if (r.last.scan) r.scan.publish(*r.last.scan);
+    if (r.last.sonar) r.sonar.publish(*r.last.sonar);
     r.fiducials.publish(r.last.fiducials);
+    r.bumpers.publish(r.last.bumpers);
   }
 
   // The robot's first laser (not its sonars), which base_scan carries.
@@ -285,6 +305,23 @@ class Server {
     for (const robot::RangeScan& s : f.scans)
       if (s.sensor.rfind("sonar", 0) != 0 && s.ranges.size() >= 2) return &s;
     return nullptr;
+  }
+
+  // The sonars as RosAria publishes them: one point per transducer, in their order, where
+  // its echo came from in the robot's frame (its cone's nearest; at its range when none).
+  static sensor_msgs::PointCloud sonar_msg(const robot::SensorFrame& f, const std::string& frame, const ros::Time& now) {
+    sensor_msgs::PointCloud m;
+    m.header.stamp = now;
+    m.header.frame_id = frame;
+    for (const robot::RangeScan& s : f.scans) {
+      if (s.sensor.rfind("sonar", 0) != 0 || s.ranges.empty()) continue;
+      double r = *std::min_element(s.ranges.begin(), s.ranges.end());
+      geometry_msgs::Point32 p;
+      p.x = static_cast<float>(s.mount.x + r * std::cos(s.mount.yaw));
+      p.y = static_cast<float>(s.mount.y + r * std::sin(s.mount.yaw));
+      m.points.push_back(p);
+    }
+    return m;
   }
 
   static sensor_msgs::LaserScan scan_msg(const robot::RangeScan& s, const std::string& frame, const ros::Time& now) {

@@ -1,6 +1,6 @@
 // A demonstration recorded on a ROS robot, read back from its bag (robot/ros/, built with
 // SPBD_ROS; rosbag's storage API, no master needed): a BagRobot whose frames are the bag's
-// own sensor data at the time it has got to (odometry, laser, true pose, fiducials: real
+// own sensor data at the time it has got to (odometry, laser, sonars, bumpers, true pose, fiducials: real
 // data, not simulated again), and the velocities the robot was commanded (cmd_vel), which
 // drive the recorder as a velocity log would. Times are the bag's record times, in seconds
 // since its first odometry.
@@ -21,6 +21,8 @@ struct BagTopics {
   std::string scan = "/base_scan";
   std::string ground_truth = "/base_pose_ground_truth";
   std::string fiducials = "/fiducials";
+  std::string sonar = "/sonar";      // sensor_msgs/PointCloud, as RosAria's
+  std::string bumpers = "/bumpers";  // spbd_msgs/Bumpers
 };
 
 struct BagCommand {

@@ -26,8 +26,13 @@ struct RosTopics {
   std::string scan = "base_scan";
   std::string ground_truth = "base_pose_ground_truth";  // "": none
   std::string fiducials = "fiducials";                  // spbd_msgs/FiducialArray; "": none
-  // "stage_ros" (the defaults), "rosaria" (RosAria/cmd_vel, RosAria/pose, scan) or
-  // "p2os" (cmd_vel, pose, scan); nullopt for another name.
+  // sensor_msgs/PointCloud as RosAria's: one point per transducer, in their order, in the
+  // robot's frame (read when the description has sonars); "": none
+  std::string sonar = "sonar";
+  std::string bumpers = "bumpers";                      // spbd_msgs/Bumpers; "": none
+  // "stage_ros" (the defaults, and spbd ros serve's sonar and bumpers), "rosaria"
+  // (RosAria/cmd_vel, RosAria/pose, RosAria/sonar, scan) or "p2os" (cmd_vel, pose, scan);
+  // nullopt for another name.
   static std::optional<RosTopics> preset(const std::string& name);
 };
 
