@@ -44,7 +44,7 @@ std::function<bool()> poll(const session::Session& s, bool realtime, bool termin
   return [&s, realtime, terminal, started, robot_start, last_status] {
     auto now = std::chrono::steady_clock::now();
     if (*robot_start < 0 || s.time() < *robot_start) *started = now, *robot_start = s.time();
-    if (realtime) std::this_thread::sleep_until(*started + std::chrono::duration<double>(s.time() - *robot_start));
+    if (realtime && !s.robot_keeps_time()) std::this_thread::sleep_until(*started + std::chrono::duration<double>(s.time() - *robot_start));
     if (terminal && now - *last_status > std::chrono::milliseconds(100)) {
       *last_status = now;
       char t[32];

@@ -128,7 +128,7 @@ int play(const RunOptions& o) {
     }
     robot::Pose2D p = backend->pose();
     trail.push_back({p.x, p.y});
-    if (o.realtime) std::this_thread::sleep_until(started + std::chrono::duration<double>(backend->time()));
+    if (o.realtime && !backend->keeps_time()) std::this_thread::sleep_until(started + std::chrono::duration<double>(backend->time()));
   }
   for (const std::string& line : perception->take_printed()) std::cerr << line << "\n";
   int status = stopped_by ? 128 + stopped_by : exit_status(playback.outcome());

@@ -143,7 +143,7 @@ Reply Session::Impl::advance_demo(const Advance& how, const std::function<bool()
     std::optional<std::string> failed = demo->driver->take_failure();
     if (interrupted || too_long || failed) demo->driver->cancel();  // what was queued after a failure goes too
     if (failed || done || interrupted || too_long) {
-      robot().stop();
+      if (how.stop_after || failed || interrupted || too_long) robot().stop();
       std::string said = std::string(interrupted ? "stopped" : too_long ? "gave up" : "at") + " " + number_text(now) +
                          " s, " + runtime::pose_text(p) + ", recording (" +
                          std::to_string(demo->recorder->recording().transitions.size()) + " transitions)\n";

@@ -86,7 +86,7 @@ Reply Session::advance(const Advance& how, const std::function<bool()>& cancelle
                 (how.until == Advance::Until::Transition && impl_->transition_seen);
     bool interrupted = cancelled && cancelled();
     if (done || interrupted) {
-      impl_->robot().stop();
+      if (how.stop_after || interrupted) impl_->robot().stop();
       return {true, std::string(interrupted ? "paused" : "at") + " " + number_text(time()) + " s, " +
                         runtime::pose_text(p) + ": " + running_task() + "\n"};
     }
@@ -119,6 +119,8 @@ Reply Session::stop() {
   return {true, "stopped the robot; the demonstration is still being recorded (demo stop ends it)\n"};
 }
 
+void Session::halt() { impl_->robot().stop(); }
+
 bool Session::running() const { return impl_->playback != nullptr; }
 
 std::string Session::running_task() const {
@@ -131,6 +133,7 @@ std::string Session::running_task() const {
 void Session::on_event(std::function<void(const runtime::TraceEvent&)> sink) { impl_->sink = std::move(sink); }
 
 double Session::time() const { return impl_->backend->time(); }
+bool Session::robot_keeps_time() const { return impl_->backend->keeps_time(); }
 robot::Pose2D Session::pose() const { return impl_->backend->pose(); }
 
 }  // namespace spbd::session

@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "spbd/world/loader.h"
+
 namespace spbd::session {
 namespace {
 
@@ -78,6 +80,34 @@ TEST(Session, APausedTaskGoesOnAndAStoppedOneIsOver) {
   EXPECT_FALSE(r.ok);
 }
 
+
+// A caller that ticks on at once (the studio) leaves the robot its command between two
+// advances, as a real robot needs (a stop after each tick would stand it still between
+// them); halt() and a pause stop it. Time goes on outside playback here as a ROS robot's
+// does between the studio's ticks.
+TEST(Session, BetweenTicksTheRobotKeepsItsCommandUntilHaltedOrPaused) {
+  world::WorldDiagnostics ds;
+  std::optional<world::World> w = world::load_world(SPBD_SOURCE_DIR "/examples/worlds/patrol.world", {}, ds);
+  ASSERT_TRUE(w) << ds.render();
+  std::unique_ptr<Backend> b = simulated_backend(std::move(*w), 1);
+  Backend& robot_side = *b;
+  Reply r;
+  auto s = Session::open(std::move(b), Options{}, r);
+  ASSERT_TRUE(s) << r.text;
+  ASSERT_TRUE(s->define("task far { forward until movedBy(5) }", {}).ok);
+  ASSERT_TRUE(s->begin("far", {}).ok);
+  auto speed_after_a_second = [&] {
+    robot_side.robot().wait(1.0);
+    return robot_side.frame().velocity.linear;
+  };
+  ASSERT_TRUE(s->advance({Advance::Until::Ticks, 10, false}).ok);
+  EXPECT_GT(speed_after_a_second(), 0.25);  // still driving
+  s->halt();
+  EXPECT_EQ(speed_after_a_second(), 0.0);
+  EXPECT_TRUE(s->running());
+  ASSERT_TRUE(s->advance({Advance::Until::Ticks, 10}).ok);  // a pause
+  EXPECT_EQ(speed_after_a_second(), 0.0);
+}
 
 TEST(Session, ReplacedTextIsKeptWithItsErrorsAndUndoTakesItBack) {
   auto s = open_hall();

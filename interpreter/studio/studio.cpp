@@ -181,19 +181,27 @@ void Studio::Impl::start(Mode how, const std::string& what) {
 // --- the simulation thread -----------------------------------------------------------
 
 // One control tick of what runs (with `m` held), and when the next is due: the robot's
-// time kept to the wall clock's, never catching up in a burst.
+// time kept to the wall clock's, never catching up in a burst; a robot whose clock goes
+// on by itself (ROS) is not waited for, as it would drive on meanwhile.
 void Studio::Impl::tick() {
   transition = false;
   double before = session->time();
-  session::Reply r = session->advance({session::Advance::Until::Ticks, 1});
+  // The robot is not stopped between ticks (a real one would stand still most of the
+  // time): only when what runs pauses.
+  session::Reply r = session->advance({session::Advance::Until::Ticks, 1, false});
   if (mode == Mode::Demonstrating) {
     if (!r.ok) outcome = r.text;  // a goto that failed: the recording goes on
   } else if (!session->running()) {
     mode = Mode::Idle, outcome = r.text;
   } else if (mode == Mode::Stepping && transition) {
     mode = Mode::Paused, outcome = "paused at " + session->running_task();
+    session->halt();
   }
   Clock::time_point now = Clock::now();
+  if (session->robot_keeps_time()) {  // its wait() took the tick's time: on at once, the lock let go a moment
+    next_tick = now + std::chrono::milliseconds(1);
+    return;
+  }
   next_tick = std::max(next_tick, now) +
               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(session->time() - before, 0.01)));
 }
@@ -326,7 +334,7 @@ void Studio::Impl::on_control(const std::string& what, httplib::Response& res) {
     return answer(res, r);
   }
   if (!session->running()) return send_error(res, 409, "nothing is running: run a task first");
-  if (what == "pause") mode = Mode::Paused, outcome = "paused at " + session->running_task();
+  if (what == "pause") mode = Mode::Paused, outcome = "paused at " + session->running_task(), session->halt();
   if (what == "continue") start(Mode::Running, "running " + session->running_task());
   if (what == "step") start(Mode::Stepping, "stepping to the next transition");
   answer(res, {true, outcome + "\n"});

@@ -5,6 +5,8 @@
 // free, as Stage does, the same events. Also: a master that is not there, and sensor data
 // that stop coming. Each process is started by the test and stopped by its own pid.
 #include <gtest/gtest.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -470,6 +472,45 @@ TEST_F(OverRos, ARotatedMapOnTheTopicIsAClearError) {
   r = spbd("run go.task --robot ros --map-topic /none");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("--map-topic /none: no map on /none within 5 s"), std::string::npos) << r.err;
+}
+
+// The studio on a ROS robot, spoken to as its page speaks to it (httplib, its HTTP API): a
+// drive command and a task each move the robot, and the state says where it got to.
+TEST_F(OverRos, TheStudioDrivesARosRobot) {
+  serve(kHall);
+  spit(dir_ / "hops.task", "task hop { forward until movedBy(0.3) }\n");
+  int port = free_port();
+  Child studio({SPBD_EXE, "studio", (dir_ / "hops.task").string(), "--robot", "ros", "--world", kHall, "--port",
+                std::to_string(port)},
+               dir_ / "studio.log");
+  auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!answers(port) && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(answers(port)) << slurp(dir_ / "studio.log");
+  httplib::Client page("127.0.0.1", port);
+  // The state once the studio is idle again (or after 30 s of wall time).
+  auto settled = [&] {
+    nlohmann::json state;
+    auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    do {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      auto res = page.Get("/api/state");
+      if (res && res->status == 200) state = nlohmann::json::parse(res->body);
+    } while ((state.empty() || state["mode"] != "idle") && std::chrono::steady_clock::now() < deadline);
+    return state;
+  };
+  auto drove = page.Post("/api/drive", R"j({"command": "move_by", "values": [0.5]})j", "application/json");
+  ASSERT_TRUE(drove) << slurp(dir_ / "studio.log");
+  ASSERT_EQ(drove->status, 200) << drove->body;
+  nlohmann::json state = settled();
+  EXPECT_NEAR(state["robot"]["pose"]["y"].get<double>(), 0.5, 0.1) << state.dump() << slurp(dir_ / "studio.log");
+  auto ran = page.Post("/api/run", R"j({"task": "hop"})j", "application/json");
+  ASSERT_TRUE(ran);
+  ASSERT_EQ(ran->status, 200) << ran->body;
+  state = settled();
+  EXPECT_NE(state["outcome"].get<std::string>().find("completed"), std::string::npos) << state.dump();
+  EXPECT_NEAR(state["robot"]["pose"]["y"].get<double>(), 0.8, 0.1) << state.dump();
+  EXPECT_EQ(studio.stop(SIGINT), 0) << slurp(dir_ / "studio.log");
 }
 
 TEST_F(OverRos, NoMasterIsAClearErrorNotAHang) {

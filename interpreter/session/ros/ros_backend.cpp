@@ -4,6 +4,7 @@
 // first; with no world, a Pioneer 2-DX's. With --map-topic, the map is the topic's.
 #include <charconv>
 #include <cstdio>
+#include <type_traits>
 
 #include "session/backend_impl.h"
 #include "spbd/perception/world_objects.h"
@@ -36,6 +37,7 @@ class RoomBackend final : public Backend {
   const world::OccupancyGrid* map() const override { return has_map_ ? &map_ : nullptr; }
   const std::vector<perception::WorldObject>& objects() const override { return objects_; }
   double time() const override { return robot_->time(); }
+  bool keeps_time() const override { return std::is_same_v<RobotKind, robot::RosRobot>; }  // a bag's waits for us
   robot::Pose2D pose() const override {
     robot::SensorFrame f = robot_->latest();
     return f.true_pose.value_or(f.odometry);

@@ -61,6 +61,10 @@ class Backend {
   virtual const std::vector<perception::WorldObject>& objects() const = 0;
   // The robot's clock, seconds: the simulator's steps, a ROS robot's time since opened.
   virtual double time() const = 0;
+  // Whether that clock goes on by itself (a ROS robot's, real or served), so that a front
+  // end that keeps robot time to the wall clock must not wait for it: the robot would
+  // drive on meanwhile. The simulator's goes on only as it is stepped.
+  virtual bool keeps_time() const { return false; }
   // Where the robot is, for the trail, the prompt and the page: its true pose where the
   // backend knows it, else its odometry.
   virtual robot::Pose2D pose() const = 0;

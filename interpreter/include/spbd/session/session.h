@@ -50,6 +50,11 @@ struct Advance {
   enum class Until { End, Ticks, Transition, Seconds };
   Until until = Until::End;
   double amount = 0;  // ticks or seconds
+  // When the advance ends and the playback (or demonstration) goes on, the robot is told
+  // to stop: a pause. A caller that ticks on at once (the studio, tick by tick in real
+  // time) says false, so that a real robot keeps moving between its ticks, and calls
+  // halt() when it pauses.
+  bool stop_after = true;
 };
 
 // A transition of the recording a task was compiled from, as the editor shows it: a dot
@@ -105,6 +110,9 @@ class Session {
   // pauses, the robot is stopped and waits. The reply says how it ended or where it is.
   Reply advance(const Advance& how, const std::function<bool()>& cancelled = {});
   Reply stop();
+  // Tells the robot to stop, and nothing else: a paused playback or demonstration goes on
+  // when advanced again (the studio's pause).
+  void halt();
   bool running() const;   // a playback has begun and not ended (paused or not)
   std::string running_task() const;
   // Each trace event as it happens.
@@ -145,6 +153,7 @@ class Session {
   Reply show() const;      // pose, time, the running tasks, the last trace lines
   Reply render(const std::string& png_path) const;
   double time() const;     // robot time, seconds
+  bool robot_keeps_time() const;  // its clock goes on by itself (Backend::keeps_time)
   robot::Pose2D pose() const;
 
   // --- for a graphical front end (the studio): the whole text, edits and state as JSON
