@@ -474,6 +474,25 @@ TEST_F(OverRos, ARotatedMapOnTheTopicIsAClearError) {
   EXPECT_NE(r.err.find("--map-topic /none: no map on /none within 5 s"), std::string::npos) << r.err;
 }
 
+// What RViz needs to draw the world's robots on its map: TF from "map" to each robot's
+// laser, looked up with tf2_ros (python3-tf2-ros), as RViz looks it up. Two robots: each
+// in its robot_N/ frames, where the world puts it, its laser where its mount says.
+TEST_F(OverRos, TheTransformTreePlacesEachRobotsLaserOnTheMap) {
+  serve(kSource + "/tests/ros/two_robots.world");
+  spit(dir_ / "look.py", R"py(import rospy, tf2_ros
+rospy.init_node('look', anonymous=True)
+tf = tf2_ros.Buffer()
+tf2_ros.TransformListener(tf)
+for robot in ('robot_0', 'robot_1'):
+    t = tf.lookup_transform('map', robot + '/base_laser_link', rospy.Time(0), rospy.Duration(20)).transform
+    print(robot, round(t.translation.x, 3), round(t.translation.y, 3), round(t.rotation.z, 3), round(t.rotation.w, 3))
+)py");
+  ASSERT_EQ(run_shell("cd '" + dir_.string() + "' && /usr/bin/python3 look.py >looked.txt 2>&1"), 0)
+      << slurp(dir_ / "looked.txt") << slurp(dir_ / "serve.log");
+  // east_bound at (0, 0) facing east, west_bound at (4, 0) facing west; lasers 3 cm ahead.
+  EXPECT_EQ(slurp(dir_ / "looked.txt"), "robot_0 0.03 0.0 0.0 1.0\nrobot_1 3.97 0.0 1.0 0.0\n");
+}
+
 // The studio on a ROS robot, spoken to as its page speaks to it (httplib, its HTTP API): a
 // drive command and a task each move the robot, and the state says where it got to.
 TEST_F(OverRos, TheStudioDrivesARosRobot) {

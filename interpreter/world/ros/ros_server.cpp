@@ -23,7 +23,6 @@
 #include <spbd_msgs/FiducialArray.h>
 #include <spbd_msgs/Lockstep.h>
 #include <std_srvs/Empty.h>
-#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <algorithm>
@@ -67,6 +66,13 @@ geometry_msgs::TransformStamped transform(const ros::Time& at, const std::string
   t.transform.translation.z = z;
   t.transform.rotation = quaternion_of(p.yaw);
   return t;
+}
+
+// Where the odometry's frame lies in the world: the true pose composed with the inverse
+// of the odometry's.
+robot::Pose2D placement(const robot::Pose2D& truth, const robot::Pose2D& odometry) {
+  double yaw = truth.yaw - odometry.yaw, c = std::cos(yaw), s = std::sin(yaw);
+  return {truth.x - (c * odometry.x - s * odometry.y), truth.y - (s * odometry.x + c * odometry.y), yaw};
 }
 
 // The world's occupancy grid as map_server publishes a map: row 0 at the bottom, 100 for
@@ -130,11 +136,6 @@ class Server {
     for (size_t i = 0; i < robots_.size(); ++i) serve_robot(i, several ? "robot_" + std::to_string(i) + "/" : "");
     ros::Time at(std::max(sim.time(), 1e-3));
     map_.publish(map_msg(map_of(sim.world()), at));
-    // The simulator's odometry is in the world's frame, drift aside: map -> odom is the
-    // identity, so that RViz places the map under the robots.
-    std::vector<geometry_msgs::TransformStamped> placed;
-    for (const ServedRobot& r : robots_) placed.push_back(transform(at, "map", r.prefix + "odom", {}));
-    static_tf_.sendTransform(placed);
   }
 
   // Steps until stopped; every robot stands still at the end.
@@ -279,6 +280,9 @@ class Server {
       m.fiducials.fiducials.push_back(seen);
     }
     send(r);
+    // map -> odom as a perfect localiser would publish it (odometry starts at zero where
+    // the robot starts, and drifts): so that RViz draws each robot where it truly is.
+    tf_.sendTransform(transform(now, "map", r.prefix + "odom", placement(sim_.true_pose(r.index), f.odometry)));
     tf_.sendTransform(transform(now, r.prefix + "odom", r.prefix + "base_footprint", f.odometry));
     tf_.sendTransform(transform(now, r.prefix + "base_footprint", r.prefix + "base_link", {}));
     if (laser) tf_.sendTransform(transform(now, r.prefix + "base_link", r.prefix + "base_laser_link", laser->mount));
@@ -345,7 +349,6 @@ class Server {
   ros::ServiceServer reset_;
   std::vector<ServedRobot> robots_;
   tf2_ros::TransformBroadcaster tf_;
-  tf2_ros::StaticTransformBroadcaster static_tf_;
 };
 
 }  // namespace

@@ -3,9 +3,9 @@
 // unchanged: cmd_vel in; odom, base_pose_ground_truth, base_scan, sonar (a
 // sensor_msgs/PointCloud as RosAria's), bumpers (spbd_msgs/Bumpers) and fiducials
 // (spbd_msgs/FiducialArray) out; TF odom -> base_footprint -> base_link ->
-// base_laser_link; /clock, with /use_sim_time set; a latched /map as map_server publishes
-// it, and map -> odom (the identity: the simulator's odometry is in the world's frame) as
-// a static transform; the /reset_positions service. With several robots, each in robot_N/
+// base_laser_link, and map -> odom as a perfect localiser would (the robot's true pose
+// composed with its odometry's inverse); /clock, with /use_sim_time set; a latched /map as
+// map_server publishes it; the /reset_positions service. With several robots, each in robot_N/
 // (its frames robot_N/odom, ...), N its order in the world file.
 #pragma once
 
