@@ -4,7 +4,9 @@
 //   - the round trip cmd_vel -> odom: from publishing a command to the first odometry
 //     whose velocity moved toward it (the server applies a command at its next step);
 //   - the server's pace: simulated seconds of /clock per wall second, one Pioneer;
-//   - RosRobot's own cost per tick: the CPU time of sense() and act() on this thread.
+//   - RosRobot's own cost per tick: the CPU time of sense() and act() on this thread;
+//   - then against `spbd ros serve --lockstep`: a tick's round trip, from act() to the
+//     end of wait(), when the frame of the next step (its command applied) has come.
 // Prints medians and percentiles; bench/README.md keeps the figures.
 #include <time.h>
 #include <unistd.h>
@@ -83,6 +85,23 @@ std::vector<double> tick_costs(spbd::robot::RosRobot& robot, int n) {
   return us;
 }
 
+// Lockstep: each tick allows one step of the world with a new command, and waits for its
+// frame; the frame's turning speed must have moved toward the command.
+std::vector<double> lockstep_ticks(spbd::robot::RosRobot& robot, int n, int& wrong) {
+  std::vector<double> ms;
+  double command = 0.5;
+  for (int i = 0; i < n; ++i) {
+    command = -command;
+    double before = robot.sense().velocity.angular;
+    auto sent = Clock::now();
+    robot.act({0, command});
+    robot.wait(0.1);
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - sent).count());
+    if ((robot.sense().velocity.angular - before) * command <= 1e-6) ++wrong;
+  }
+  return ms;
+}
+
 }  // namespace
 
 int main() {
@@ -111,7 +130,7 @@ int main() {
 
   round_trips(*robot, 50);  // warm-up
   std::vector<double> rt = round_trips(*robot, 1000);
-  std::printf("round trip cmd_vel -> odom (ms, 1000): p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", percentile(rt, 0.5),
+  std::printf("round trip cmd_vel -> odom at --rate 0 (ms, 1000): p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", percentile(rt, 0.5),
               percentile(rt, 0.9), percentile(rt, 0.99), percentile(rt, 1.0));
   std::vector<double> paces;
   for (int i = 0; i < 5; ++i) paces.push_back(server_pace(*robot, 2.0));
@@ -122,6 +141,32 @@ int main() {
               percentile(cost, 0.9), percentile(cost, 0.99));
   robot.reset();
   server.stop(SIGTERM);
+
+  // A thousand steps a second, each published: the transport's round trip without the
+  // flood of --rate 0 (some 20,000 steps a second, each some ten messages).
+  spbd::tests::Child paced({SPBD_EXE, "ros", "serve", hall, "--rate", "100", "--watchdog", "10"}, home / "paced.log");
+  robot = spbd::robot::RosRobot::connect(o, error);
+  if (!robot) return std::fprintf(stderr, "%s\n", error.c_str()), 1;
+  round_trips(*robot, 50);
+  rt = round_trips(*robot, 1000);
+  std::printf("round trip cmd_vel -> odom at --rate 100, 1,000 steps a second (ms, 1000): p50 %.3f  p90 %.3f  p99 %.3f"
+              "  max %.3f\n",
+              percentile(rt, 0.5), percentile(rt, 0.9), percentile(rt, 0.99), percentile(rt, 1.0));
+  robot.reset();
+  paced.stop(SIGTERM);
+
+  spbd::tests::Child lockstep({SPBD_EXE, "ros", "serve", hall, "--lockstep", "--rate", "0"}, home / "lockstep.log");
+  robot = spbd::robot::RosRobot::connect(o, error);
+  if (!robot) return std::fprintf(stderr, "%s\n", error.c_str()), 1;
+  int wrong = 0;
+  lockstep_ticks(*robot, 50, wrong);  // warm-up
+  wrong = 0;
+  std::vector<double> ticks = lockstep_ticks(*robot, 1000, wrong);
+  std::printf("lockstep tick act() -> frame of the next step (ms, 1000): p50 %.3f  p90 %.3f  p99 %.3f  max %.3f"
+              "  (%d without the command applied)\n",
+              percentile(ticks, 0.5), percentile(ticks, 0.9), percentile(ticks, 0.99), percentile(ticks, 1.0), wrong);
+  robot.reset();
+  lockstep.stop(SIGTERM);
   master.stop(SIGTERM);
   fs::remove_all(home);
   return 0;

@@ -48,6 +48,7 @@ inline bool answers(int port) {
 class Child {
  public:
   Child(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+    std::fflush(nullptr);  // else the child's freopen() writes out what the parent had buffered, twice
     pid_ = ::fork();
     if (pid_ == 0) {
       ::setpgid(0, 0);
