@@ -32,7 +32,7 @@ PACKAGES=(
   # ROS 1 (the ROS backend, spbd ros serve, their tests through a real master)
   libroscpp-dev libgeometry-msgs-dev libnav-msgs-dev libsensor-msgs-dev libstd-srvs-dev libtf2-ros-dev
   librosbag-storage-dev librosbag-dev pluginlib-dev ros-core-dev ros-message-generation python3-rosbag
-  python3-rostopic python3-rosservice python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-std-srvs
+  python3-rostopic python3-rosservice python3-rosparam python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-std-srvs
   python3-tf2-ros                    # tests/ros/: the TF tree looked up as RViz does
   iproute2                           # tests/ros/: two network namespaces stand for two machines
 )

@@ -423,6 +423,38 @@ bag.close()
   EXPECT_TRUE(saw(transitions.back(), "adjacent(back)")) << transitions.back();
 }
 
+// A real robot's description from ROS parameters (here set with `rosparam`, as a launch
+// file or `rosparam load robot.yaml` would): a footprint reaching 0.6 m ahead stops the
+// robot before the crate sooner than the Pioneer 2-DX taken without it. A description
+// without its footprint is an error naming the parameter.
+TEST_F(OverRos, TheRobotsDescriptionComesFromRosParameters) {
+  serve_in_lockstep(kHall);
+  spit(dir_ / "a.task", "task a { forward until adjacent(front) }\n");
+  auto last_y = [](const std::string& out) {
+    std::vector<TraceLine> lines = trace_lines(out);
+    return lines.empty() ? -1.0 : lines.back().y;
+  };
+  Ran pioneer = spbd("run a.task --robot ros");
+  ASSERT_EQ(pioneer.status, 0) << pioneer.out << pioneer.err;
+  auto rosparam = [&](const std::string& args) {
+    return run_shell("/usr/bin/python3 /usr/bin/rosparam " + args + " >>'" + (dir_ / "rosparam.txt").string() + "' 2>&1");
+  };
+  ASSERT_EQ(rosparam("set /spbd_robot '{footprint: [[0.6, 0.2], [-0.2, 0.2], [-0.2, -0.2], [0.6, -0.2]], "
+                     "laser: {mount: [0.03, 0, 0], range: [0, 8], fov: 180, samples: 180}}'"),
+            0)
+      << slurp(dir_ / "rosparam.txt");
+  ASSERT_EQ(run_shell("/usr/bin/python3 /usr/bin/rosservice call /reset_positions >/dev/null 2>&1"), 0);
+  Ran long_one = spbd("run a.task --robot ros");
+  ASSERT_EQ(long_one.status, 0) << long_one.out << long_one.err;
+  EXPECT_LT(last_y(long_one.out), last_y(pioneer.out) - 0.25) << pioneer.out << long_one.out;
+  ASSERT_EQ(rosparam("delete /spbd_robot"), 0);
+  ASSERT_EQ(rosparam("set /spbd_robot '{laser: {range: [0, 8]}}'"), 0) << slurp(dir_ / "rosparam.txt");
+  Ran wrong = spbd("run a.task --robot ros");
+  EXPECT_EQ(wrong.status, 1);
+  EXPECT_EQ(wrong.err, "--robot ros: the ROS parameter /spbd_robot/footprint: missing (a list of [x, y] corners in "
+                       "metres)\n");
+}
+
 // The REPL on a ROS robot: a drive command moves it, and show says where it got to.
 TEST_F(OverRos, TheReplDrivesARosRobot) {
   serve(kHall);

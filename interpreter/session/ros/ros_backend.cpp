@@ -1,7 +1,8 @@
 // The ROS backend (built with SPBD_ROS): a RosRobot, and what the room given with --world
 // says of its map and its things. The robot's description (footprint, limits, sensor
-// mounts) is that of the world's robot of the same number (robot_1: the second), or its
-// first; with no world, a Pioneer 2-DX's. With --map-topic, the map is the topic's.
+// mounts) is its ROS parameters' (NAMESPACE/spbd_robot), else that of the world's robot of
+// the same number (robot_1: the second), or its first; with neither, a Pioneer 2-DX's.
+// With --map-topic, the map is the topic's.
 #include <charconv>
 #include <cstdio>
 #include <type_traits>
@@ -9,6 +10,7 @@
 #include "session/backend_impl.h"
 #include "spbd/perception/world_objects.h"
 #include "spbd/robot/ros_bag.h"
+#include "spbd/robot/ros_description.h"
 #include "spbd/robot/ros_robot.h"
 #include "spbd/world/loader.h"
 #include "spbd/world/ros_map_topic.h"
@@ -97,6 +99,18 @@ demo::VelocityLog log_of(const std::vector<robot::BagCommand>& commands) {
   return log;
 }
 
+// The robot's description: its ROS parameters' (NAMESPACE/spbd_robot), else that of the
+// world's robot of its number, else a Pioneer 2-DX's; nullopt, with `error`, when the
+// parameters are there but wrong.
+std::optional<robot::RobotDescription> description_for(const std::string& ns, const std::optional<world::World>& w,
+                                                       std::string& error) {
+  if (auto d = robot::description_from_params(ns, error)) return d;
+  if (!error.empty()) return std::nullopt;
+  if (!w || w->robots.empty()) return pioneer();
+  size_t k = robot_number(ns).value_or(0);
+  return w->robots.at(k < w->robots.size() ? k : 0).description;
+}
+
 }  // namespace
 
 bool has_ros() { return true; }
@@ -131,18 +145,17 @@ std::unique_ptr<Backend> open_ros_backend(const BackendOptions& o, std::string& 
   std::optional<robot::RosTopics> topics = robot::RosTopics::preset(o.ros_topics);
   if (!topics) return error += "--ros-topics takes stage_ros, rosaria or p2os, not '" + o.ros_topics + "'\n", nullptr;
   ro.topics = *topics;
+  std::string why;
+  if (!robot::ros_init_once("spbd", ro.connect_timeout, why, o.cancelled))
+    return error += "--robot " + o.robot.text() + ": " + why + "\n", nullptr;
+  std::optional<robot::RobotDescription> described = description_for(ro.ns, w, why);
+  if (!described) return error += "--robot " + o.robot.text() + ": " + why + "\n", nullptr;
+  ro.description = std::move(*described);
   std::optional<world::OccupancyGrid> map;
   if (!o.map_topic.empty()) {
-    std::string why;
     map = world::map_from_topic(o.map_topic, ro.connect_timeout, why, o.cancelled);
     if (!map) return error += "--map-topic " + o.map_topic + ": " + why + "\n", nullptr;
   }
-  ro.description = pioneer();
-  if (w && !w->robots.empty()) {
-    size_t k = robot_number(ro.ns).value_or(0);
-    ro.description = w->robots.at(k < w->robots.size() ? k : 0).description;
-  }
-  std::string why;
   std::unique_ptr<robot::RosRobot> r = robot::RosRobot::connect(ro, why);
   if (!r) return error += "--robot " + o.robot.text() + ": " + why + "\n", nullptr;
   std::string label = r->label();

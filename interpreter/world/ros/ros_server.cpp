@@ -129,6 +129,7 @@ class Server {
     reset_ = node_.advertiseService<std_srvs::Empty::Request, std_srvs::Empty::Response>(
         "/reset_positions", [this](std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
           sim_.put_robots_back();
+          publish_again();  // a lockstep world waits: its clients must see the robots moved now
           return true;
         });
     bool several = sim.robot_count() > 1;
@@ -247,12 +248,23 @@ class Server {
   void publish_step() {
     ros::Time now(sim_.time());
     send_clock();
-    for (ServedRobot& r : robots_) publish_robot(r, now);
+    for (ServedRobot& r : robots_) {
+      robot::SensorFrame f = sim_.frame(r.index);
+      r.last = messages_of(r, f, now);
+      send(r);
+      send_tf(r, f, now);
+    }
   }
 
-  void publish_robot(ServedRobot& r, const ros::Time& now) {
-    robot::SensorFrame f = sim_.frame(r.index);
-    RobotMessages& m = r.last;
+  // The robots' messages again, made afresh at the same time, when the world changed
+  // between two steps (/reset_positions); TF is left to the next step.
+  void publish_again() {
+    ros::Time now(sim_.time());
+    for (ServedRobot& r : robots_) r.last = messages_of(r, sim_.frame(r.index), now), send(r);
+  }
+
+  RobotMessages messages_of(const ServedRobot& r, const robot::SensorFrame& f, const ros::Time& now) const {
+    RobotMessages m;
     m.odom.header.stamp = now;
     m.odom.header.frame_id = r.prefix + "odom";
     m.odom.child_frame_id = r.prefix + "base_footprint";
@@ -261,10 +273,7 @@ class Server {
     m.odom.twist.twist.angular.z = f.velocity.angular;
     m.truth = m.odom;  // stage_ros labels the world's pose "odom" too
     m.truth.pose.pose = pose_msg(sim_.true_pose(r.index));
-    const robot::RangeScan* laser = first_laser(f);
-    m.scan.reset();
-    if (laser) m.scan = scan_msg(*laser, r.prefix + "base_laser_link", now);
-    m.sonar.reset();
+    if (const robot::RangeScan* laser = first_laser(f)) m.scan = scan_msg(*laser, r.prefix + "base_laser_link", now);
     if (r.sonar) m.sonar = sonar_msg(f, r.prefix + "base_link", now);
     m.bumpers.header.stamp = now;
     m.bumpers.header.frame_id = r.prefix + "base_link";
@@ -273,19 +282,23 @@ class Server {
     m.bumpers.stalled = f.stalled;
     m.fiducials.header.stamp = now;
     m.fiducials.header.frame_id = r.prefix + "base_link";
-    m.fiducials.fiducials.clear();
     for (const robot::FiducialDetection& d : f.fiducials) {
       spbd_msgs::Fiducial seen;
       seen.id = d.id, seen.range = d.range, seen.bearing = d.bearing;
       m.fiducials.fiducials.push_back(seen);
     }
-    send(r);
-    // map -> odom as a perfect localiser would publish it (odometry starts at zero where
-    // the robot starts, and drifts): so that RViz draws each robot where it truly is.
+    return m;
+  }
+
+  // map -> odom as a perfect localiser would publish it (odometry starts at zero where the
+  // robot starts, and drifts), so that RViz draws each robot where it truly is; then the
+  // robot's own chain down to its laser.
+  void send_tf(const ServedRobot& r, const robot::SensorFrame& f, const ros::Time& now) {
     tf_.sendTransform(transform(now, "map", r.prefix + "odom", placement(sim_.true_pose(r.index), f.odometry)));
     tf_.sendTransform(transform(now, r.prefix + "odom", r.prefix + "base_footprint", f.odometry));
     tf_.sendTransform(transform(now, r.prefix + "base_footprint", r.prefix + "base_link", {}));
-    if (laser) tf_.sendTransform(transform(now, r.prefix + "base_link", r.prefix + "base_laser_link", laser->mount));
+    if (const robot::RangeScan* laser = first_laser(f))
+      tf_.sendTransform(transform(now, r.prefix + "base_link", r.prefix + "base_laser_link", laser->mount));
   }
 
   void send_clock() {
