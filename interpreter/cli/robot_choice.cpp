@@ -2,6 +2,7 @@
 #include "cli/robot_choice.h"
 
 #include "cli/signals.h"
+#include "spbd/robot/ros_robot.h"
 
 #include <iostream>
 #include <numbers>
@@ -32,9 +33,14 @@ void add_robot_option(CLI::App* cmd, std::string& robot, std::string& topics, st
                   "sim (default: the world's first robot, simulated), ros (a ROS robot: cmd_vel, odom, base_scan "
                   "of the master at ROS_MASTER_URI) or ros:NAMESPACE (robot_0/cmd_vel, ...)");
   cmd->add_option("--ros-topics", topics,
-                  "a ROS robot's topic names: stage_ros (default, as spbd ros serve: cmd_vel, odom, base_scan), "
-                  "rosaria (RosAria/cmd_vel, RosAria/pose, scan) or p2os (cmd_vel, pose, scan)")
-      ->check(CLI::IsMember({"stage_ros", "rosaria", "p2os"}));
+                  "a ROS robot's topic names: stage_ros (default, as spbd ros serve: cmd_vel, odom, base_scan, ...), "
+                  "rosaria (RosAria/cmd_vel, RosAria/pose, RosAria/sonar, scan) or p2os (cmd_vel, pose, scan), "
+                  "then NAME=TOPIC to rename any (cmd_vel, odom, scan, truth, fiducials, sonar, bumpers): "
+                  "rosaria,scan=front/scan")
+      ->check([](const std::string& text) {
+        std::string error;
+        return robot::RosTopics::parse(text, error) ? std::string() : error;
+      });
   cmd->add_option("--map-topic", map_topic,
                   "a ROS robot's map for goto from this topic (nav_msgs/OccupancyGrid, e.g. /map from map_server), "
                   "instead of --world's");

@@ -14,11 +14,6 @@ constexpr const char* kNoRos =
     "them)";
 }
 
-std::optional<RosTopics> RosTopics::preset(const std::string& name) {
-  if (name == "stage_ros") return RosTopics{};
-  return std::nullopt;
-}
-
 bool ros_init_once(const std::string&, double, std::string& error, const std::function<bool()>&) {
   error = kNoRos;
   return false;

@@ -584,6 +584,9 @@ TEST_F(OverRos, NoRobotOnTheTopicsSaysWhichTopic) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("no odometry on /RosAria/pose within 5 s"), std::string::npos) << r.err;
   EXPECT_EQ(spbd("run a.task --robot ros --ros-topics stage").status, 2);
+  r = spbd("run a.task --robot ros --ros-topics stage_ros,odom=wheels/odom");  // a topic renamed
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("no odometry on /wheels/odom within 5 s"), std::string::npos) << r.err;
 }
 
 // The server ends after 15 simulated seconds (3 s of wall time): its odometry stops, and

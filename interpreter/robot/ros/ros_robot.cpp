@@ -65,22 +65,6 @@ bool has_sonars(const RobotDescription& d) {
 
 }  // namespace
 
-std::optional<RosTopics> RosTopics::preset(const std::string& name) {
-  RosTopics t;
-  if (name == "stage_ros") return t;
-  if (name == "rosaria") {
-    t.cmd_vel = "RosAria/cmd_vel", t.odom = "RosAria/pose", t.scan = "scan", t.ground_truth = "", t.fiducials = "";
-    t.sonar = "RosAria/sonar", t.bumpers = "";  // its bumper_state is a message of its own
-    return t;
-  }
-  if (name == "p2os") {
-    t.cmd_vel = "cmd_vel", t.odom = "pose", t.scan = "scan", t.ground_truth = "", t.fiducials = "";
-    t.sonar = "", t.bumpers = "";  // p2os_msgs of its own
-    return t;
-  }
-  return std::nullopt;
-}
-
 bool ros_init_once(const std::string& name, double timeout, std::string& error, const std::function<bool()>& cancelled) {
   static std::once_flag once;
   std::call_once(once, [&] {
@@ -219,7 +203,7 @@ class RosRobot::Impl {
   // What is still missing after the time allowed for connecting.
   std::string missing() const {
     std::lock_guard lock(frame_mutex);
-    std::string hint = ": is the robot's driver running, and are its topics named so (--robot ros:NAMESPACE)?";
+    std::string hint = ": is the robot's driver running, and are its topics named so (--robot ros:NAMESPACE, --ros-topics)?";
     std::string within = " within " + seconds_text(options.connect_timeout) + " s";
     if (!heard_odom) return "no odometry on " + odom.getTopic() + within + hint;
     if (simulated && !heard_clock) return "its odometry is in simulated time, but nothing publishes /clock" + within;

@@ -142,10 +142,10 @@ std::unique_ptr<Backend> open_ros_backend(const BackendOptions& o, std::string& 
   ro.ns = o.robot.ros_namespace;
   ro.stale_after = o.sensor_timeout;
   ro.cancelled = o.cancelled;
-  std::optional<robot::RosTopics> topics = robot::RosTopics::preset(o.ros_topics);
-  if (!topics) return error += "--ros-topics takes stage_ros, rosaria or p2os, not '" + o.ros_topics + "'\n", nullptr;
-  ro.topics = *topics;
   std::string why;
+  std::optional<robot::RosTopics> topics = robot::RosTopics::parse(o.ros_topics, why);
+  if (!topics) return error += why + "\n", nullptr;
+  ro.topics = *topics;
   if (!robot::ros_init_once("spbd", ro.connect_timeout, why, o.cancelled))
     return error += "--robot " + o.robot.text() + ": " + why + "\n", nullptr;
   std::optional<robot::RobotDescription> described = description_for(ro.ns, w, why);

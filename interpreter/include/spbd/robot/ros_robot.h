@@ -34,6 +34,10 @@ struct RosTopics {
   // (RosAria/cmd_vel, RosAria/pose, RosAria/sonar, scan) or "p2os" (cmd_vel, pose, scan);
   // nullopt for another name.
   static std::optional<RosTopics> preset(const std::string& name);
+  // --ros-topics: a preset, then any topic renamed, "PRESET[,NAME=TOPIC...]" (NAME one of
+  // cmd_vel, odom, scan, truth, fiducials, sonar, bumpers; an empty TOPIC: none), e.g.
+  // "rosaria,scan=front/scan". nullopt, with `error` saying what it takes, when it is not.
+  static std::optional<RosTopics> parse(const std::string& text, std::string& error);
 };
 
 struct RosRobotOptions {
