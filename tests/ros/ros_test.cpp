@@ -369,6 +369,45 @@ TEST_F(OverRos, ABagWithoutTheTopicSaysWhichTopicsItHas) {
   EXPECT_EQ(r.err, "spbd demo record: t.bag: no odometry on /odom (the bag has /cmd_vel; --odom names another)\n");
 }
 
+// A demonstration in a bag, golden: a drive of a metre north, a quarter turn left, half a
+// metre west, written by python3-rosbag with its odometry, true pose and laser at 10 Hz
+// (an empty hall: every beam at its range), then `demo record --rosbag` and `demo
+// compile`: the task is tests/ros/from_bag.task (SPBD_UPDATE_GOLDENS=1 rewrites it).
+TEST_F(OverRos, ABagsDemonstrationCompilesToItsGoldenTask) {
+  spit(dir_ / "write.py", R"py(import math, rosbag, rospy
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import LaserScan
+bag = rosbag.Bag('drive.bag', 'w')
+x = y = yaw = 0.0  # odometry: zero where the robot starts, at (0, 0) facing north in the hall
+for k in range(120):
+    t = rospy.Time(10 + 0.1 * k)
+    v, w = (0.25, 0.0) if k < 40 else (0.0, 0.5) if k < 71 else (0.25, 0.0) if k < 91 else (0.0, 0.0)
+    command = Twist()
+    command.linear.x, command.angular.z = v, w
+    bag.write('/cmd_vel', command, t)
+    for topic, (px, py, pyaw) in (('/odom', (x, y, yaw)), ('/base_pose_ground_truth', (-y, x, yaw + math.pi / 2))):
+        odom = Odometry()
+        odom.header.stamp = t
+        odom.pose.pose.position.x, odom.pose.pose.position.y = px, py
+        odom.pose.pose.orientation.z, odom.pose.pose.orientation.w = math.sin(pyaw / 2), math.cos(pyaw / 2)
+        odom.twist.twist.linear.x, odom.twist.twist.angular.z = v, w
+        bag.write(topic, odom, t)
+    scan = LaserScan(angle_min=-math.pi / 2, angle_max=math.pi / 2, angle_increment=math.pi / 179, range_min=0.0,
+                     range_max=8.0, ranges=[float('inf')] * 180)
+    scan.header.stamp = t
+    bag.write('/base_scan', scan, t)
+    x, y, yaw = x + v * 0.1 * math.cos(yaw), y + v * 0.1 * math.sin(yaw), yaw + w * 0.1
+bag.close()
+)py");
+  ASSERT_EQ(run_shell("cd '" + dir_.string() + "' && /usr/bin/python3 write.py >py.log 2>&1"), 0) << slurp(dir_ / "py.log");
+  Ran r = spbd("demo record --rosbag drive.bag --world '" + kHall + "' -o drive.json");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  Ran compiled = spbd("demo compile drive.json --name from_bag -o from_bag.task");
+  ASSERT_EQ(compiled.status, 0) << compiled.err;
+  expect_golden(fs::path(kSource) / "tests" / "ros" / "from_bag.task", slurp(dir_ / "from_bag.task"), "the bag's task");
+}
+
 // A bag's sonars (RosAria's point cloud) and bumpers are what the predicates of its
 // demonstration see: the robot of the sonar room starts 5 cm from something straight
 // ahead, then, turning, has its back bumper pressed. The bag is written with
