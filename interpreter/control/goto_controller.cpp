@@ -33,6 +33,7 @@ std::optional<std::string> GotoController::replan(const Pose2D& from) {
   if (!plan.found()) return plan.reason;
   path_ = std::move(plan.path);
   via_ = std::move(plan.via);
+  exact_ = std::move(plan.exact);
   tight_ = plan.tight;
   segment_ = 0;
   turning_in_place_ = squared_ = via_turned_ = false;
@@ -178,6 +179,7 @@ robot::Velocity GotoController::drive_leg(const Pose2D& pose) {
   const ControllerOptions& c = options_.common;
   double left = segment_ + 2 == path_.size() ? distance(at, goal_) : (1 - t) * length;
   double cruise = std::min(options_.speed * limits().max_linear, clearance_speed(at));
+  if (exact_corner(segment_ + 1) && left < options_.exact_approach) cruise = c.min_speed;
   double v = approach_speed(left, limits().max_linear_accel, c.min_speed, cruise);
   double d2 = target.x * target.x + target.y * target.y;
   double w = d2 > 0 ? 2 * target.y / d2 * v : 0;
@@ -189,10 +191,13 @@ robot::Velocity GotoController::drive_leg(const Pose2D& pose) {
 bool GotoController::next_leg(Point2D at) {
   if (segment_ + 2 >= path_.size()) return false;
   Point2D a = path_[segment_], b = path_[segment_ + 1];
-  if (distance(at, b) > options_.leg_end && nearest_fraction(a, b, at) < 1) return false;
+  double end = exact_corner(segment_ + 1) ? options_.exact_end : options_.leg_end;
+  if (distance(at, b) > end && nearest_fraction(a, b, at) < 1) return false;
   ++segment_;
   return true;
 }
+
+bool GotoController::exact_corner(size_t corner) const { return corner < exact_.size() && exact_[corner]; }
 
 // The top speed at this clearance: the cruise far from obstacles, down to `slowest` of it
 // as the nearest one comes to the footprint's inscribed circle.

@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <numbers>
 #include <random>
 
 #include "control/lattice_search.h"
@@ -42,7 +43,8 @@ testing::Run follow(world::OccupancyGrid map, Pose2D start, Point2D goal) {
   return testing::drive(sim, go, 90);
 }
 
-// Every leg of a plan, as the robot drives it, keeps the footprint clear.
+// Every leg of a plan, as the robot drives it, keeps the footprint clear: turns at the
+// start exactly there, at a corner anywhere about it along the leg the robot came by.
 void expect_drivable(const Planner& planner, const Plan& plan, Pose2D start) {
   ASSERT_TRUE(plan.found()) << plan.reason;
   ClearanceMap map(planner.map());
@@ -50,18 +52,24 @@ void expect_drivable(const Planner& planner, const Plan& plan, Pose2D start) {
   space.allow_near(position(start));  // eased as the planner eases them (Planner::pose_space)
   space.allow_near(start);
   space.allow_near(plan.path.back());
-  double heading = start.yaw;
+  double came = start.yaw;
+  auto turn_fits = [&](size_t i, double from, double to) {
+    if (i == 0) return space.turn_fits(plan.path[i], from, to);
+    double slack = plan.tight && plan.exact[i] ? planner.options().exact_slack : planner.options().turn_slack;
+    return space.turn_fits_about(plan.path[i], came, slack, from, to);
+  };
   for (size_t i = 0; i + 1 < plan.path.size(); ++i) {
     double leg = std::atan2(plan.path[i + 1].y - plan.path[i].y, plan.path[i + 1].x - plan.path[i].x);
+    double heading = came;
     if (plan.tight && !std::isnan(plan.via[i])) {
-      EXPECT_TRUE(space.turn_fits(plan.path[i], heading, plan.via[i])) << "corner " << i;
+      EXPECT_TRUE(turn_fits(i, heading, plan.via[i])) << "corner " << i;
       heading = plan.via[i];
     }
     if (plan.tight) {
-      EXPECT_TRUE(space.turn_fits(plan.path[i], heading, leg)) << "corner " << i;
+      EXPECT_TRUE(turn_fits(i, heading, leg)) << "corner " << i;
     }
     EXPECT_TRUE(space.drive_fits(plan.path[i], plan.path[i + 1], leg)) << "leg " << i;
-    heading = leg;
+    came = leg;
   }
 }
 
@@ -178,6 +186,27 @@ TEST(Navigation, TightGoalsInTheUoaLabAreReached) {
     EXPECT_EQ(run.status, Status::Done) << "(" << start.x << ", " << start.y << ") to (" << goal.x << ", " << goal.y << "): " << run.reason;
     EXPECT_FALSE(run.collided) << "(" << start.x << ", " << start.y << ") to (" << goal.x << ", " << goal.y << ")";
   }
+}
+
+// Found in the benchmark's corpus: a start by a table's leg, from which OMPL's simplifier
+// made a path whose second corner had only ever been checked the other way round (a leg
+// turns at its start, then at its end: not the same motion backwards). The robot drove it
+// into the leg. Each leg is now checked in the path's order, and each corner's turn about
+// the corner, where the robot may in fact turn.
+TEST(Navigation, ALegIsCheckedAsTheRobotDrivesItNotBackwards) {
+  world::World lab = uoa_lab();
+  Pose2D start{-1.32, -4.40, -std::numbers::pi / 2};
+  Point2D goal{0.68, 7.00};
+  Planner planner(world::map_of(lab), Footprint::of(lab.robots.at(0).description));
+  Plan plan = planner.plan(start, goal);
+  expect_drivable(planner, plan, start);
+  world::World w = lab;
+  w.robots.at(0).start = start;
+  world::Simulator sim(std::move(w), 1);
+  GotoController go(planner, goal, sim.robot(0).description().limits);
+  testing::Run run = testing::drive(sim, go, 120);
+  EXPECT_EQ(run.status, Status::Done) << run.reason;
+  EXPECT_FALSE(run.collided);
 }
 
 }  // namespace

@@ -141,10 +141,13 @@ class PoseChecker : public ob::StateValidityChecker {
 };
 
 // A leg as DriveSpace moves along it: turn to face b, drive, turn to b's heading. A leg
-// that only turns on the spot is not one: turns happen at the corners of a path.
+// that only turns on the spot is not one: turns happen at the corners of a path. A
+// corner's turns are checked anywhere within `slack` of it, where the robot may in fact
+// turn when it comes to it by a leg; but the robot turns exactly at its start.
 class LegValidator : public ob::MotionValidator {
  public:
-  LegValidator(const ob::SpaceInformationPtr& si, const PoseSpace& space) : ob::MotionValidator(si), space_(space) {}
+  LegValidator(const ob::SpaceInformationPtr& si, const PoseSpace& space, Point2D start, double slack)
+      : ob::MotionValidator(si), space_(space), start_(start), slack_(slack) {}
 
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
     std::pair<ob::State*, double> ignored{nullptr, 0};
@@ -156,9 +159,11 @@ class LegValidator : public ob::MotionValidator {
     Point2D p = position(from), q = position(to);
     double facing = std::atan2(q.y - p.y, q.x - p.x);
     double fraction = 0;  // how much of the leg was free, when it is not all free
-    bool ok = control::distance(p, q) > 0 && space_.turn_fits(p, from.yaw, facing);
+    bool at_start = p.x == start_.x && p.y == start_.y;
+    bool ok = control::distance(p, q) > 0 &&
+              (at_start ? space_.turn_fits(p, from.yaw, facing) : space_.turn_fits_within(p, slack_, from.yaw, facing));
     if (ok) fraction = space_.drive_fraction(p, q, facing), ok = fraction >= 1;
-    if (ok) ok = space_.turn_fits(q, facing, to.yaw), fraction = std::nextafter(1.0, 0.0);
+    if (ok) ok = space_.turn_fits_within(q, slack_, facing, to.yaw), fraction = std::nextafter(1.0, 0.0);
     ok ? ++valid_ : ++invalid_;
     if (!ok && last_valid.first) {
       if (fraction > 0) si_->getStateSpace()->interpolate(a, b, fraction, last_valid.first);
@@ -170,6 +175,8 @@ class LegValidator : public ob::MotionValidator {
 
  private:
   const PoseSpace& space_;
+  Point2D start_;
+  double slack_;
 };
 
 // OMPL's random numbers come from one process-wide sequence of seeds, handed to each RNG
@@ -219,6 +226,22 @@ void simplify(og::PathSimplifier& simplifier, og::PathGeometric& path, unsigned 
   simplifier.reduceVertices(path, steps, patience);
 }
 
+// From each corner, straight on to the farthest later one the robot can drive to from
+// there (the legs checked as driven, in the path's order); the corners in between go.
+og::PathGeometric shortened_in_order(const ob::SpaceInformation& si, og::PathGeometric& path) {
+  const std::vector<ob::State*>& states = path.getStates();
+  og::PathGeometric out(path.getSpaceInformation());
+  if (states.empty()) return out;
+  out.append(states.front());
+  for (size_t i = 0; i + 1 < states.size();) {
+    size_t j = states.size() - 1;
+    while (j > i + 1 && !si.checkMotion(states[i], states[j])) --j;
+    out.append(states[j]);
+    i = j;
+  }
+  return out;
+}
+
 ob::PlannerPtr rrt_connect(const ob::SpaceInformationPtr& si, const PlannerOptions& options) {
   auto planner = std::make_shared<og::RRTConnect>(si);
   planner->setRange(options.range);
@@ -247,7 +270,13 @@ og::PathGeometric* solve(og::SimpleSetup& setup, ob::PlannerPtr planner, const P
     return nullptr;
   }
   og::PathGeometric& path = setup.getSolutionPath();
+  og::PathGeometric found = path;
   simplify(*setup.getPathSimplifier(), path, options.simplify_steps);
+  // OMPL's simplifier may leave a leg that was only ever checked the other way round,
+  // which for a leg is another motion (it turns at its start, then at its end): a path so
+  // simplified that cannot be driven in its own order is given up for the path as found,
+  // shortened in order.
+  if (!path.check()) path = shortened_in_order(*setup.getSpaceInformation(), found);
   return &path;
 }
 
@@ -286,7 +315,7 @@ SearchResult search_poses(const PoseSpace& space, Pose2D from, const std::vector
   og::SimpleSetup setup(poses);
   const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
   setup.setStateValidityChecker(std::make_shared<PoseChecker>(si, space));
-  si->setMotionValidator(std::make_shared<LegValidator>(si, space));
+  si->setMotionValidator(std::make_shared<LegValidator>(si, space, position(from), options.exact_slack));
   auto state_of = [&](Pose2D p) {
     ob::ScopedState<DriveSpace> s(poses);
     s->setXY(p.x, p.y);

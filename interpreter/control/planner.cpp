@@ -3,6 +3,7 @@
 // search otherwise.
 #include "spbd/control/planner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -18,6 +19,7 @@ namespace spbd::control {
 namespace {
 
 constexpr size_t kGoalHeadings = 12;  // goal poses the search is given, of the headings that fit there
+constexpr int kSearchAttempts = 3;    // searches, each with the next seed, for a path the robot can drive
 constexpr double kNearestWithin = 2.0;  // metres around a blocked goal searched for a place that fits
 // Metres of clearance a way needs to be a way at all (too narrow for the robot, rather
 // than enclosed): not the gaps between the laser's hits on something across the way.
@@ -131,14 +133,20 @@ Plan Planner::plan_for_footprint(const PoseSpace& poses, Pose2D start, Point2D t
     p.path = {from, to};
     p.straight = p.tight = true;
     p.via.assign(2, std::numeric_limits<double>::quiet_NaN());
+    p.exact.assign(2, false);
     return p;
   }
   std::vector<Pose2D> goals;
   size_t every = (headings.size() + kGoalHeadings - 1) / kGoalHeadings;  // at most kGoalHeadings, spread round
   for (size_t i = 0; i < headings.size(); i += every) goals.push_back({to.x, to.y, headings[i]});
-  Plan p = path_found(search_poses(poses, start, goals, corridor, options_), no_way);
-  if (p.found()) drive_corners(poses, p);
-  return p;
+  // A path the robot cannot drive as found is searched for again with the next seeds.
+  PlannerOptions search = options_;
+  Plan p;
+  for (int attempt = 0; attempt < kSearchAttempts; ++attempt, ++search.seed) {
+    p = path_found(search_poses(poses, start, goals, corridor, search), no_way);
+    if (!p.found() || drive_corners(poses, start, p)) return p;
+  }
+  return fail(PlanError::NotFound, no_way + ": the ways found cannot be driven without touching something");
 }
 
 // Whether the robot's centre can get from `from` to `to` at all, at the clearance the
@@ -159,17 +167,56 @@ std::optional<Plan> Planner::enclosed_for_footprint(Point2D from, Point2D to, co
   return fail(PlanError::Enclosed, no_way + ": it may be enclosed");
 }
 
-// What the robot does at each corner of a path of poses: turn the shorter way to the
-// next leg, unless that is blocked; then by the corner's own heading, as the search
-// checked it.
-void Planner::drive_corners(const PoseSpace& poses, Plan& plan) const {
+// The path as the robot drives it, leg by leg in its own order: the first turn at the
+// start, each leg straight at its heading, and at each corner the turn the shorter way to
+// the next leg where it fits about the corner (along the leg the robot came by), else by a
+// heading there at which both turns fit: the search's own, then the nearest others. A
+// corner that allows no turn so far about it must be turned at exactly (within
+// exact_slack: the robot comes to it at its least speed). The search's legs were checked
+// as its trees grew them, some from the goal backwards, which is not how the robot drives
+// them; false when a leg or a corner cannot be driven.
+bool Planner::drive_corners(const PoseSpace& poses, const Pose2D& start, Plan& plan) const {
   plan.tight = true;
   plan.via.assign(plan.path.size(), std::numeric_limits<double>::quiet_NaN());
-  for (size_t i = 1; i + 1 < plan.path.size(); ++i) {
-    Point2D a = plan.path[i - 1], at = plan.path[i], b = plan.path[i + 1];
-    double in = std::atan2(at.y - a.y, at.x - a.x), out = std::atan2(b.y - at.y, b.x - at.x);
-    if (!poses.turn_fits(at, in, out)) plan.via[i] = plan.headings[i];
+  plan.exact.assign(plan.path.size(), false);
+  double in = start.yaw;
+  for (size_t i = 0; i + 1 < plan.path.size(); ++i) {
+    Point2D at = plan.path[i], next = plan.path[i + 1];
+    double out = std::atan2(next.y - at.y, next.x - at.x);
+    if (!poses.drive_fits(at, next, out)) return false;
+    if (i == 0 && !poses.turn_fits(at, in, out)) return false;  // the robot is at its start: it turns exactly there
+    if (i > 0 && !turn_at_corner(poses, plan, i, in, out)) return false;
+    in = out;
   }
+  return true;
+}
+
+// Corner i's turn from `in` to `out`: the shorter way, or by a via heading, about the
+// corner, else exactly at it.
+bool Planner::turn_at_corner(const PoseSpace& poses, Plan& plan, size_t i, double in, double out) const {
+  Point2D at = plan.path[i];
+  for (double slack : {options_.turn_slack, options_.exact_slack}) {
+    plan.exact[i] = slack < options_.turn_slack;
+    if (poses.turn_fits_about(at, in, slack, in, out)) return true;
+    if (std::optional<double> via = via_heading(poses, at, in, out, slack, plan.headings[i])) return plan.via[i] = *via, true;
+  }
+  return false;
+}
+
+// A heading at corner `at` by which the robot can turn from `in` to `out` anywhere within
+// `slack` of it: `preferred` if it serves, else the one that turns least of those that fit.
+std::optional<double> Planner::via_heading(const PoseSpace& poses, Point2D at, double in, double out, double slack,
+                                           double preferred) const {
+  auto serves = [&](double h) {
+    return poses.turn_fits_about(at, in, slack, in, h) && poses.turn_fits_about(at, in, slack, h, out);
+  };
+  if (serves(preferred)) return preferred;
+  std::vector<double> headings = poses.headings_at(at);
+  auto turning = [&](double h) { return std::abs(wrap_angle(h - in)) + std::abs(wrap_angle(out - h)); };
+  std::sort(headings.begin(), headings.end(), [&](double a, double b) { return turning(a) < turning(b); });
+  for (double h : headings)
+    if (serves(h)) return h;
+  return std::nullopt;
 }
 
 Plan Planner::blocked_goal(const PoseSpace& poses, Point2D to, std::optional<double> heading) const {

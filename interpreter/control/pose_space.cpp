@@ -119,6 +119,25 @@ bool PoseSpace::turn_fits(Point2D at, double from, double to) const {
   return true;
 }
 
+bool PoseSpace::turn_fits_about(Point2D at, double along, double slack, double from, double to) const {
+  Point2D step_along{slack * std::cos(along), slack * std::sin(along)};
+  for (Point2D p : {at, Point2D{at.x - step_along.x, at.y - step_along.y}, Point2D{at.x + step_along.x, at.y + step_along.y}})
+    if (!turn_fits(p, from, to)) return false;
+  return true;
+}
+
+// The footprint grown by `slack` holds it moved by as much any way: one turn, with that
+// much more margin.
+bool PoseSpace::turn_fits_within(Point2D at, double slack, double from, double to) const {
+  if (!map_.in_bounds(at)) return false;
+  double m = margin_at(at) + slack, turn = wrap_angle(to - from);
+  double per_check = step() / std::max(footprint_.circumscribed(), step());
+  int checks = static_cast<int>(std::ceil(std::abs(turn) / per_check));
+  for (int i = 0; i <= checks; ++i)
+    if (!fits_with({at.x, at.y, from + (checks ? turn * i / checks : 0)}, m)) return false;
+  return true;
+}
+
 // Poses a step apart, or farther where the clearance field shows that every pose in
 // between is surely free.
 double PoseSpace::drive_fraction(Point2D a, Point2D b, double heading) const {

@@ -34,6 +34,13 @@ class PoseSpace {
   bool fits(Pose2D pose) const;
   // Turning on the spot at `at` from heading `from` to `to`, the shorter way.
   bool turn_fits(Point2D at, double from, double to) const;
+  // The same turn anywhere within `slack` metres of `at` along heading `along`: where a
+  // robot that drove a leg at that heading may in fact turn at its corner (a little short
+  // of it, or past it).
+  bool turn_fits_about(Point2D at, double along, double slack, double from, double to) const;
+  // The same turn anywhere within `slack` metres of `at`, every way (a robot that came to
+  // `at` by any leg): the footprint grown by `slack`.
+  bool turn_fits_within(Point2D at, double slack, double from, double to) const;
   // The fraction (0..1) of the straight leg a -> b, driven at `heading`, along which the
   // footprint fits from a on: 1 for the whole leg, 0 when it does not fit at a.
   double drive_fraction(Point2D a, Point2D b, double heading) const;

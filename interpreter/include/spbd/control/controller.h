@@ -158,7 +158,13 @@ struct GotoOptions {
   double map_tolerance = 0.10;   // metres: a laser hit this close to the map's obstacles is one of them
   // On a path planned for the footprint (Plan::tight):
   double align = 0.035;          // radians (2 degrees): how square the robot turns to a leg before driving it
-  double leg_end = 0.03;         // metres short of a corner at which a leg is done
+  // Metres short of a corner at which a leg is done: within the planner's turn_slack,
+  // where it checked the corner's turn; at a corner the plan says to turn exactly at, the
+  // robot comes to it at its least speed for the last `exact_approach` metres and ends
+  // the leg within `exact_end` (within the planner's exact_slack).
+  double leg_end = 0.01;
+  double exact_approach = 0.05;
+  double exact_end = 0.003;
   double slow_clearance = 0.5;   // metres beyond the inscribed circle below which the robot slows ...
   double slowest = 0.3;          // ... down to this fraction of its cruise
   ControllerOptions common = {};
@@ -196,6 +202,7 @@ class GotoController : public Controller {
   robot::Velocity pursue(const Pose2D& pose);
   robot::Velocity drive_leg(const Pose2D& pose);
   bool next_leg(Point2D at);
+  bool exact_corner(size_t corner) const;
   double clearance_speed(Point2D at) const;
 
   Planner planner_;
@@ -207,6 +214,7 @@ class GotoController : public Controller {
   bool turning_in_place_ = false;
   bool tight_ = false;          // the path is driven leg by leg (Plan::tight)
   std::vector<double> via_;     // of the plan
+  std::vector<bool> exact_;     // of the plan: corners to come to at the least speed, and turn right at
   bool squared_ = false;        // to the current leg, on a tight path
   bool via_turned_ = false;     // to the via heading of the corner the leg starts at
 };

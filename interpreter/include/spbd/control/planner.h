@@ -31,6 +31,13 @@ struct SearchResult; // control/ompl_search.h
 struct PlannerOptions {
   double margin = 0.05;            // metres of room kept beyond the robot's radius where the disc fits
   double footprint_margin = 0.02;  // metres the footprint keeps from obstacles where only it fits
+  // A robot that drives a leg turns at its corner within this much short of it or past it
+  // (GotoOptions::leg_end, and the metre or so it coasts meanwhile): each corner's turn is
+  // checked there too.
+  double turn_slack = 0.02;
+  // Where that much does not allow a turn, the robot comes to the corner at its least speed
+  // and turns within this much of it (Plan::exact).
+  double exact_slack = 0.005;
   bool footprint = true;           // plan for the footprint where the disc does not fit (false: the disc alone)
   uint32_t seed = 1;               // of OMPL's random numbers (OMPL takes 0 as 1)
   unsigned max_iterations = 20000; // of the search: it ends on this count, never on the clock alone
@@ -62,6 +69,8 @@ struct Plan {
   // a number (not NaN), because turning the shorter way there is blocked.
   bool tight = false;
   std::vector<double> via;    // one per corner of the path, when tight
+  // Corners to be turned at exactly, within PlannerOptions::exact_slack: one per corner.
+  std::vector<bool> exact;
   std::vector<double> headings;  // of the search in SE(2): the robot's heading at each corner as it checked them
   // Where a goal is blocked: the nearest place where the robot fits, if one is near.
   std::optional<Point2D> nearest;
@@ -110,7 +119,10 @@ class Planner {
   Plan path_found(SearchResult found, const std::string& no_way) const;
   std::optional<Plan> enclosed_for_footprint(Point2D from, Point2D to, const std::string& no_way,
                                              std::vector<Point2D>& corridor) const;
-  void drive_corners(const PoseSpace& poses, Plan& plan) const;
+  bool drive_corners(const PoseSpace& poses, const Pose2D& start, Plan& plan) const;
+  bool turn_at_corner(const PoseSpace& poses, Plan& plan, size_t i, double in, double out) const;
+  std::optional<double> via_heading(const PoseSpace& poses, Point2D at, double in, double out, double slack,
+                                    double preferred) const;
 
   std::shared_ptr<const ClearanceMap> map_;  // shared by copies until one adds obstacles
   Footprint footprint_;
