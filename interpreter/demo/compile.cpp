@@ -116,6 +116,52 @@ Guess guess_turn(const Recording& r, size_t index) {
   return {"turnedBy(" + fixed(a, 0) + ")", nullptr, "a turn: its angle, rounded to 5 degrees", "turnedBy"};
 }
 
+// A value as the user typed it, to 0.01: "90", "45.5".
+std::string typed(double v) {
+  std::string s = fixed(v, 2);
+  while (s.back() == '0') s.pop_back();
+  if (s.back() == '.') s.pop_back();
+  return s;
+}
+
+// The live command under which the state that transition `index` ends began (the
+// transition before it began that state), if any.
+const GivenCommand* commanding(const Recording& r, size_t index) {
+  if (index == 0) return nullptr;
+  const std::optional<size_t>& c = r.transitions[index - 1].command;
+  return c && *c < r.commands.size() ? &r.commands[*c] : nullptr;
+}
+
+// A motion the user commanded: the command's own predicate, with its own value, for
+// the motion it asked for; a motor state held by command: what the motion measured. An
+// object seen by chance on the way is never the guess. Nullopt for another command (a
+// goto's, a stop) or a state the command did not ask for.
+std::optional<Guess> guess_commanded(const Recording& r, size_t index) {
+  const GivenCommand* c = commanding(r, index);
+  if (!c) return std::nullopt;
+  const Transition& t = r.transitions[index];
+  bool run = t.from == MotorState::Forward || t.from == MotorState::Backward;
+  bool turn = t.from == MotorState::TurnLeft || t.from == MotorState::TurnRight;
+  double arg = c->args.empty() ? 0 : c->args[0];
+  if (c->name == "move_by" && run)
+    return Guess{"movedBy(" + fixed(std::abs(arg), 2) + ")", nullptr, "the user commanded a run of " + typed(arg) + " m: that run", "movedBy"};
+  if (c->name == "turn_by" && turn)
+    return Guess{"turnedBy(" + typed(std::abs(degrees(arg))) + ")", nullptr,
+                 "the user commanded a turn of " + typed(degrees(arg)) + " degrees: that turn", "turnedBy"};
+  if (c->name == "turn_to" && turn) {
+    double heading = std::round(heading_degrees(arg) * 100) / 100;
+    if (heading <= -180) heading = 180;  // a heading of 180 read back a hair past it
+    return Guess{"orientation(" + typed(heading) + ")", nullptr,
+                 "the user commanded a turn to " + typed(heading) + " degrees: that heading", "orientation"};
+  }
+  if (c->name != program::motor_state_name(t.from)) return std::nullopt;
+  if (run)
+    return Guess{"movedBy(" + fixed(round_distance(measured(t, "movedBy")), 2) + ")", nullptr,
+                 "the user held " + c->name + ": the run's length, rounded to 5 cm", "movedBy"};
+  return Guess{"turnedBy(" + fixed(round_degrees(degrees(measured(t, "turnedBy"))), 0) + ")", nullptr,
+               "the user held " + c->name + ": the turn's angle, rounded to 5 degrees", "turnedBy"};
+}
+
 std::string seen_text(const Transition& t, const Guess& g) {
   std::string out;
   for (const ObservedAtom& o : t.observed) {
@@ -147,7 +193,8 @@ GuessedStep guess_step(const Recording& r, size_t index) {
             index == 0 ? "a start from rest waits for nothing (Section V)"
                        : "a pause: standing still, the robot waited for nothing its sensors show"};
   bool run = t.from == MotorState::Forward || t.from == MotorState::Backward;
-  Guess g = run ? guess_run(r, index) : guess_turn(r, index);
+  std::optional<Guess> commanded = by_goto ? std::nullopt : guess_commanded(r, index);
+  Guess g = commanded ? *commanded : run ? guess_run(r, index) : guess_turn(r, index);
   std::string head = std::string(program::motor_state_name(t.from)) + " until " + g.guard;
   if (by_goto) return {step_text(t, head, g), false, "on the way to a waypoint: goto plans its own way (" + g.why + ")"};
   return {step_text(t, head, g), true, g.why};

@@ -115,6 +115,31 @@ TEST(Compile, AStopInFrontOfAnObjectIsNearIt) {
             "}\n");
 }
 
+// The tracking step again, but its turn and run commanded live (`turn 30`, `forward
+// 0.2`), then a turn held by command for a second: each is what the user asked for or
+// what it measured, never the target that happened to come straight ahead.
+TEST(Compile, ACommandedMotionIsItsOwnGuardNotWhatWasSeenByChance) {
+  Recording r = tracking_step();
+  r.header.driven_by = DrivenBy::Commands;
+  r.commands = {{0, "turn_by", {rad(30)}, std::nullopt}, {1, "move_by", {0.2}, std::nullopt},
+                {2, "turn_left", {1}, std::nullopt}};
+  r.transitions[0].command = 0, r.transitions[1].command = 1;
+  r.transitions[2].to = MotorState::TurnLeft, r.transitions[2].command = 2;
+  r.transitions.push_back(transition(MotorState::TurnLeft, MotorState::Neutral, {-0.104, 0.1749, rad(150)},
+                                     {number_atom("turnedBy", {rad(29.7)}, "turnedBy(29.7)"),
+                                      word_atom("objectSpotted", {"crate", "center"})}));
+  EXPECT_EQ(compile(r, "t", "r.json"),
+            "task t from \"r.json\" {\n"
+            "  turn_left until turnedBy(30) @(0.00, 0.00, 120) guessed seen { at(0, 0) orientation(120) "
+            "objectSpotted(target, center) }\n"
+            "  forward until movedBy(0.20) @(-0.10, 0.17, 120) guessed seen { at(-0.1, 0.17) orientation(120.3) "
+            "objectSpotted(target, center) }\n"
+            "  turn_left until turnedBy(30) @(-0.10, 0.17, 150) guessed seen { objectSpotted(crate, center) }\n"
+            "}\n");
+  EXPECT_EQ(guess_step(r, 1).why, "the user commanded a turn of 30 degrees: that turn");
+  EXPECT_EQ(guess_step(r, 3).why, "the user held turn_left: the turn's angle, rounded to 5 degrees");
+}
+
 // Waypoints: each stop at a waypoint is at() of the point pointed at; the turns and runs
 // of the goto on the way are left out (they are in the recording).
 Recording two_waypoints() {
