@@ -85,6 +85,17 @@ local compiled, text = s:demo_compile("hop")
 check(compiled and has(text, "forward until movedBy(0.50)") and has(text, "turn_left until turnedBy(90)"),
       "demo_compile: " .. tostring(text))
 os.remove(recording)
+-- A commanded turn that happens to end facing the target is the turn commanded: the
+-- target, seen by chance, stays in seen { }.
+do
+  local fresh <close> = assert(spbd.open{world = source .. "/examples/worlds/patrol.world"})
+  check(fresh:demo_start(recording) and fresh:drive("turn_by", 26.57) and fresh:advance(), "a commanded turn")
+  check(fresh:demo_stop(), "demo_stop after the turn")
+  local made, facing = fresh:demo_compile("facing")
+  check(made and has(facing, "turn_left until turnedBy(26.57)") and has(facing, "seen {") and
+        has(facing, "objectSpotted(target, center)"), "the turn commanded is the guard: " .. tostring(facing))
+  os.remove(recording)
+end
 ok, err = pcall(s.drive, s, "goto", "x")
 check(not ok and has(err, "number expected"), "drive wants numbers: " .. tostring(err))
 
