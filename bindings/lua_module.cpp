@@ -270,6 +270,16 @@ int drive(lua_State* L) {
   return reply(L, s.drive(lua_tostring(L, 2), values));
 }
 
+// session:place(x, y[, degrees]): the simulated robot put there (as it faces, without a
+// heading); session:reset(): back where its world starts it.
+int place(lua_State* L) {
+  Session& s = session(L);
+  double x = luaL_checknumber(L, 2), y = luaL_checknumber(L, 3);
+  double yaw = lua_isnoneornil(L, 4) ? s.pose().yaw : luaL_checknumber(L, 4) * std::numbers::pi / 180;
+  return reply(L, s.place({x, y, yaw}));
+}
+int reset(lua_State* L) { return reply(L, session(L).put_back()); }
+
 // In a protected call: the event (a light userdata at 1) as a table, to the function at 2.
 int deliver(lua_State* S) {
   const auto& e = *static_cast<const spbd::runtime::TraceEvent*>(lua_touserdata(S, 1));
@@ -334,7 +344,7 @@ int collect(lua_State* L) {
 constexpr luaL_Reg kMethods[] = {
     {"load", load}, {"save", save}, {"check", check}, {"formatted", formatted}, {"define", define},
     {"edit", edit}, {"undo", undo}, {"text", text}, {"tasks", tasks}, {"run", run}, {"advance", advance},
-    {"stop", stop}, {"drive", drive}, {"query", query}, {"facts", facts}, {"show", show}, {"render", render},
+    {"stop", stop}, {"drive", drive}, {"place", place}, {"reset", reset}, {"query", query}, {"facts", facts}, {"show", show}, {"render", render},
     {"time", time}, {"pose", pose}, {"on_event", on_event}, {"demo_start", demo_start}, {"demo_stop", demo_stop},
     {"demo_compile", demo_compile}, {"restore", restore}, {"close", close}, {nullptr, nullptr}};
 

@@ -96,6 +96,12 @@ do
         has(facing, "objectSpotted(target, center)"), "the turn commanded is the guard: " .. tostring(facing))
   os.remove(recording)
 end
+-- The robot put back, and placed; not into the pillar.
+check(s:reset(), "reset")
+local placed, where = s:place(2, 1, 0)
+check(placed and has(where, "placed the robot at (2.00, 1.00, 0)"), "place: " .. tostring(where))
+local refused, why = s:place(5, 2)
+check(not refused and has(why, "does not fit"), "place into the pillar: " .. tostring(why))
 ok, err = pcall(s.drive, s, "goto", "x")
 check(not ok and has(err, "number expected"), "drive wants numbers: " .. tostring(err))
 

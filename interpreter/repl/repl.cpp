@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <numbers>
 
 #include "spbd/syntax/edit.h"
 
@@ -47,6 +48,9 @@ constexpr Command kCommands[] = {
     {"goto", "goto X Y", "goto 2 1.5", "drive to (X, Y), metres, planning around obstacles"},
     {"forward", "forward D", "forward 0.5", "drive D metres forward (backward if negative)"},
     {"turn", "turn A", "turn 90", "turn A degrees (counter-clockwise; negative: clockwise)"},
+    {"place", "place X Y [A]", "place 1 2 90",
+     "put the simulated robot at (X, Y), metres, facing A degrees (default: as it faces), standing still"},
+    {"reset", "reset", "reset", "put the simulated robot back where its world starts it"},
     {"demo", "demo start [FILE] | stop", "demo start",
      "record a demonstration while you drive the robot (goto, forward, turn)"},
     {"demo compile", "demo compile [NAME]", "demo compile fetch", "make the last demonstration a task (its guesses marked)"},
@@ -321,6 +325,18 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
       how.amount = *n;
     }
     return advance(how);
+  }
+  if (cmd == "reset") return arity(w, 0, 0, line, c->usage) ? show(session_.put_back()) : void();
+  if (cmd == "place") {
+    if (!arity(w, 2, 3, line, c->usage)) return;
+    std::vector<double> v;
+    for (size_t i = 1; i < w.size(); ++i) {
+      auto n = number(w, i, line, i == 1 ? "x" : i == 2 ? "y" : "the heading");
+      if (!n) return;
+      v.push_back(*n);
+    }
+    double yaw = v.size() > 2 ? v[2] * std::numbers::pi / 180 : session_.pose().yaw;
+    return show(session_.place({v[0], v[1], yaw}));
   }
   if (cmd == "goto" || cmd == "forward" || cmd == "turn") {
     size_t n = cmd == "goto" ? 2 : 1;

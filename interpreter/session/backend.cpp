@@ -28,6 +28,11 @@ class SimulatedBackend final : public Backend {
   robot::Pose2D object_pose(size_t index) const override { return sim_.object_pose(index); }
   const world::Simulator* simulator() const override { return &sim_; }
   std::string label() const override { return "sim"; }
+  std::string place(const robot::Pose2D& pose) override {
+    sim_.place_robot(0, pose);
+    return "";
+  }
+  std::optional<robot::Pose2D> start() const override { return sim_.world().robots.at(0).start; }
 
  private:
   world::Simulator sim_;

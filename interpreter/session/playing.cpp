@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "session/session_impl.h"
+#include "spbd/control/footprint.h"
+#include "spbd/control/planner.h"
 
 namespace spbd::session {
 
@@ -120,6 +122,27 @@ Reply Session::stop() {
 }
 
 void Session::halt() { impl_->robot().stop(); }
+
+Reply Session::place(const robot::Pose2D& pose) {
+  Impl& s = *impl_;
+  if (s.demo) return failure("a demonstration is being recorded: demo stop first (a robot carried away would break it)");
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) return failure("the pose needs finite numbers");
+  const world::OccupancyGrid* map = s.backend->map();
+  if (map && !control::Planner(*map, control::Footprint::of(s.robot().description())).fits(pose))
+    return failure("the robot does not fit at " + runtime::pose_text(pose) + ": it would be in a wall or an object of the map");
+  std::string ended = s.playback ? s.stop_playback().text : "";
+  if (std::string why = s.backend->place(pose); !why.empty()) return failure(why);
+  robot::Pose2D now = perception::best_pose(s.robot().sense());
+  s.context.origin.begin(now);
+  s.trail.push_back({now.x, now.y});
+  return {true, ended + "placed the robot at " + runtime::pose_text(now) + "\n"};
+}
+
+Reply Session::put_back() {
+  std::optional<robot::Pose2D> start = impl_->backend->start();
+  if (!start) return failure("the robot is " + impl_->backend->label() + ": its start is not known, and only a simulated robot can be placed");
+  return place(*start);
+}
 
 bool Session::running() const { return impl_->playback != nullptr; }
 

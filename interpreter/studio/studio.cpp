@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
@@ -119,6 +120,7 @@ class Studio::Impl {
   void on_edit(const httplib::Request& req, httplib::Response& res);
   void on_run(const httplib::Request& req, httplib::Response& res);
   void on_drive(const httplib::Request& req, httplib::Response& res);
+  void on_place(const httplib::Request& req, httplib::Response& res);
   void on_control(const std::string& what, httplib::Response& res);
   void on_open(const httplib::Request& req, httplib::Response& res);
   void on_demo(const std::string& what, const httplib::Request& req, httplib::Response& res);
@@ -316,6 +318,31 @@ void Studio::Impl::on_drive(const httplib::Request& req, httplib::Response& res)
   answer(res, r);
 }
 
+// The robot carried: {"x", "y", "a"?} (metres, degrees; without "a", as it faces), or
+// {"start": true}, back where its world starts it. What ran ends.
+void Studio::Impl::on_place(const httplib::Request& req, httplib::Response& res) {
+  auto body = body_object(req, res);
+  if (!body) return;
+  std::lock_guard lock(m);
+  session::Reply r;
+  if (body->value("start", false)) {
+    r = session->put_back();
+  } else {
+    auto number = [&](const char* key) -> std::optional<double> {
+      if (!body->contains(key) || !(*body)[key].is_number()) return std::nullopt;
+      return (*body)[key].get<double>();
+    };
+    std::optional<double> x = number("x"), y = number("y"), a = number("a");
+    if (!x || !y || (body->contains("a") && !a))
+      return send_error(res, 400, "place is {\"x\": metres, \"y\": metres, \"a\": degrees} or {\"start\": true}");
+    r = session->place({*x, *y, a ? *a * std::numbers::pi / 180 : session->pose().yaw});
+  }
+  if (!r.ok) return send_error(res, 422, r.text);
+  mode = Mode::Idle, outcome = r.text;
+  wake.notify_all();
+  answer(res, r);
+}
+
 void Studio::Impl::on_control(const std::string& what, httplib::Response& res) {
   std::lock_guard lock(m);
   settle();
@@ -490,6 +517,7 @@ void Studio::Impl::routes() {
   server.Post("/api/edit", [this](const httplib::Request& req, httplib::Response& res) { on_edit(req, res); });
   server.Post("/api/run", [this](const httplib::Request& req, httplib::Response& res) { on_run(req, res); });
   server.Post("/api/drive", [this](const httplib::Request& req, httplib::Response& res) { on_drive(req, res); });
+  server.Post("/api/place", [this](const httplib::Request& req, httplib::Response& res) { on_place(req, res); });
   server.Post("/api/open", [this](const httplib::Request& req, httplib::Response& res) { on_open(req, res); });
   server.Get("/api/transitions", [this](const httplib::Request& req, httplib::Response& res) { on_transitions(req, res); });
   server.Post("/api/restore", [this](const httplib::Request& req, httplib::Response& res) { on_restore(req, res); });

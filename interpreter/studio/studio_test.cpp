@@ -260,6 +260,21 @@ TEST_F(StudioTest, DriveTakesTheRobotToATappedPoint) {
   EXPECT_EQ(s["outcome"].get<std::string>().rfind("completed", 0), 0u) << s["outcome"];
 }
 
+// The robot carried on the map, and put back where the hall starts it; not into the
+// pillar, nor by a body that is not a place.
+TEST_F(StudioTest, TheRobotIsPlacedAndPutBack) {
+  auto [status, answer] = post("/api/place", R"j({"x": 2, "y": 1, "a": 0})j");
+  ASSERT_EQ(status, 200) << answer;
+  EXPECT_EQ(answer["state"]["robot"]["pose"], json({{"x", 2.0}, {"y", 1.0}, {"a", 0.0}})) << answer;
+  auto [into, why] = post("/api/place", R"j({"x": 5, "y": 2})j");
+  EXPECT_EQ(into, 422);
+  EXPECT_NE(why["error"].get<std::string>().find("does not fit"), std::string::npos) << why;
+  EXPECT_EQ(post("/api/place", R"j({"x": "two", "y": 1})j").first, 400);
+  auto [back, state] = post("/api/place", R"j({"start": true})j");
+  ASSERT_EQ(back, 200) << state;
+  EXPECT_EQ(state["state"]["robot"]["pose"], json({{"x", 0.0}, {"y", 0.0}, {"a", 90.0}})) << state;
+}
+
 TEST_F(StudioTest, TheEventStreamCarriesThePoseAndTheTraceTwentyTimesASecond) {
   std::string got;
   auto begun = std::chrono::steady_clock::now();

@@ -221,16 +221,18 @@ Pose2D Simulator::true_pose(size_t i) const { return bodies_.at(i).pose; }
 Pose2D Simulator::object_pose(size_t i) const { return object_poses_.at(i); }
 
 void Simulator::put_robots_back() {
+  for (size_t i = 0; i < bodies_.size(); ++i) place_robot(i, world_.robots[i].start);
+}
+
+void Simulator::place_robot(size_t i, Pose2D pose) {
   settle();
-  for (size_t i = 0; i < bodies_.size(); ++i) {
-    Body& b = bodies_[i];
-    b.pose = world_.robots[i].start;
-    b.velocity = b.command = {};
-    b.bumpers = {}, b.stalled = false;
-    positions_[i] = {b.pose.x, b.pose.y};
-    robot_shapes_[i] = transform(b.pose, world_.robots[i].description.footprint);
-    seen_at_[i].step.store(UINT64_MAX, std::memory_order_release);  // read at the old pose
-  }
+  Body& b = bodies_.at(i);
+  b.pose = pose;
+  b.velocity = b.command = {};
+  b.bumpers = {}, b.stalled = false;
+  positions_[i] = {b.pose.x, b.pose.y};
+  robot_shapes_[i] = transform(b.pose, world_.robots[i].description.footprint);
+  seen_at_[i].step.store(UINT64_MAX, std::memory_order_release);  // read at the old pose
 }
 
 robot::Robot* Simulator::find_robot(const std::string& name) {

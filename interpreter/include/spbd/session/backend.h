@@ -74,6 +74,14 @@ class Backend {
   virtual const world::World* world() const = 0;
   // Object `index` of world() now (a moving one where it has got to).
   virtual robot::Pose2D object_pose(size_t index) const = 0;
+  // Puts the robot at `pose` at once, standing still (a simulated one; its odometry goes
+  // on); "" when done, else why not (a real robot cannot be carried by software).
+  virtual std::string place(const robot::Pose2D& pose) {
+    (void)pose;
+    return "the robot is " + label() + ": only a simulated robot can be placed (carry it there)";
+  }
+  // Where the robot starts in its world, if this backend knows.
+  virtual std::optional<robot::Pose2D> start() const { return std::nullopt; }
   // The simulator, when this backend is one: the overhead view is drawn from it.
   virtual const world::Simulator* simulator() const { return nullptr; }
   // "sim" or "ros:/robot_0": for messages and recordings.

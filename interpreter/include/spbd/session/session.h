@@ -110,6 +110,12 @@ class Session {
   // pauses, the robot is stopped and waits. The reply says how it ended or where it is.
   Reply advance(const Advance& how, const std::function<bool()>& cancelled = {});
   Reply stop();
+  // Puts the robot at `pose` (a simulated one), ending what ran; refused while a
+  // demonstration is recorded, where the robot would not fit, and for a real robot.
+  // Relative predicates (movedBy, turnedBy) count from there.
+  Reply place(const robot::Pose2D& pose);
+  // The robot back where its world starts it (place() at the world's start).
+  Reply put_back();
   // Tells the robot to stop, and nothing else: a paused playback or demonstration goes on
   // when advanced again (the studio's pause).
   void halt();

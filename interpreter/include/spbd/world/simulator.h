@@ -57,6 +57,8 @@ class Simulator {
   // stage_ros's reset_positions does (Stage's SetPose): its odometry goes on from where it
   // was, and the objects stay where they are. The next sense() reads the world anew.
   void put_robots_back();
+  // Robot `index` at `pose`, the same way (the caller checks that it fits there).
+  void place_robot(size_t index, Pose2D pose);
 
   // Collisions since the start, in order.
   const std::vector<CollisionEvent>& collisions() const { return collisions_; }
