@@ -110,14 +110,7 @@ bool PoseSpace::touches(Pose2D pose, double margin, double free_radius) const {
   return false;
 }
 
-bool PoseSpace::turn_fits(Point2D at, double from, double to) const {
-  double turn = wrap_angle(to - from);
-  double per_check = step() / std::max(footprint_.circumscribed(), step());
-  int checks = static_cast<int>(std::ceil(std::abs(turn) / per_check));
-  for (int i = 0; i <= checks; ++i)
-    if (!fits({at.x, at.y, from + (checks ? turn * i / checks : 0)})) return false;
-  return true;
-}
+bool PoseSpace::turn_fits(Point2D at, double from, double to) const { return turn_fits_within(at, 0, from, to); }
 
 bool PoseSpace::turn_fits_about(Point2D at, double along, double slack, double from, double to) const {
   Point2D step_along{slack * std::cos(along), slack * std::sin(along)};
@@ -127,7 +120,7 @@ bool PoseSpace::turn_fits_about(Point2D at, double along, double slack, double f
 }
 
 // The footprint grown by `slack` holds it moved by as much any way: one turn, with that
-// much more margin.
+// much more margin, checked at headings where the rim moves half a cell.
 bool PoseSpace::turn_fits_within(Point2D at, double slack, double from, double to) const {
   if (!map_.in_bounds(at)) return false;
   double m = margin_at(at) + slack, turn = wrap_angle(to - from);

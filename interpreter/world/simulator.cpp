@@ -1053,13 +1053,7 @@ void Simulator::see_this_step(size_t i) const {
 // Ranger `ranger` (the how-manyth of robot i's lasers and sonars) of robot i, whose
 // beams see() has followed, into `out` (its storage reused).
 void Simulator::scan_into(size_t i, const robot::SensorDescription& s, size_t ranger, robot::RangeScan& out) const {
-  out.sensor = s.name;
-  out.mount = s.mount;
-  out.range_min = s.range_min;
-  out.range_max = s.range_max;
-  int n = std::max(1, s.samples);
-  out.angle_min = n > 1 ? -s.fov / 2 : 0;
-  out.angle_increment = n > 1 ? s.fov / (n - 1) : 0;
+  int n = robot::lay_out_scan(s, out);
   const RangerBeams& beams = ranger_beams_[i];
   const float* readings = &beams.readings[beams.first[ranger]];
   out.ranges.assign(readings, readings + n);

@@ -40,13 +40,7 @@ namespace {
 // reports one range, its cone's nearest).
 RangeScan sonar_scan(const SensorDescription& d, double r) {
   RangeScan s;
-  s.sensor = d.name;
-  s.mount = d.mount;
-  s.range_min = d.range_min;
-  s.range_max = d.range_max;
-  int n = std::max(1, d.samples);
-  s.angle_min = n > 1 ? -d.fov / 2 : 0;
-  s.angle_increment = n > 1 ? d.fov / (n - 1) : 0;
+  int n = lay_out_scan(d, s);
   s.ranges.assign(static_cast<size_t>(n), static_cast<float>(r));
   return s;
 }

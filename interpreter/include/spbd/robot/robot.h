@@ -88,6 +88,20 @@ struct SensorDescription {
   } noise = {};
 };
 
+// A ranger's scan laid out as its description says (its name, mount and range bounds;
+// its beams spread evenly over its field of view, a single one straight ahead), its
+// ranges left to the caller (the simulator, a ROS robot); the number of beams.
+inline int lay_out_scan(const SensorDescription& s, RangeScan& out) {
+  out.sensor = s.name;
+  out.mount = s.mount;
+  out.range_min = s.range_min;
+  out.range_max = s.range_max;
+  int n = s.samples > 1 ? s.samples : 1;
+  out.angle_min = n > 1 ? -s.fov / 2 : 0;
+  out.angle_increment = n > 1 ? s.fov / (n - 1) : 0;
+  return n;
+}
+
 // The velocities of the paper's motor states (forward, backward, turning either way;
 // neutral is still): what playback commands and what a drive script drives at.
 struct MotorSpeeds {
