@@ -10,6 +10,7 @@
 #include <random>
 
 #include "control/lattice_search.h"
+#include "control/pose_lattice.h"
 #include "control/pose_space.h"
 #include "control/testing.h"
 #include "spbd/control/controller.h"
@@ -150,6 +151,87 @@ TEST(Navigation, TheSamePlanBitForBitWhateverWasPlannedBefore) {
   ASSERT_EQ(a.path.size(), b.path.size());
   EXPECT_EQ(std::memcmp(a.path.data(), b.path.data(), a.path.size() * sizeof(Point2D)), 0);
   EXPECT_EQ(a.iterations, b.iterations);
+}
+
+// A doorway 0.5 m wide in the middle of a wall, and a way round it 1 m wide at its end:
+// the disc takes the way round; the footprint's way through the door, about half as long,
+// is the plan.
+TEST(Navigation, ThroughTheDoorRatherThanTheLongWayRound) {
+  world::OccupancyGrid map = room(-4, -2, 8, 4, 0.02);
+  fill(map, -0.05, -2, 0.05, -0.251), fill(map, -0.05, 0.251, 0.05, 1.0);
+  Pose2D start{-1, -1.4, 0};
+  Point2D goal{1, -1.4};
+  Plan around = Planner(map, Footprint::of(pioneer()), {.lattice = false}).plan(start, goal);
+  ASSERT_TRUE(around.found()) << around.reason;
+  EXPECT_GT(around.length(), 6.0);
+  Planner planner(map, Footprint::of(pioneer()));
+  Plan plan = planner.plan(start, goal);
+  expect_drivable(planner, plan, start);
+  EXPECT_TRUE(plan.tight);
+  EXPECT_LT(plan.length(), 1.10 * 2 * std::hypot(1.0, 1.4));  // straight to the door's middle and on
+}
+
+// Without the lattice (OMPL's searches alone, as they are where the lattice holds no way)
+// the doorway is still found.
+TEST(Navigation, OmplsSearchFindsTheDoorwayWithoutTheLattice) {
+  world::OccupancyGrid map = room_with_doorway(0.50);
+  Pose2D start{-2, 0.7, 0};
+  Planner planner(map, Footprint::of(pioneer()), {.lattice = false});
+  Plan plan = planner.plan(start, {2, -0.6});
+  expect_drivable(planner, plan, start);
+}
+
+// The lattice's way, shortened, against the exhaustive search's shortest for tight goals
+// in the lab (the bound is 1.10 times that); each drivable.
+TEST(Navigation, TheLatticesWayIsWithinATenthOfTheShortest) {
+  world::World lab = uoa_lab();
+  world::OccupancyGrid map = world::map_of(lab);
+  Footprint footprint = Footprint::of(lab.robots.at(0).description);
+  ClearanceMap clearance(map);
+  PoseSpace space(clearance, footprint, PlannerOptions{}.footprint_margin);
+  testing::Lattice lattice(space, 0.04);
+  Planner planner(map, footprint);
+  std::mt19937 rng(5);
+  for (int tried = 0; tried < 6;) {
+    int x = static_cast<int>(rng() % static_cast<unsigned>(lattice.nx())), y = static_cast<int>(rng() % static_cast<unsigned>(lattice.ny()));
+    int k = static_cast<int>(rng() % 8);
+    if (!lattice.fits(x, y, k)) continue;
+    std::vector<double> d = lattice.distances_from(x, y, k);
+    std::vector<size_t> goals;
+    for (size_t i = 0; i < d.size(); ++i) {
+      Point2D p = lattice.point(static_cast<int>(i % static_cast<size_t>(lattice.nx())), static_cast<int>(i / static_cast<size_t>(lattice.nx())));
+      if (std::isfinite(d[i]) && d[i] > 1 && clearance.clearance(p) >= 0.22 && clearance.clearance(p) < 0.40) goals.push_back(i);
+    }
+    if (goals.empty()) continue;
+    size_t i = goals[rng() % goals.size()];
+    Point2D goal = lattice.point(static_cast<int>(i % static_cast<size_t>(lattice.nx())), static_cast<int>(i / static_cast<size_t>(lattice.nx())));
+    Pose2D start = lattice.pose(x, y, k);
+    ++tried;
+    Plan plan = planner.plan(start, goal);
+    SCOPED_TRACE("(" + std::to_string(start.x) + ", " + std::to_string(start.y) + ") to (" + std::to_string(goal.x) + ", " +
+                 std::to_string(goal.y) + ")");
+    expect_drivable(planner, plan, start);
+    EXPECT_LE(plan.length(), 1.10 * d[i]);
+  }
+}
+
+// The lattice alone, where the way needs a turn the robot cannot make: a corridor just
+// wider than the robot, ending in a wall, with the goal behind the robot. The lattice
+// holds no way (the robot cannot turn round in it) and says so after a bounded search.
+TEST(Navigation, TheLatticeSaysWhenItHoldsNoWay) {
+  world::OccupancyGrid map = room(-3, -0.25, 6, 0.5, 0.02);  // 0.5 m wide, the robot 0.38 m and 0.66 m across
+  ClearanceMap clearance(map);
+  PoseSpace space(clearance, Footprint::of(pioneer()), PlannerOptions{}.footprint_margin);
+  Pose2D start{0, 0, 0};
+  space.allow_near(start);
+  space.allow_near(position(start));
+  space.allow_near(Point2D{-2, 0});
+  ASSERT_TRUE(space.fits(start));
+  SearchResult none = search_lattice(space, start, {-2, 0}, std::nullopt, {{0, 0}, {-2, 0}});
+  EXPECT_TRUE(none.path.empty());
+  EXPECT_GT(none.iterations, 0u);
+  SearchResult ahead = search_lattice(space, start, {2, 0}, std::nullopt, {{0, 0}, {2, 0}});
+  EXPECT_EQ(ahead.path.size(), 2u);  // straight on
 }
 
 // A few random pairs of the benchmark's corpus (bench/navigation_bench.cpp) in the lab:

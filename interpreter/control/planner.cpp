@@ -13,6 +13,7 @@
 #include "control/free_space.h"
 #include "control/geometry.h"
 #include "control/ompl_search.h"
+#include "control/pose_lattice.h"
 #include "control/pose_space.h"
 
 namespace spbd::control {
@@ -20,6 +21,8 @@ namespace {
 
 constexpr size_t kGoalHeadings = 12;  // goal poses the search is given, of the headings that fit there
 constexpr int kSearchAttempts = 3;    // searches, each with the next seed, for a path the robot can drive
+// A disc's way is given up for the footprint's when that is shorter by this factor.
+constexpr double kShorterBy = 1.05;
 constexpr double kNearestWithin = 2.0;  // metres around a blocked goal searched for a place that fits
 // Metres of clearance a way needs to be a way at all (too narrow for the robot, rather
 // than enclosed): not the gaps between the laser's hits on something across the way.
@@ -75,11 +78,21 @@ Plan Planner::plan(Pose2D start, Point2D to, std::optional<double> heading) cons
   Plan disc;
   if (disc_fits) {
     disc = plan_for_disc(from, to);
+    if (disc.found() && !disc.straight) return shorter_of(disc, start, to, heading);
     if (disc.found() || (disc.error != PlanError::Enclosed && disc.error != PlanError::NotFound)) return disc;
   }
   PoseSpace poses = pose_space(start, to);
   if (!poses.fits(start)) return disc_fits ? disc : plan_for_disc(from, to);  // the footprint touches something already
-  return plan_for_footprint(poses, start, to, heading);
+  return plan_for_footprint(poses, start, to, heading, Searches::All);
+}
+
+// A way around for the disc may be much longer than one the footprint fits through (a
+// gap narrower than the disc): the lattice's way is taken when it is that much shorter.
+Plan Planner::shorter_of(Plan disc, const Pose2D& start, Point2D to, std::optional<double> heading) const {
+  PoseSpace poses = pose_space(start, to);
+  if (!options_.lattice || !poses.fits(start)) return disc;
+  Plan tight = plan_for_footprint(poses, start, to, heading, Searches::LatticeOnly);
+  return tight.found() && tight.length() * kShorterBy < disc.length() ? tight : disc;
 }
 
 // Where the footprint fits on this map, easing the margin near the ends.
@@ -115,8 +128,10 @@ Plan Planner::plan_for_disc(Point2D from, Point2D to) const {
 
 // The footprint rule: the headings at which the robot fits at the goal, a flood fill
 // over the places where it might fit (no nearer to an obstacle than its inscribed
-// circle), the straight leg, the search in SE(2).
-Plan Planner::plan_for_footprint(const PoseSpace& poses, Pose2D start, Point2D to, std::optional<double> heading) const {
+// circle), the straight leg, the lattice of poses, and (unless `searches` says the
+// lattice only) OMPL's searches in SE(2).
+Plan Planner::plan_for_footprint(const PoseSpace& poses, Pose2D start, Point2D to, std::optional<double> heading,
+                                 Searches searches) const {
   Point2D from = position(start);
   std::vector<double> headings = heading ? std::vector<double>{} : poses.headings_at(to);
   if (heading && poses.fits({to.x, to.y, *heading})) headings.push_back(*heading);
@@ -136,14 +151,23 @@ Plan Planner::plan_for_footprint(const PoseSpace& poses, Pose2D start, Point2D t
     p.exact.assign(2, false);
     return p;
   }
+  // The lattice first: deterministic, near the shortest, and quick where the way is
+  // tight; OMPL's searches where the lattice holds no way the robot can drive.
+  Plan p;
+  if (options_.lattice) {
+    p = path_found(search_lattice(poses, start, to, heading, corridor, {.slack = options_.exact_slack}), no_way);
+    if (p.found() && drive_corners(poses, start, p)) return p;
+  }
+  if (searches == Searches::LatticeOnly) return fail(PlanError::NotFound, no_way + ": the way may be too narrow for the robot");
+  unsigned lattice_iterations = p.iterations;
   std::vector<Pose2D> goals;
   size_t every = (headings.size() + kGoalHeadings - 1) / kGoalHeadings;  // at most kGoalHeadings, spread round
   for (size_t i = 0; i < headings.size(); i += every) goals.push_back({to.x, to.y, headings[i]});
   // A path the robot cannot drive as found is searched for again with the next seeds.
   PlannerOptions search = options_;
-  Plan p;
   for (int attempt = 0; attempt < kSearchAttempts; ++attempt, ++search.seed) {
     p = path_found(search_poses(poses, start, goals, corridor, search), no_way);
+    p.iterations += lattice_iterations;
     if (!p.found() || drive_corners(poses, start, p)) return p;
   }
   return fail(PlanError::NotFound, no_way + ": the ways found cannot be driven without touching something");
@@ -191,26 +215,29 @@ bool Planner::drive_corners(const PoseSpace& poses, const Pose2D& start, Plan& p
   return true;
 }
 
-// Corner i's turn from `in` to `out`: the shorter way, or by a via heading, about the
-// corner, else exactly at it.
+// Corner i's turn from `in` to `out`: the shorter way or by the search's own via heading,
+// about the corner, else exactly at it; only then by the other headings that fit there.
 bool Planner::turn_at_corner(const PoseSpace& poses, Plan& plan, size_t i, double in, double out) const {
   Point2D at = plan.path[i];
-  for (double slack : {options_.turn_slack, options_.exact_slack}) {
-    plan.exact[i] = slack < options_.turn_slack;
-    if (poses.turn_fits_about(at, in, slack, in, out)) return true;
-    if (std::optional<double> via = via_heading(poses, at, in, out, slack, plan.headings[i])) return plan.via[i] = *via, true;
-  }
+  for (bool any_heading : {false, true})
+    for (double slack : {options_.turn_slack, options_.exact_slack}) {
+      plan.exact[i] = slack < options_.turn_slack;
+      if (!any_heading && poses.turn_fits_about(at, in, slack, in, out)) return true;
+      if (std::optional<double> via = via_heading(poses, at, in, out, slack, plan.headings[i], any_heading))
+        return plan.via[i] = *via, true;
+    }
   return false;
 }
 
 // A heading at corner `at` by which the robot can turn from `in` to `out` anywhere within
-// `slack` of it: `preferred` if it serves, else the one that turns least of those that fit.
+// `slack` of it: `preferred` if it serves, else (when `any`) the one that turns least of
+// those that fit.
 std::optional<double> Planner::via_heading(const PoseSpace& poses, Point2D at, double in, double out, double slack,
-                                           double preferred) const {
+                                           double preferred, bool any) const {
   auto serves = [&](double h) {
     return poses.turn_fits_about(at, in, slack, in, h) && poses.turn_fits_about(at, in, slack, h, out);
   };
-  if (serves(preferred)) return preferred;
+  if (!any) return serves(preferred) ? std::optional<double>(preferred) : std::nullopt;
   std::vector<double> headings = poses.headings_at(at);
   auto turning = [&](double h) { return std::abs(wrap_angle(h - in)) + std::abs(wrap_angle(out - h)); };
   std::sort(headings.begin(), headings.end(), [&](double a, double b) { return turning(a) < turning(b); });

@@ -43,6 +43,19 @@ bool keeps_clear(const Planner& planner, const std::vector<Point2D>& path, doubl
   return ok(to);
 }
 
+// Every centimetre of a tight path's legs, the footprint at the leg's heading fits
+// (turns at the corners are the planner's own tests').
+bool footprint_fits_along(const Planner& planner, const std::vector<Point2D>& path) {
+  for (size_t i = 1; i < path.size(); ++i) {
+    double heading = std::atan2(path[i].y - path[i - 1].y, path[i].x - path[i - 1].x);
+    for (double t = 0; t <= 1; t += 0.01 / std::max(0.01, distance(path[i - 1], path[i]))) {
+      Point2D p = lerp(path[i - 1], path[i], t);
+      if (!planner.fits({p.x, p.y, heading})) return false;
+    }
+  }
+  return true;
+}
+
 void expect_path_is_free(const Planner& planner, const Plan& plan, Point2D from, Point2D to) {
   ASSERT_TRUE(plan.found()) << plan.reason;
   ASSERT_GE(plan.path.size(), 2u);
@@ -50,7 +63,8 @@ void expect_path_is_free(const Planner& planner, const Plan& plan, Point2D from,
   EXPECT_EQ(plan.path.front().y, from.y);
   EXPECT_EQ(plan.path.back().x, to.x);
   EXPECT_EQ(plan.path.back().y, to.y);
-  EXPECT_TRUE(keeps_clear(planner, plan.path, planner.map().resolution()));
+  if (plan.tight) EXPECT_TRUE(footprint_fits_along(planner, plan.path));
+  else EXPECT_TRUE(keeps_clear(planner, plan.path, planner.map().resolution()));
 }
 
 bool same_bits(const std::vector<Point2D>& a, const std::vector<Point2D>& b) {

@@ -39,6 +39,9 @@ struct PlannerOptions {
   // and turns within this much of it (Plan::exact).
   double exact_slack = 0.005;
   bool footprint = true;           // plan for the footprint where the disc does not fit (false: the disc alone)
+  // For the footprint, search the lattice of poses first (false: OMPL's searches alone,
+  // the planner before the lattice).
+  bool lattice = true;
   uint32_t seed = 1;               // of OMPL's random numbers (OMPL takes 0 as 1)
   unsigned max_iterations = 20000; // of the search: it ends on this count, never on the clock alone
   double time_cap = 10.0;          // seconds: a safety net only; a plan it stops says so
@@ -114,7 +117,9 @@ class Planner {
   Plan fail(PlanError error, std::string reason) const;
   Plan plan_for_disc(Point2D from, Point2D to) const;
   PoseSpace pose_space(const Pose2D& start, Point2D to) const;
-  Plan plan_for_footprint(const PoseSpace& poses, Pose2D from, Point2D to, std::optional<double> heading) const;
+  enum class Searches { LatticeOnly, All };  // of the footprint: the lattice, then (All) OMPL's
+  Plan plan_for_footprint(const PoseSpace& poses, Pose2D from, Point2D to, std::optional<double> heading, Searches searches) const;
+  Plan shorter_of(Plan disc, const Pose2D& start, Point2D to, std::optional<double> heading) const;
   Plan blocked_goal(const PoseSpace& poses, Point2D to, std::optional<double> heading) const;
   Plan path_found(SearchResult found, const std::string& no_way) const;
   std::optional<Plan> enclosed_for_footprint(Point2D from, Point2D to, const std::string& no_way,
@@ -122,7 +127,7 @@ class Planner {
   bool drive_corners(const PoseSpace& poses, const Pose2D& start, Plan& plan) const;
   bool turn_at_corner(const PoseSpace& poses, Plan& plan, size_t i, double in, double out) const;
   std::optional<double> via_heading(const PoseSpace& poses, Point2D at, double in, double out, double slack,
-                                    double preferred) const;
+                                    double preferred, bool any) const;
 
   std::shared_ptr<const ClearanceMap> map_;  // shared by copies until one adds obstacles
   Footprint footprint_;
