@@ -1,9 +1,9 @@
 // Navigation where the robot fits (issue 21): a corpus of gotos in Stage's model of the
 // UoA robotics lab (with its tables) and in everything.world's hospital, each planned
-// and then followed on the simulator, by the planner as it is (the footprint where the
-// disc does not fit) and by the disc alone (the planner before the footprint), side by
-// side. Only pairs that the exhaustive lattice search (control/lattice_search.h) can
-// join count. Two bands of goal: 0.22-0.40 m from the nearest obstacle, and farther.
+// and then followed on the simulator, side by side: by the planner as it is (the
+// footprint where the disc does not fit, its lattice first), by the footprint's OMPL
+// searches alone (no lattice), and by the disc alone (the planner before the footprint).
+// Only pairs that the exhaustive lattice search (control/lattice_search.h) can join count. Two bands of goal: 0.22-0.40 m from the nearest obstacle, and farther.
 //
 //   spbd_bench_navigation [--pairs N] [--world uoa|hospital|all] [--seed S]
 //
@@ -87,7 +87,8 @@ std::vector<Query> corpus(const control::ClearanceMap& map, const control::PoseS
   return out;
 }
 
-// Plans the query, then follows the plan on the simulator for at most 120 s.
+// Plans the query, then follows the plan on the simulator for at most 120 s, or four
+// times as long as the plan takes at top speed.
 Outcome run(const world::World& world, const control::Planner& planner, const Query& q) {
   Outcome o;
   auto t0 = std::chrono::steady_clock::now();
@@ -104,7 +105,9 @@ Outcome run(const world::World& world, const control::Planner& planner, const Qu
   w.robots.at(0).odometry_error = {0, 0, 0};
   world::Simulator sim(std::move(w), 1);
   control::GotoController go(planner, q.goal, sim.robot(0).description().limits);
-  control::testing::Run followed = control::testing::drive(sim, go, 120);
+  // Long enough for the longest ways across the hospital, slowed near obstacles.
+  double limit = std::max(120.0, 4 * plan.length() / sim.robot(0).description().limits.max_linear);
+  control::testing::Run followed = control::testing::drive(sim, go, limit);
   o.collided = followed.collided;
   o.reached = followed.status == control::Status::Done && !o.collided;
   if (followed.status == control::Status::Failed) o.reason = followed.reason;
@@ -153,12 +156,14 @@ int main(int argc, char** argv) {
     control::ClearanceMap clearance(map);
     control::PoseSpace space(clearance, footprint, control::PlannerOptions{}.footprint_margin);
     std::vector<Query> queries = corpus(clearance, space, pairs, seed);
-    control::Planner with_footprint(map, footprint), disc_alone(map, footprint, {.footprint = false});
+    control::Planner with_footprint(map, footprint), ompl_alone(map, footprint, {.lattice = false}),
+        disc_alone(map, footprint, {.footprint = false});
     for (int band = 0; band < 2; ++band) {
-      std::vector<Outcome> now, before;
+      std::vector<Outcome> now, ompl, before;
       for (const Query& q : queries) {
         if (q.tight != (band == 0)) continue;
         now.push_back(run(w, with_footprint, q));
+        ompl.push_back(run(w, ompl_alone, q));
         before.push_back(run(w, disc_alone, q));
         if (verbose && !now.back().reached)
           std::fprintf(stderr, "%s: (%.2f, %.2f, %.0f) -> (%.2f, %.2f): %s%s\n", name, q.start.x, q.start.y, q.start.yaw * 180 / M_PI,
@@ -166,6 +171,7 @@ int main(int argc, char** argv) {
       }
       const char* label = band == 0 ? "0.22-0.40 m" : "over 0.40 m";
       report(name, label, "footprint", now);
+      report(name, label, "footprint, OMPL alone", ompl);
       report(name, label, "disc alone", before);
     }
   }

@@ -20,21 +20,24 @@ std::vector<Point2D> GotoController::path_ahead() const {
 }
 
 std::string GotoController::describe() const {
-  return "goto(" + format_number(goal_.x) + ", " + format_number(goal_.y) + ")";
+  std::string facing = options_.heading ? " facing " + format_degrees(*options_.heading) : "";
+  return "goto(" + format_number(goal_.x) + ", " + format_number(goal_.y) + ")" + facing;
 }
 
 std::optional<std::string> GotoController::begin(const Pose2D& pose, const robot::SensorFrame&) {
   replans_ = 0;
+  arrived_ = false;
   return replan(pose);
 }
 
 std::optional<std::string> GotoController::replan(const Pose2D& from) {
-  Plan plan = planner_.plan(from, goal_);
+  Plan plan = planner_.plan(from, goal_, options_.heading);
   if (!plan.found()) return plan.reason;
   path_ = std::move(plan.path);
   via_ = std::move(plan.via);
   exact_ = std::move(plan.exact);
   tight_ = plan.tight;
+  if (tight_ && options_.heading) exact_.back() = true;  // the robot turns there to the heading
   segment_ = 0;
   turning_in_place_ = squared_ = via_turned_ = false;
   return std::nullopt;
@@ -42,7 +45,13 @@ std::optional<std::string> GotoController::replan(const Pose2D& from) {
 
 TickResult GotoController::steer(const Pose2D& pose, const robot::SensorFrame& frame) {
   Point2D at = position(pose);
-  if (distance(at, goal_) <= options_.tolerance) return done();
+  if (arrived_ || at_goal(at)) {
+    if (!options_.heading) return done();
+    arrived_ = true;
+    double error = wrap_angle(*options_.heading - pose.yaw);
+    if (std::abs(error) <= options_.heading_tolerance) return done();
+    return running({0, turn_rate_toward(error)});
+  }
   if (!tight_) advance(at);
   std::vector<Point2D> hits = unknown_hits(pose, frame);
   if (blocks_the_way(hits, at)) {
@@ -52,6 +61,15 @@ TickResult GotoController::steer(const Pose2D& pose, const robot::SensorFrame& f
     if (auto why = replan(pose)) return failed(*why);
   }
   return running(tight_ ? drive_leg(pose) : pursue(pose));
+}
+
+// Within the tolerance of the goal; on a tight path with a heading to turn to there, as
+// at a corner turned at exactly: within exact_end of it, or just past it along the last leg.
+bool GotoController::at_goal(Point2D at) const {
+  if (distance(at, goal_) > options_.tolerance) return false;
+  if (!tight_ || !options_.heading) return true;
+  bool last_leg = segment_ + 2 == path_.size();
+  return distance(at, goal_) <= options_.exact_end || (last_leg && nearest_fraction(path_[segment_], goal_, at) >= 1);
 }
 
 std::string GotoController::still_blocked() const {

@@ -108,6 +108,34 @@ TEST(Navigation, UpToAWallAlongsideIt) {
   EXPECT_LT(std::abs(std::sin(f.pose.yaw)), std::sin(10 * std::numbers::pi / 180)) << "parallel to the wall";
 }
 
+// The same slot from beyond its east end, asked to arrive facing east (achieve at(x, y)
+// and orientation(0)): the robot cannot turn in the slot, so the plan goes round the
+// crate and in from the west; the robot ends there facing east, touching nothing.
+TEST(Navigation, UpToAWallFacingTheWayAsked) {
+  world::OccupancyGrid map = room(-4, -2, 8, 4, 0.02);
+  fill(map, 0.5, -1.48, 2.5, -1.0);
+  Point2D goal{1.5, -1.98 + 0.25};
+  world::Simulator sim(testing::world_with(map, {3.3, 0, std::numbers::pi}), 1);
+  GotoController go(Planner(map, Footprint::of(pioneer())), goal, pioneer().limits, {.heading = 0.0});
+  testing::Run f = testing::drive(sim, go, 120);
+  EXPECT_EQ(f.status, Status::Done) << f.reason;
+  EXPECT_FALSE(f.collided);
+  EXPECT_LT(distance(position(f.pose), goal), 0.1);
+  EXPECT_LT(std::abs(wrap_angle(f.pose.yaw)), 0.035 + 0.01) << "facing east";
+  EXPECT_EQ(go.describe(), "goto(1.5, -1.73) facing 0");
+}
+
+// In the open, the robot turns on the spot at the goal to the heading asked for.
+TEST(Navigation, TurnsAtTheGoalToTheHeadingAsked) {
+  world::OccupancyGrid map = room(-4, -2, 8, 4, 0.02);
+  world::Simulator sim(testing::world_with(map, {-2, -1.0, 0}), 1);
+  GotoController go(Planner(map, Footprint::of(pioneer())), {1.5, 0.5}, pioneer().limits, {.heading = std::numbers::pi / 2});
+  testing::Run f = testing::drive(sim, go, 60);
+  EXPECT_EQ(f.status, Status::Done) << f.reason;
+  EXPECT_LT(distance(position(f.pose), {1.5, 0.5}), 0.1);
+  EXPECT_LT(std::abs(wrap_angle(f.pose.yaw - std::numbers::pi / 2)), 0.035 + 0.01);
+}
+
 // A robot that stopped a centimetre from a wall, closer than the footprint margin, can
 // still plan with its footprint: near its start the footprint need only not touch.
 TEST(Navigation, FromACentimetreOffAWall) {

@@ -220,20 +220,38 @@ class Checker {
     return true;
   }
 
+  // One goal, or a place and a heading together (achieve at(x, y) and orientation(a):
+  // the goto arrives facing that way).
   bool build_achieve(StepView sv, Step& s) {
     s.kind = Step::Kind::Achieve;
-    AtomView a = sv.goal();
-    if (!a) return false;
-    auto g = build_atom(a);
-    if (!g) return false;
-    const PredicateSignature* sig = catalog_.find(g->predicate);
-    if (sig && sig->achieve.empty()) {
-      error(range(a.name_span()), "spbd does not know how to achieve '" + sig->name +
-                                      "'; 'achieve' works for " + achievable_list() +
-                                      ". Use it as a condition instead: forward until " + sig->name + "(...)");
+    std::vector<AtomView> atoms = sv.goals();
+    if (atoms.empty()) return false;
+    std::vector<Guard> goals;
+    std::vector<std::string> commands;
+    for (AtomView a : atoms) {
+      auto g = build_atom(a);
+      if (!g) return false;
+      const PredicateSignature* sig = catalog_.find(g->predicate);
+      if (sig && sig->achieve.empty()) {
+        error(range(a.name_span()), "spbd does not know how to achieve '" + sig->name +
+                                        "'; 'achieve' works for " + achievable_list() +
+                                        ". Use it as a condition instead: forward until " + sig->name + "(...)");
+        return false;
+      }
+      goals.push_back(std::move(*g));
+      commands.push_back(sig ? sig->achieve : "");
+    }
+    if (goals.size() == 1) return s.goal = std::move(goals.front()), true;
+    bool place_and_heading = goals.size() == 2 && ((commands[0] == "goto" && commands[1] == "turn_to") ||
+                                                   (commands[0] == "turn_to" && commands[1] == "goto"));
+    if (!place_and_heading) {
+      error(SourceRange{atoms[1].span().begin, atoms.back().span().end},
+            "'achieve' with 'and' joins a place and the heading to arrive at, as in: achieve at(1, 2) and orientation(90)");
       return false;
     }
-    s.goal = std::move(*g);
+    s.goal.kind = Guard::Kind::And;
+    s.goal.where = SourceRange{atoms.front().span().begin, atoms.back().span().end};
+    s.goal.operands = std::move(goals);
     return true;
   }
 

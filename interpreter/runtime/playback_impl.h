@@ -79,11 +79,12 @@ class Playback::Impl {
   bool holds(const program::Guard& g, const Bindings* bindings);
   std::optional<perception::Atom> atom_of(const program::Guard& g, const Bindings* bindings);
   std::unique_ptr<control::Controller> controller_for(const std::string& command, const std::vector<double>& values,
-                                                      program::SourceRange where);
+                                                      program::SourceRange where, std::optional<double> heading = std::nullopt);
   std::optional<std::vector<double>> numbers(const std::vector<program::Value>& values, const Bindings* bindings);
   bool enter_call(const program::Step& step, Frame& frame);
   bool enter_command(const program::Step& step, const std::string& command, const std::vector<program::Value>& values,
-                     const Bindings* bindings);
+                     const Bindings* bindings, const program::Guard* heading = nullptr);
+  bool enter_place_and_heading(const program::Step& step, const Bindings* bindings);
   const control::Planner& planner();
 
   const program::Program& program_;

@@ -67,6 +67,7 @@ bool Playback::Impl::enter(const Step& step, Frame& frame) {
       emit(TraceEvent::Kind::Step, step.where, text_of(step.where));
       return true;
     case Step::Kind::Achieve: {
+      if (step.goal.kind == program::Guard::Kind::And) return enter_place_and_heading(step, frame.bindings.get());
       auto command = perception_.achieve(step.goal.predicate);
       if (!command) {
         finish(Outcome::Error, "nothing achieves " + step.goal.predicate, step.where);
@@ -112,11 +113,38 @@ bool Playback::Impl::enter_call(const Step& step, Frame& frame) {
   return false;
 }
 
+// achieve at(x, y) and orientation(a) (the checker allows no other pair): a goto that
+// arrives facing a.
+bool Playback::Impl::enter_place_and_heading(const Step& step, const Bindings* bindings) {
+  const program::Guard *place = nullptr, *heading = nullptr;
+  for (const program::Guard& goal : step.goal.operands) {
+    auto command = perception_.achieve(goal.predicate);
+    if (command == "goto") place = &goal;
+    if (command == "turn_to") heading = &goal;
+  }
+  if (!place || !heading) {
+    finish(Outcome::Error, "'achieve' with 'and' needs a place (at) and a heading (orientation)", step.where);
+    return false;
+  }
+  return enter_command(step, "goto", place->args, bindings, heading);
+}
+
 bool Playback::Impl::enter_command(const Step& step, const std::string& command,
-                                   const std::vector<program::Value>& values, const Bindings* bindings) {
+                                   const std::vector<program::Value>& values, const Bindings* bindings,
+                                   const program::Guard* heading) {
   auto args = numbers(values, bindings);
   if (!args) return false;
-  controller_ = controller_for(command, *args, step.where);
+  std::optional<double> facing;
+  if (heading) {
+    auto angle = numbers(heading->args, bindings);
+    if (!angle) return false;
+    if (angle->size() != 1) {
+      finish(Outcome::Error, heading->predicate + " takes one number, the heading", heading->where);
+      return false;
+    }
+    facing = angle->front();
+  }
+  controller_ = controller_for(command, *args, step.where, facing);
   if (!controller_) return false;
   context_.origin.begin(perception::best_pose(frame_));
   emit(TraceEvent::Kind::Step, step.where, text_of(step.where));
@@ -151,7 +179,8 @@ const control::Planner& Playback::Impl::planner() {
 // A controller for the command, with the tolerance of the predicate it achieves.
 std::unique_ptr<control::Controller> Playback::Impl::controller_for(const std::string& command,
                                                                     const std::vector<double>& v,
-                                                                    program::SourceRange where) {
+                                                                    program::SourceRange where,
+                                                                    std::optional<double> heading) {
   const robot::MotionLimits& limits = robot_.description().limits;
   size_t arity = command == "goto" ? 2 : 1;
   if (v.size() != arity) {
@@ -165,6 +194,8 @@ std::unique_ptr<control::Controller> Playback::Impl::controller_for(const std::s
     }
     control::GotoOptions o;
     o.tolerance = tolerance(perception_, "at", o.tolerance);
+    o.heading = heading;
+    if (heading) o.heading_tolerance = tolerance(perception_, "orientation", o.heading_tolerance);
     return std::make_unique<control::GotoController>(planner(), robot::Point2D{v[0], v[1]}, limits, o);
   }
   if (command == "turn_to" || command == "turn_by") {

@@ -785,6 +785,8 @@ class Editor {
       refuse_at(s.span(), where_step(e) + " is not a goal step (achieve ...); only a goal is turned into a motor state");
     if (!is_motor_state(e.name))
       refuse("'" + e.name + "' is not a motor state; the motor states are forward, backward, turn_left, turn_right and neutral");
+    if (s.goals().size() > 1)
+      refuse_at(s.span(), where_step(e) + " achieves a place and a heading together; only a single goal is turned into a motor state");
     AtomView goal = s.goal();
     std::string atom = trimmed(goal.node().text());
     replace(s.word_span().begin, goal.span().end, e.name);

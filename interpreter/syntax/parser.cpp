@@ -393,12 +393,23 @@ class Parser {
     return name + "(90)";
   }
 
-  // achieve_step -> "achieve" atom [ provenance ]
+  // achieve_step -> "achieve" atom { "and" atom } [ provenance ]
   void parse_achieve() {
     start(NodeKind::AchieveStep);
     bump();
-    if (at(K::Ident)) parse_atom();
-    else error_here("expected what to achieve after 'achieve', as in: achieve at(0, 0); found " + found());
+    if (at(K::Ident)) {
+      parse_atom();
+      while (at_operator(K::KwAnd)) {
+        bump();
+        if (!at(K::Ident) || newline_before_) {
+          error_here("expected what else to achieve after 'and', as in: achieve at(1, 2) and orientation(90); found " + found());
+          break;
+        }
+        parse_atom();
+      }
+    } else {
+      error_here("expected what to achieve after 'achieve', as in: achieve at(0, 0); found " + found());
+    }
     parse_provenance();
     finish();
   }

@@ -122,6 +122,7 @@ std::vector<AtomView> ProvenanceView::seen() const {
 
 GuardView StepView::guard() const { return GuardView(first_guard_child(n_)); }
 AtomView StepView::goal() const { return AtomView(n_.child(NodeKind::Atom)); }
+std::vector<AtomView> StepView::goals() const { return child_views<AtomView>(n_, NodeKind::Atom); }
 std::vector<ValueView> StepView::values() const {
   return child_views<ValueView>(n_.child(NodeKind::ValueList), NodeKind::Value);
 }

@@ -165,6 +165,11 @@ struct GotoOptions {
   double leg_end = 0.01;
   double exact_approach = 0.05;
   double exact_end = 0.003;
+  // The heading to arrive at (achieve at(x, y) and orientation(a)): planned for, and
+  // turned to on the spot at the goal, within `heading_tolerance`. On a tight path the
+  // goal is then come to as an exact corner is.
+  std::optional<double> heading = std::nullopt;
+  double heading_tolerance = 0.035;
   double slow_clearance = 0.5;   // metres beyond the inscribed circle below which the robot slows ...
   double slowest = 0.3;          // ... down to this fraction of its cruise
   ControllerOptions common = {};
@@ -201,6 +206,7 @@ class GotoController : public Controller {
   bool blocks_the_way(const std::vector<Point2D>& hits, Point2D at) const;
   robot::Velocity pursue(const Pose2D& pose);
   robot::Velocity drive_leg(const Pose2D& pose);
+  bool at_goal(Point2D at) const;
   bool next_leg(Point2D at);
   bool exact_corner(size_t corner) const;
   double clearance_speed(Point2D at) const;
@@ -217,6 +223,7 @@ class GotoController : public Controller {
   std::vector<bool> exact_;     // of the plan: corners to come to at the least speed, and turn right at
   bool squared_ = false;        // to the current leg, on a tight path
   bool via_turned_ = false;     // to the via heading of the corner the leg starts at
+  bool arrived_ = false;        // at the goal, turning to the heading asked for
 };
 
 }  // namespace spbd::control

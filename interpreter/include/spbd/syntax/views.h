@@ -82,7 +82,8 @@ class StepView : public View {
   std::string_view word() const { return token(TokenKind::Ident); }
   Span word_span() const { return token_span(TokenKind::Ident); }
   GuardView guard() const;                  // MotorStep: the 'until' guard
-  AtomView goal() const;                    // AchieveStep
+  AtomView goal() const;                    // AchieveStep: its first atom
+  std::vector<AtomView> goals() const;      // AchieveStep: all of them (achieve A and B)
   std::vector<ValueView> values() const;    // CommandStep: its arguments
   bool has_arg_parens() const;              // CommandStep / CallStep: '(' written
   ProvenanceView provenance() const;        // MotorStep, AchieveStep, CommandStep
