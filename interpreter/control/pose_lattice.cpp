@@ -70,43 +70,54 @@ class Box {
 };
 
 // The length of the way to the goal for a point that need only keep its inscribed circle
-// clear (a relaxation of the robot's way, so never more than it): Dijkstra from the
-// lattice points about the goal, by the lattice's moves, until it has gone a good way
-// past the start. Points it did not reach are at least `limit` away.
+// clear (nearly a lower bound of the robot's way): Dijkstra from the lattice points about
+// the goal, to the eight neighbours of each (a knight's move of the lattice costs 8 %
+// more so, which the weighted search does not mind), until it has gone a little past the
+// start. Points it did not reach are taken to be `limit` away.
 class WayToGoal {
  public:
   WayToGoal(const Box& box, const PoseSpace& space, Point2D to, Point2D from) : way_(box.points(), kFar) {
     const ClearanceMap& map = space.map();
-    double understated = map.grid().resolution() * std::numbers::sqrt2;
-    auto might_fit = [&](uint32_t i) { return map.clearance(box.point(i)) + understated >= space.footprint().inscribed(); };
-    using Entry = std::pair<double, uint32_t>;
+    float understated = static_cast<float>(map.grid().resolution() * std::numbers::sqrt2);
+    float inscribed = static_cast<float>(space.footprint().inscribed());
+    auto might_fit = [&](uint32_t i) { return static_cast<float>(map.clearance(box.point(i))) + understated >= inscribed; };
+    using Entry = std::pair<float, uint32_t>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
     for (uint32_t i : box.near(to, kCandidates * box.spacing()))
-      if (might_fit(i)) way_[i] = distance(box.point(i), to), open.push({way_[i], i});
+      if (might_fit(i)) way_[i] = static_cast<float>(distance(box.point(i), to)), open.push({way_[i], i});
     std::vector<uint32_t> start_points = box.near(from, kCandidates * box.spacing());
+    const float step[2] = {static_cast<float>(box.spacing()), static_cast<float>(box.spacing() * std::numbers::sqrt2)};
     while (!open.empty()) {
       auto [d, i] = open.top();
       open.pop();
       if (d > way_[i]) continue;
       if (d > limit_) break;
       if (limit_ == kFar && std::find(start_points.begin(), start_points.end(), i) != start_points.end())
-        limit_ = 1.5 * d + 1.0;  // metres: the detours the footprint may need, beyond the point's way
-      for (int k = 0; k < kHeadings; ++k) {
-        int x = box.x_of(i) + kMoveX[k], y = box.y_of(i) + kMoveY[k];
+        limit_ = d + kBeyond;
+      for (int k = 0; k < 8; ++k) {
+        int x = box.x_of(i) + kNeighbourX[k], y = box.y_of(i) + kNeighbourY[k];
         if (!box.holds(x, y)) continue;
         uint32_t j = box.point_index(x, y);
-        double next = d + box.spacing() * std::hypot(kMoveX[k], kMoveY[k]);
-        if (next < way_[j] && might_fit(j)) way_[j] = next, open.push({next, j});
+        float next = d + step[k % 2];
+        if (next >= way_[j]) continue;
+        if (way_[j] == kFar && !might_fit(j)) {
+          way_[j] = kBlocked;  // looked at once
+          continue;
+        }
+        if (way_[j] != kBlocked) way_[j] = next, open.push({next, j});
       }
     }
   }
-  double operator()(uint32_t point) const { return std::min(way_[point], limit_); }
+  double operator()(uint32_t point) const { return way_[point] >= kBlocked ? limit_ : std::min<double>(way_[point], limit_); }
   bool reached_start() const { return limit_ != kFar; }
 
  private:
-  static constexpr double kFar = std::numeric_limits<double>::infinity();
-  std::vector<double> way_;
-  double limit_ = kFar;
+  static constexpr float kFar = std::numeric_limits<float>::infinity();
+  static constexpr float kBlocked = std::numeric_limits<float>::max();  // no place for the point
+  static constexpr float kBeyond = 2.0f;  // metres past the start's way: the detours the footprint may need
+  static constexpr int kNeighbourX[8] = {1, 1, 0, -1, -1, -1, 0, 1}, kNeighbourY[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+  std::vector<float> way_;
+  float limit_ = kFar;
 };
 
 // One corner of a path: where the robot turns, and the heading it turns by when turning

@@ -25,7 +25,7 @@ struct LatticeOptions {
   // Of the heuristic: above 1 the search goes more greedily for the goal, and its way may
   // be up to this much longer than the lattice's shortest (the shortening takes most of
   // that back).
-  double weight = 1.5;
+  double weight = 1.2;
 };
 
 // A path of poses from `from` to `to` (arriving at `heading` if one is given), through

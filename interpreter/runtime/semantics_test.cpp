@@ -1,4 +1,5 @@
-// Every example of docs/semantics.md, run on the fake robot: the trace that follows
+// Every example of docs/semantics.md, run on the fake robot (with its room as the map of
+// goto): the trace that follows
 // each example in the document must be the one playback gives. With
 // SPBD_UPDATE_GOLDENS=1 the document's traces are rewritten instead.
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 
 #include "runtime/fake_robot.h"
 #include "spbd/runtime/playback.h"
+#include "spbd/world/occupancy_grid.h"
 
 namespace spbd::runtime {
 namespace {
@@ -48,6 +50,16 @@ std::vector<Example> examples(const std::string& doc) {
   return out;
 }
 
+// The fake robot's room as a map for goto: 12 m square about the origin, the wall at x = 3.
+const world::OccupancyGrid& room_map() {
+  static const world::OccupancyGrid map = [] {
+    world::OccupancyGrid g(240, 240, 0.05, -6, -6);
+    for (int cy = 0; cy < g.height(); ++cy) g.set_occupied(g.cell_x(testing::FakeRobot::kWall + 0.025), cy, true);
+    return g;
+  }();
+  return map;
+}
+
 std::string run(const std::string& text, bool native = true) {
   program::CheckResult checked = program::check_text(text);
   if (!checked.ok()) return "does not check: " + checked.diagnostics[0].message + "\n";
@@ -58,6 +70,7 @@ std::string run(const std::string& text, bool native = true) {
   PlaybackOptions options;
   options.max_time = 60;
   options.file_name = "example";
+  options.map = &room_map();
   std::string trace;
   Playback playback(checked.program, *created.perception, robot, options);
   playback.on_event([&](const TraceEvent& e) { trace += to_text(e) + "\n"; });
