@@ -73,6 +73,13 @@ bool write_all(int fd, const std::string& text) {
   return true;
 }
 
+// What any program's new file gets: 0666 less the umask (mkstemp's own is 0600).
+mode_t new_file_mode() {
+  mode_t mask = ::umask(0);
+  ::umask(mask);
+  return 0666 & ~mask;
+}
+
 }  // namespace
 
 std::string save_atomically(const std::string& path, const std::string& text) {
@@ -81,7 +88,7 @@ std::string save_atomically(const std::string& path, const std::string& text) {
   if (fd < 0) return "cannot save '" + path + "': cannot create a temporary file beside it: " + why();
   struct stat st {};
   bool ok = write_all(fd, text);
-  if (ok && ::stat(path.c_str(), &st) == 0) ok = ::fchmod(fd, st.st_mode & 07777) == 0;
+  if (ok) ok = ::fchmod(fd, ::stat(path.c_str(), &st) == 0 ? st.st_mode & 07777 : new_file_mode()) == 0;
   ok = ok && ::fsync(fd) == 0;
   std::string error = ok ? "" : "cannot save '" + path + "': " + why();
   if (::close(fd) != 0 && error.empty()) error = "cannot save '" + path + "': " + why();

@@ -63,6 +63,20 @@ TEST_F(Files, SavesAndKeepsPermissions) {
   EXPECT_EQ(entries(), 1u);  // no temporary file left
 }
 
+// A new file gets 0666 less the umask, as any program's new file (not mkstemp's 0600).
+TEST_F(Files, ANewFileGetsTheUsersUmask) {
+  mode_t before = ::umask(022);
+  ASSERT_EQ(save_atomically(path("open"), "task t {}\n"), "");
+  ::umask(077);
+  ASSERT_EQ(save_atomically(path("private"), "task t {}\n"), "");
+  ::umask(before);
+  struct stat st {};
+  ASSERT_EQ(::stat(path("open").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0644u);
+  ASSERT_EQ(::stat(path("private").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0600u);
+}
+
 TEST_F(Files, AFailedRenameLeavesTheTargetAndNoTemporaryFile) {
   fs::create_directories(dir_ / "target");  // a file cannot replace a folder
   std::ofstream(dir_ / "target" / "inside") << "kept";

@@ -1,7 +1,6 @@
 // Rendering the overhead view with OpenCV.
 #include "spbd/world/overhead_view.h"
 
-#include <sys/stat.h>
 
 #include <cmath>
 #include <map>
@@ -171,17 +170,7 @@ std::string save_png(const CameraImage& image, const std::string& path) {
   std::string why;
   auto bytes = detail::encode_png_bgr(image.bgr.data(), image.width, image.height, why);
   if (!bytes) return "cannot save '" + path + "': " + why;
-  struct stat before {};
-  bool is_new = ::stat(path.c_str(), &before) != 0;
-  std::string error = storage::save_atomically(path, *bytes);
-  if (error.empty() && is_new) {
-    // The temporary file was private (mkstemp); a new picture gets the usual mode, as
-    // any program's new file: 0666 less the umask.
-    mode_t mask = ::umask(0);
-    ::umask(mask);
-    ::chmod(path.c_str(), 0666 & ~mask);
-  }
-  return error;
+  return storage::save_atomically(path, *bytes);
 }
 
 }  // namespace spbd::world
