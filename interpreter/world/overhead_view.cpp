@@ -1,7 +1,6 @@
 // Rendering the overhead view with OpenCV.
 #include "spbd/world/overhead_view.h"
 
-
 #include <cmath>
 #include <map>
 #include <opencv2/aruco.hpp>
