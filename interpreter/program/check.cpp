@@ -216,6 +216,10 @@ class Checker {
     if (GuardView g = sv.guard()) {
       s.until = build_guard(g);
       if (!s.until) return false;
+    } else if (*m != MotorState::Neutral) {
+      std::string name(sv.word());
+      warning(range(sv.word_span()), "'" + name + "' has no 'until': it ends at once, and the robot does not move; say when it ends, as in: " +
+                                         name + " until " + (name == "forward" || name == "backward" ? "movedBy(1)" : "turnedBy(90)"));
     }
     return true;
   }

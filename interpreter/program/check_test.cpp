@@ -126,13 +126,27 @@ TEST(Check, KeepsTheGuessMarker) {
   EXPECT_FALSE(steps[2].provenance.has_value());
 }
 
+// A moving motor state without 'until' ends at once (the robot does not move): a
+// warning that says so, with a guard to write; a bare 'neutral' (an empty body, a
+// default choice) is fine.
+TEST(Check, AMovingMotorStateWithoutAGuardIsWarnedAbout) {
+  CheckResult r = checked("task d {\n  neutral\n  forward\n  turn_right until turnedBy(90)\n  turn_left\n}\n");
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r.diagnostics.size(), 2u);
+  EXPECT_EQ(r.diagnostics[0].severity, syntax::Severity::Warning);
+  EXPECT_EQ(r.diagnostics[0].message,
+            "'forward' has no 'until': it ends at once, and the robot does not move; say when it ends, as in: forward until movedBy(1)");
+  EXPECT_EQ(r.diagnostics[1].message,
+            "'turn_left' has no 'until': it ends at once, and the robot does not move; say when it ends, as in: turn_left until turnedBy(90)");
+}
+
 TEST(Check, AGuessWithoutAGuardIsAnError) {
   CheckResult motor = checked("task d {\n  forward @(1, 0, 0) guessed\n}\n");
-  ASSERT_EQ(motor.diagnostics.size(), 1u);
-  EXPECT_EQ(motor.diagnostics[0].message,
+  ASSERT_EQ(motor.diagnostics.size(), 2u);  // and the warning that a bare forward ends at once
+  EXPECT_EQ(motor.diagnostics[1].message,
             "'guessed' marks a guessed guard, but this step has no guard: add one with 'until', as in: "
             "forward until movedBy(1.0) guessed, or remove 'guessed'");
-  EXPECT_EQ(motor.diagnostics[0].begin, 30u);  // at the word itself
+  EXPECT_EQ(motor.diagnostics[1].begin, 30u);  // at the word itself
   CheckResult command = checked("task d {\n  goto(1, 0) guessed\n}\n");
   ASSERT_EQ(command.diagnostics.size(), 1u);
   EXPECT_EQ(command.diagnostics[0].message, "'guessed' marks a guessed guard, but a command has no guard to guess: remove 'guessed'");
