@@ -542,7 +542,8 @@ class Checker {
       error(v.where, "'" + v.text + "' is not an object: give its name, or its fiducial id (a whole number), for " + what);
       return false;
     }
-    error(v.where, "'" + v.text + "' is not a " + std::string(arg_kind_name(kind)) + "; " + what + " is one of " +
+    std::string kind_name(arg_kind_name(kind));
+    error(v.where, "'" + v.text + (kind_name.starts_with('a') ? "' is not an " : "' is not a ") + kind_name + "; " + what + " is one of " +
                        symbol_list(kind));
     return false;
   }
@@ -557,11 +558,13 @@ class Checker {
       for (const auto& p : task_->params) params.push_back(p.name);
       std::string not_a = params_allowed_ ? "' is not a number or a parameter of task '" + task_->name + "'; "
                                           : "' is not a number; ";
-      error(v.where, "'" + v.text + not_a + what + " is a " + std::string(arg_kind_name(kind)) +
+      std::string kind_name(arg_kind_name(kind));
+      error(v.where, "'" + v.text + not_a + what + (kind_name.starts_with('a') ? " is an " : " is a ") + kind_name +
                          (params_allowed_ ? did_you_mean(v.text, params) : ""));
       return false;
     }
-    error(v.where, "'" + v.text + "' is not a " + std::string(arg_kind_name(kind)) + "; " + what + " is one of " +
+    std::string kind_name(arg_kind_name(kind));
+    error(v.where, "'" + v.text + (kind_name.starts_with('a') ? "' is not an " : "' is not a ") + kind_name + "; " + what + " is one of " +
                        symbol_list(kind) + did_you_mean(v.text, symbols));
     return false;
   }
@@ -666,14 +669,51 @@ CheckResult check(std::shared_ptr<const SyntaxTree> tree, const Catalog& catalog
   return r;
 }
 
-// The checks of meaning run once the text parses: on broken text they would only
-// repeat the parser's complaints in other words.
+namespace {
+
+// Of the checks of meaning on text that does not parse, those about tasks the parser
+// found nothing wrong in: in a broken task they would only repeat the parser's
+// complaints in other words, but one syntax error must not hide an unknown predicate in
+// another task. A task that the parser complained about is broken, and so is one whose
+// name a clean task calls that is broken (what the call says of it may be wrong).
+std::vector<Diagnostic> meaning_of_clean_tasks(const ParseResult& parsed, const Catalog& catalog) {
+  std::vector<Span> broken;
+  std::vector<std::string> broken_names;
+  bool outside_tasks = false;  // a complaint between tasks: some task may be lost whole
+  std::vector<TaskView> tasks = FileView(*parsed.tree).tasks();
+  for (const Diagnostic& d : parsed.diagnostics) {
+    auto task = std::find_if(tasks.begin(), tasks.end(), [&](TaskView tv) { return d.begin >= tv.span().begin && d.begin < tv.span().end; });
+    if (task == tasks.end()) outside_tasks = true;
+    else broken.push_back(task->span()), broken_names.push_back(std::string(task->name()));
+  }
+  auto in_broken = [&](uint32_t at) {
+    return std::any_of(broken.begin(), broken.end(), [&](Span s) { return at >= s.begin && at < s.end; });
+  };
+  auto about_broken = [&](const std::string& message) {
+    if (message.find("task '") == std::string::npos) return false;
+    return outside_tasks || std::any_of(broken_names.begin(), broken_names.end(), [&](const std::string& name) {
+             return message.find("task '" + name + "'") != std::string::npos;
+           });
+  };
+  std::vector<Diagnostic> meaning;
+  CheckResult checked = check(parsed.tree, catalog);
+  for (Diagnostic& d : checked.diagnostics)
+    if (d.severity == Severity::Error && !in_broken(d.begin) && !about_broken(d.message)) meaning.push_back(std::move(d));
+  return meaning;
+}
+
+}  // namespace
+
+// The checks of meaning run on the tasks that parse; the rest have the parser's.
 CheckResult check_text(std::string text, const Catalog& catalog) {
   ParseResult parsed = parse(std::move(text));
   if (!parsed.ok()) {
     CheckResult r;
     r.program.tree = parsed.tree;
+    std::vector<Diagnostic> meaning = meaning_of_clean_tasks(parsed, catalog);
     r.diagnostics = std::move(parsed.diagnostics);
+    for (Diagnostic& d : meaning) r.diagnostics.push_back(std::move(d));
+    sort_by_place(r.diagnostics);
     return r;
   }
   CheckResult r = check(parsed.tree, catalog);
