@@ -71,7 +71,7 @@ int session_loop(const ReplOptions& o) {
   ro.echo = o.echo;
   ro.input = o.script.empty() ? "repl" : o.script;
   repl::Repl repl(*s, t, ro);
-  if (!o.file.empty()) repl.feed("load " + o.file);
+  if (!o.file.empty()) repl.feed("open " + o.file);  // a file not there yet is begun, as in the studio
   std::signal(SIGINT, on_interrupt);  // never ends the session: it pauses a task
 
   if (terminal) {
@@ -100,7 +100,7 @@ int session_loop(const ReplOptions& o) {
 Run add_repl(CLI::App& app) {
   auto* cmd = app.add_subcommand("repl", "An interactive session: drive the robot, ask what it perceives, define and run tasks.");
   auto o = std::make_shared<ReplOptions>();
-  cmd->add_option("file", o->file, "the FILE.task to work on (one: load replaces it, save writes it)");
+  cmd->add_option("file", o->file, "the FILE.task to work on (begun new if it is not there yet; load replaces it, save writes it)");
   cmd->add_option("--world", o->world,
                   "a Stage worldfile or a ROS map (default: the example hall when simulated; none for a ROS robot)");
   add_robot_option(cmd, o->robot, o->ros_topics, o->map_topic);

@@ -25,6 +25,7 @@ struct Command {
 constexpr Command kCommands[] = {
     {"help", "help", "help", "this list"},
     {"load", "load FILE", "load examples/t05_square.task", "read a .task file (its tasks replace the session's)"},
+    {"open", "open FILE", "open my_tasks.task", "load the file, or begin it new if it is not there yet (save writes it)"},
     {"save", "save [FILE]", "save my_tasks.task", "write the tasks, exactly as typed, to the file (atomically)"},
     {"check", "check", "check", "report the tasks' errors and warnings"},
     {"fmt", "fmt", "fmt", "print the tasks in the canonical layout"},
@@ -239,6 +240,7 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
   if (cmd == "help") return terminal_.print(help());
   if (cmd == "quit") return void(quit_ = true);
   if (cmd == "load") return arity(w, 1, 1, line, c->usage) ? show(session_.load(w[1].text)) : void();
+  if (cmd == "open") return arity(w, 1, 1, line, c->usage) ? show(session_.open(w[1].text)) : void();
   if (cmd == "save") return arity(w, 0, 1, line, c->usage) ? show(session_.save(w.size() > 1 ? w[1].text : "")) : void();
   if (cmd == "check") return arity(w, 0, 0, line, c->usage) ? show(session_.check()) : void();
   if (cmd == "fmt") return arity(w, 0, 0, line, c->usage) ? show(session_.formatted()) : void();
@@ -376,7 +378,7 @@ std::vector<std::string> Repl::complete(const std::string& line) const {
     candidates = session_.task_names();
   } else if (w[0].text == "demo" && index == 1) {
     candidates = {"start", "stop", "compile"};
-  } else if (w[0].text == "load" || w[0].text == "save" || w[0].text == "render") {
+  } else if (w[0].text == "load" || w[0].text == "open" || w[0].text == "save" || w[0].text == "render") {
     namespace fs = std::filesystem;
     fs::path prefix(last);
     fs::path dir = prefix.has_parent_path() ? prefix.parent_path() : ".";

@@ -2,6 +2,7 @@
 // and defining tasks exactly as typed.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "session/session_impl.h"
 #include "spbd/perception/world_objects.h"
@@ -117,6 +118,17 @@ Reply Session::load(const std::string& path) {
   size_t n = task_names().size();
   r.text = "loaded " + path + " (" + std::to_string(n) + (n == 1 ? " task)\n" : " tasks)\n") + r.text;
   return r;
+}
+
+Reply Session::open(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) || ec) return load(path);
+  impl_->stop_playback();
+  impl_->path = path;
+  impl_->text.clear();
+  impl_->undos.clear();
+  impl_->recheck();
+  return {true, "new file " + path + ": it is written when you save\n"};
 }
 
 Reply Session::save(const std::string& path) {

@@ -85,6 +85,8 @@ class Session {
 
   // --- the document --------------------------------------------------------------
   Reply load(const std::string& path);
+  // load, or, where no file is there yet, a new empty document that save writes there.
+  Reply open(const std::string& path);
   Reply save(const std::string& path = "");        // "": where it was loaded from
   Reply check() const;
   Reply formatted() const;                          // the canonical text, or why not
