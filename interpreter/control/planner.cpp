@@ -89,6 +89,7 @@ Plan Planner::plan(Pose2D start, Point2D to, std::optional<double> heading) cons
 // A way around for the disc may be much longer than one the footprint fits through (a
 // gap narrower than the disc): the lattice's way is taken when it is that much shorter.
 Plan Planner::shorter_of(Plan disc, const Pose2D& start, Point2D to, std::optional<double> heading) const {
+  if (disc.length() <= kShorterBy * distance(position(start), to)) return disc;  // no way is shorter by that much
   PoseSpace poses = pose_space(start, to);
   if (!options_.lattice || !poses.fits(start)) return disc;
   Plan tight = plan_for_footprint(poses, start, to, heading, Searches::LatticeOnly);
