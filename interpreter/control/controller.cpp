@@ -17,12 +17,40 @@ void Controller::start(const robot::SensorFrame& frame) {
   status_ = Status::Running;
   reason_.clear();
   stalled_since_.reset();
+  way_out_direction_.reset();
+  const robot::Bumpers& b = frame.bumpers;
+  bool in_contact = (b.any() || frame.stalled) && !(b.front && b.back) && !leaves(b);
+  if (!in_contact) return begin_command(frame);
+  way_out_direction_ = b.back ? 1.0 : -1.0;  // a collision with no bumper to say where: most are ahead
+  way_out_from_ = pose_of(frame);
+}
+
+void Controller::begin_command(const robot::SensorFrame& frame) {
+  stalled_since_.reset();
   if (auto why = begin(pose_of(frame), frame)) status_ = Status::Failed, reason_ = *why;
+}
+
+// Straight back (or ahead) out of the contact; the command begins once the robot is
+// clear and far enough. Still pressed after the stall timeout: stuck on both sides.
+std::optional<TickResult> Controller::way_out(const robot::SensorFrame& frame) {
+  Pose2D pose = pose_of(frame);
+  bool clear = !frame.bumpers.any() && !frame.stalled;
+  if (clear && distance(position(pose), position(way_out_from_)) >= options_.way_out) {
+    way_out_direction_.reset();
+    begin_command(frame);
+    if (status_ != Status::Running) return TickResult{{}, status_, reason_};
+    return std::nullopt;
+  }
+  if (stalled_too_long(frame))
+    return finish(failed("the robot is stuck against an obstacle at " + describe_point(position(pose)) + " and cannot back away from it"));
+  return TickResult{{*way_out_direction_ * std::min(options_.way_out_speed, limits_.max_linear), 0}, Status::Running, {}};
 }
 
 TickResult Controller::tick(const robot::SensorFrame& frame) {
   if (!started_) start(frame);
   if (status_ != Status::Running) return {{}, status_, reason_};
+  if (way_out_direction_)
+    if (std::optional<TickResult> backing = way_out(frame)) return *backing;
   Pose2D pose = pose_of(frame);
   if (stalled_too_long(frame))
     return finish(failed("the robot is stuck against an obstacle at " + describe_point(position(pose))));

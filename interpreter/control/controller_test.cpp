@@ -121,6 +121,72 @@ TEST(Stall, ARobotDrivingIntoAWallFails) {
   EXPECT_LT(run.pose.x, 1.0);
 }
 
+// A robot left against a wall (a command drove it in) can still turn: the turn backs it
+// out of the contact first, then turns it, without failing as stuck.
+TEST(WayOut, ATurnBegunAgainstAWallBacksAwayFirst) {
+  world::OccupancyGrid g = room(-10, -10, 20, 20);
+  testing::fill(g, 1.0, -2, 1.2, 2);
+  world::Simulator sim(world_with(g, {0, 0, 0}), 1);
+  MoveByController into(3.0, sim.robot(0).description().limits);
+  testing::Run stuck = drive(sim, into, 20);
+  ASSERT_EQ(stuck.status, Status::Failed);
+  TurnByController turn(90 * kDeg, sim.robot(0).description().limits);
+  bool backed = false;
+  testing::Run run = drive(sim, turn, 20, [&](const TickResult& t) { backed = backed || t.velocity.linear < 0; });
+  ASSERT_EQ(run.status, Status::Done) << run.reason;
+  EXPECT_TRUE(backed);
+  EXPECT_LT(run.pose.x, stuck.pose.x - 0.09);
+  EXPECT_NEAR(wrap_angle(run.pose.yaw - 90 * kDeg), 0, 3 * kDeg);
+}
+
+// Backing away is the way out itself: move_by(-0.3) from the wall moves 0.3 m, not more.
+TEST(WayOut, BackingAwayNeedsNoWayOut) {
+  world::OccupancyGrid g = room(-10, -10, 20, 20);
+  testing::fill(g, 1.0, -2, 1.2, 2);
+  world::Simulator sim(world_with(g, {0, 0, 0}), 1);
+  MoveByController into(3.0, sim.robot(0).description().limits);
+  testing::Run stuck = drive(sim, into, 20);
+  ASSERT_EQ(stuck.status, Status::Failed);
+  MoveByController back(-0.3, sim.robot(0).description().limits);
+  testing::Run run = drive(sim, back, 20);
+  ASSERT_EQ(run.status, Status::Done) << run.reason;
+  EXPECT_NEAR(stuck.pose.x - run.pose.x, 0.3, 0.03);
+}
+
+// Held on both sides, there is no way out: the command fails as stuck once the stall
+// timeout passes, and says so.
+TEST(WayOut, HeldOnBothSidesTheCommandFails) {
+  robot::MotionLimits limits;
+  TurnByController turn(1.0, limits);
+  robot::SensorFrame f;
+  f.bumpers.front = f.bumpers.back = true;
+  turn.start(f);
+  TickResult t;
+  for (int i = 0; i <= 12; ++i) f.time = 0.1 * i, t = turn.tick(f);
+  EXPECT_EQ(t.status, Status::Failed);
+  EXPECT_EQ(t.reason.rfind("the robot is stuck against an obstacle at (", 0), 0u) << t.reason;
+}
+
+// Pressed in front, the way out is straight back at its own speed, nothing turned.
+TEST(WayOut, PressedInFrontItBacksStraightAway) {
+  robot::MotionLimits limits;
+  TurnByController turn(1.0, limits);
+  robot::SensorFrame f;
+  f.bumpers.front = true;
+  turn.start(f);
+  TickResult t = turn.tick(f);
+  EXPECT_EQ(t.status, Status::Running);
+  EXPECT_DOUBLE_EQ(t.velocity.linear, -ControllerOptions{}.way_out_speed);
+  EXPECT_EQ(t.velocity.angular, 0);
+  f.bumpers.front = false;
+  f.odometry.x = -0.05;  // clear, but not yet far enough
+  EXPECT_LT(turn.tick(f).velocity.linear, 0);
+  f.odometry.x = -0.11;
+  t = turn.tick(f);
+  EXPECT_EQ(t.velocity.linear, 0);
+  EXPECT_GT(t.velocity.angular, 0);  // the turn itself
+}
+
 // The stall watch on hand-made frames: a bump that passes is no failure; one that lasts
 // longer than stall_timeout is.
 TEST(Stall, OnlyAStallThatLastsFails) {

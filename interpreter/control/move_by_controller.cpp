@@ -18,6 +18,12 @@ std::optional<std::string> MoveByController::begin(const Pose2D& pose, const rob
   return std::nullopt;
 }
 
+// Backing away from anything but a contact behind (or driving on from one behind) is
+// the way out itself.
+bool MoveByController::leaves(const robot::Bumpers& contact) const {
+  return distance_ < 0 ? !contact.back : contact.back && !contact.front;
+}
+
 // Progress is measured along the starting heading, so that a sideways drift is not
 // counted as distance; the heading is held by turning against any drift from it.
 TickResult MoveByController::steer(const Pose2D& pose, const robot::SensorFrame&) {

@@ -128,7 +128,8 @@ struct Corner {
 };
 
 // The A* itself, over states (point, heading) numbered point * 16 + heading, with two
-// more: the start and the goal, which lie off the lattice.
+// more: the start (one of the lattice's points, but at its own heading) and the goal
+// (off the lattice's points).
 class Search {
  public:
   Search(const PoseSpace& space, const Box& box, const WayToGoal& way, Pose2D from, Point2D to, std::optional<double> heading,

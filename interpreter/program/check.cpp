@@ -204,7 +204,8 @@ class Checker {
       case NodeKind::Block: build_nested_block(BlockView(sv.node()), s); break;
       default: return std::nullopt;
     }
-    if (ProvenanceView pv = sv.provenance()) s.provenance = build_provenance(pv, sv);
+    s.said = s.where;
+    if (ProvenanceView pv = sv.provenance()) s.provenance = build_provenance(pv, sv), s.said.end = pv.span().begin;
     return s;
   }
 

@@ -48,12 +48,14 @@ std::string Playback::Impl::place(program::SourceRange where) const {
   return source_.name() + ":" + std::to_string(lc.line) + ":" + std::to_string(lc.column);
 }
 
-// The first line of the text a range covers.
+// The first line of the text a range covers, without the blanks it ends in.
 std::string Playback::Impl::text_of(program::SourceRange where) const {
   std::string_view text = source_.text();
   if (where.end <= where.begin || where.end > text.size()) return {};
   std::string_view s = text.substr(where.begin, where.end - where.begin);
-  return std::string(s.substr(0, s.find('\n')));
+  s = s.substr(0, s.find('\n'));
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return std::string(s);
 }
 
 void Playback::Impl::emit(TraceEvent::Kind kind, program::SourceRange where, std::string text) {

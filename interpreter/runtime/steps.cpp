@@ -64,7 +64,7 @@ bool Playback::Impl::enter(const Step& step, Frame& frame) {
       context_.origin.begin(perception::best_pose(frame_));
       holding_ = &step;
       stalled_since_.reset();
-      emit(TraceEvent::Kind::Step, step.where, text_of(step.where));
+      emit(TraceEvent::Kind::Step, step.where, text_of(step.said));
       return true;
     case Step::Kind::Achieve: {
       if (step.goal.kind == program::Guard::Kind::And) return enter_place_and_heading(step, frame.bindings.get());
@@ -147,7 +147,7 @@ bool Playback::Impl::enter_command(const Step& step, const std::string& command,
   controller_ = controller_for(command, *args, step.where, facing);
   if (!controller_) return false;
   context_.origin.begin(perception::best_pose(frame_));
-  emit(TraceEvent::Kind::Step, step.where, text_of(step.where));
+  emit(TraceEvent::Kind::Step, step.where, text_of(step.said));
   controller_->start(frame_);
   return true;
 }
@@ -229,7 +229,7 @@ bool Playback::Impl::hold(const Step& step) {
     if (!frame_.stalled) return stalled_since_.reset(), true;
     if (!stalled_since_) stalled_since_ = now_;
     if (now_ - *stalled_since_ >= kStallTimeout)
-      finish(Outcome::Failed, "the robot is stuck against an obstacle while in " + text_of(step.where), step.where);
+      finish(Outcome::Failed, "the robot is stuck against an obstacle while in " + text_of(step.said), step.where);
     return outcome_ == Outcome::Running;
   }
   if (step.kind == Step::Kind::Achieve) {
@@ -281,7 +281,7 @@ bool Playback::Impl::choose(Frame& f) {
     f.next = k;
     f.chosen = true;
     f.entered = false;
-    emit(TraceEvent::Kind::Step, child.where, "or: " + text_of(child.where));
+    emit(TraceEvent::Kind::Step, child.where, "or: " + text_of(child.said));
     return true;
   }
   velocity_ = {0, 0};

@@ -81,7 +81,7 @@ std::vector<std::string> Playback::Impl::where() const {
   if (outcome_ != Outcome::Running) return out;
   for (const Frame& f : frames_) {
     std::string name = f.task ? f.task->name : "";
-    if (f.next < f.steps.size()) name += ": " + text_of(f.steps[f.next]->where);
+    if (f.next < f.steps.size()) name += ": " + text_of(f.steps[f.next]->said);
     out.push_back(std::move(name));
   }
   return out;

@@ -35,6 +35,12 @@ struct ControllerOptions {
   double braking = 0.5;        // the fraction of the acceleration limits planned for slowing to the goal
   double min_speed = 0.03;     // m/s: the least speed short of the goal, so the last centimetres are covered
   double min_turn_rate = 0.05; // rad/s: the same for turning
+  // A command that begins in contact (a bumper pressed, or the last step a collision)
+  // first backs the robot out of it: away from the contact, at `way_out_speed`, until
+  // it is clear and `way_out` metres from where it was. A move_by that leaves the
+  // contact by itself needs none.
+  double way_out = 0.10;       // metres
+  double way_out_speed = 0.1;  // m/s
 };
 
 class Controller {
@@ -60,6 +66,9 @@ class Controller {
   virtual std::optional<std::string> begin(const Pose2D& pose, const robot::SensorFrame& frame) = 0;
   // The velocity wanted now (it is clamped to the limits afterwards), or Done / Failed.
   virtual TickResult steer(const Pose2D& pose, const robot::SensorFrame& frame) = 0;
+  // Whether the command's own motion takes the robot out of this contact (no way out
+  // is needed first).
+  virtual bool leaves(const robot::Bumpers& /*contact*/) const { return false; }
 
   const robot::MotionLimits& limits() const { return limits_; }
   // The fastest speed (m/s or rad/s) from which the robot still stops within `remaining`
@@ -74,6 +83,8 @@ class Controller {
  private:
   TickResult finish(TickResult result);
   bool stalled_too_long(const robot::SensorFrame& frame);
+  void begin_command(const robot::SensorFrame& frame);
+  std::optional<TickResult> way_out(const robot::SensorFrame& frame);
   robot::Velocity clamp(robot::Velocity v) const;
 
   robot::MotionLimits limits_;
@@ -82,6 +93,10 @@ class Controller {
   Status status_ = Status::Running;
   std::string reason_;
   std::optional<double> stalled_since_;
+  // Backing out of a contact before the command begins: the direction (-1 back, +1
+  // ahead), from where; nullopt once out (or when none was needed).
+  std::optional<double> way_out_direction_;
+  Pose2D way_out_from_;
 };
 
 struct TurnOptions {
@@ -140,6 +155,7 @@ class MoveByController : public Controller {
  protected:
   std::optional<std::string> begin(const Pose2D& pose, const robot::SensorFrame& frame) override;
   TickResult steer(const Pose2D& pose, const robot::SensorFrame& frame) override;
+  bool leaves(const robot::Bumpers& contact) const override;
 
  private:
   double distance_;

@@ -77,6 +77,7 @@ struct Step {
   std::unique_ptr<Block> block;            // Block
   std::optional<Provenance> provenance;
   SourceRange where;
+  SourceRange said;  // the step without its provenance (@(...), guessed, seen { }): what a trace shows
 };
 
 struct Branch {
