@@ -96,11 +96,37 @@ class Reader {
       : world_(world), diagnostics_(diagnostics), report_(diagnostics) {}
 
   // The main file; its includes are read from `folder`.
-  void read_main(const std::string& name, std::string text, const std::string& folder) {
+  // False when the file is not a worldfile at all (said once): there is nothing to resolve.
+  bool read_main(const std::string& name, std::string text, const std::string& folder) {
     fs::path key = fs::path(name).is_absolute() || folder.empty()
                        ? fs::path(name)
                        : fs::path(folder) / fs::path(name).filename();
+    size_t before = diagnostics_.all().size();
     read(name, identity_of(key), folder, std::move(text));
+    std::optional<std::string> why = not_a_worldfile(name, before);
+    if (!why) return true;
+    diagnostics_.drop_from(before);
+    report_.error(name, WorldDiagnostic::kWholeFile, "not a Stage worldfile: " + *why);
+    return false;
+  }
+
+  // A file given as the world that is something else (a README, a task) is said to be
+  // so once, not in an error per line: it has as many errors as kNotAWorldfile in its
+  // first kFirstLines lines. (Binary data is one error already, where the lexer meets it.)
+  std::optional<std::string> not_a_worldfile(const std::string& name, size_t before) const {
+    static constexpr int kNotAWorldfile = 5, kFirstLines = 20;
+    const WorldDiagnostic* first = nullptr;
+    int errors = 0, early = 0;
+    for (size_t i = before; i < diagnostics_.all().size(); ++i) {
+      const WorldDiagnostic& d = diagnostics_.all()[i];
+      if (d.severity != WorldDiagnostic::Severity::Error || d.file != name || d.offset == WorldDiagnostic::kWholeFile) continue;
+      ++errors;
+      if (!first) first = &d;
+      if (world_.line_of(name, d.offset) <= kFirstLines) ++early;
+    }
+    if (early < kNotAWorldfile) return std::nullopt;
+    return std::to_string(errors) + " errors, the first at line " + std::to_string(world_.line_of(name, first->offset)) + ": " +
+           first->message;
   }
 
   void main_unreadable(const std::string& name, const std::string& why) {
@@ -240,8 +266,7 @@ Worldfile read_worldfile(const std::string& path, WorldDiagnostics& diagnostics)
     return world;
   }
   world.folder = found->parent_path().string();
-  reader.read_main(path, std::move(*text), world.folder);
-  reader.resolve();
+  if (reader.read_main(path, std::move(*text), world.folder)) reader.resolve();
   return world;
 }
 
@@ -251,8 +276,7 @@ Worldfile read_worldfile_text(const std::string& name, std::string text, const s
   world.path = name;
   world.folder = folder;
   Reader reader(world, diagnostics);
-  reader.read_main(name, std::move(text), folder);
-  reader.resolve();
+  if (reader.read_main(name, std::move(text), folder)) reader.resolve();
   return world;
 }
 

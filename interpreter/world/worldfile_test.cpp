@@ -94,6 +94,20 @@ std::string texts(const WfProperty* p) {
 // ---------------------------------------------------------------------------------------
 // Syntax
 
+// A file given as the world that is not one (a task, a README) is said to be so once,
+// with the first error, not in an error per line; its models are not read. (Binary data
+// is one error already: WorldfileRobustness.BinaryDataIsOneError.)
+TEST(WorldfileSyntax, AFileThatIsNotAWorldfileIsSaidToBeSoOnce) {
+  Loaded task = load("task square(side = 1.0) {\n  loop 4 {\n    forward until movedBy(side)\n"
+                     "    turn_left until turnedBy(90)\n  }\n}\n");
+  ASSERT_EQ(task.diagnostics.all().size(), 1u) << task.rendered();
+  EXPECT_EQ(task.rendered().rfind("test.world: error: not a Stage worldfile: ", 0), 0u) << task.rendered();
+  EXPECT_NE(task.rendered().find("the first at line 1: "), std::string::npos) << task.rendered();
+  EXPECT_TRUE(task.world.models.empty());
+  Loaded typo = load("resolution 0.02\nwindow( size [ 700 700 ]\n");  // a worldfile with one mistake
+  EXPECT_EQ(typo.rendered().find("not a Stage worldfile"), std::string::npos) << typo.rendered();
+}
+
 TEST(WorldfileSyntax, GlobalPropertiesOfEveryValueKind) {
   Loaded l = load(
       "resolution 0.02\n"

@@ -26,6 +26,8 @@ class WorldDiagnostics {
   void keep_text(const std::string& file, std::string text) { texts_[file] = std::move(text); }
   bool has_errors() const;
   const std::vector<WorldDiagnostic>& all() const { return list_; }
+  // Forgets the diagnostics from the n-th on (they are said in one, instead).
+  void drop_from(size_t n) { if (n < list_.size()) list_.resize(n); }
   // "file:line:col: error: message", then the line and a caret ("file: error: message"
   // for a diagnostic about a whole file).
   std::string render() const;
