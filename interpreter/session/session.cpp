@@ -30,6 +30,25 @@ std::vector<TaskText> tasks_of(const syntax::SyntaxTree& tree) {
   return out;
 }
 
+// The errors of the document that lie in the tasks just defined from `typed`, placed in
+// `typed` (where the user can see them).
+std::vector<syntax::Diagnostic> errors_in(const program::CheckResult& checked, const std::vector<TaskText>& defined,
+                                          const std::string& typed) {
+  std::vector<syntax::Diagnostic> out;
+  for (const TaskText& placed : tasks_of(*checked.program.tree)) {
+    auto given = std::find_if(defined.begin(), defined.end(), [&](const TaskText& d) { return d.name == placed.name; });
+    if (given == defined.end()) continue;
+    for (syntax::Diagnostic d : checked.diagnostics) {
+      if (d.severity != syntax::Severity::Error || d.begin < placed.span.begin || d.begin >= placed.span.end) continue;
+      uint32_t shift = given->span.begin;
+      d.begin = d.begin - placed.span.begin + shift;
+      d.end = std::min<uint32_t>(d.end - placed.span.begin + shift, static_cast<uint32_t>(typed.size()));
+      out.push_back(std::move(d));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Reply failure(std::string text) {
@@ -164,6 +183,7 @@ Reply Session::define(const std::string& typed, const TypedAt& at) {
                                       ": error: expected a task definition: task name { ... }");
   impl_->stop_playback();
   std::string& doc = impl_->text;
+  std::string before = doc;
   std::string said;
   for (const TaskText& d : defined) {
     std::string body = typed.substr(d.span.begin, d.span.end - d.span.begin);
@@ -181,10 +201,17 @@ Reply Session::define(const std::string& typed, const TypedAt& at) {
     said += (old ? "redefined " : "defined ") + d.name + "\n";
   }
   impl_->recheck();
+  std::vector<syntax::Diagnostic> in_typed = errors_in(*impl_->checked, defined, typed);
+  if (!in_typed.empty()) {  // the text given is wrong: the document stays as it was
+    doc = std::move(before);
+    impl_->recheck();
+    return failure(impl_->render_typed(in_typed, 0, typed, at) + "nothing was defined\n");
+  }
   Reply problems = check();
   if (!impl_->checked->ok()) return failure(said + problems.text);
   return {true, said};
 }
+
 
 Reply Session::edit(const std::vector<std::string>& words) {
   syntax::ParsedEdit parsed = syntax::parse_edit_command(words);

@@ -46,6 +46,24 @@ TEST(Session, ADefinitionReplacesItsTaskInPlaceAndNothingElse) {
                        "task c {\n  b   # twice the typing\n}\n");
 }
 
+// Wrong in meaning (an unknown predicate, a call of no task) is as wrong as a syntax
+// error: the document stays as it was, and the error is placed in the text given, not
+// in the file it would have gone into.
+TEST(Session, ADefinitionWrongInMeaningChangesNothingAndSaysWhereInTheTypedText) {
+  auto s = open_hall();
+  ASSERT_TRUE(s->load(write("one.task", "task a { forward until movedBy(1) }\n").string()).ok);
+  std::string before = s->text();
+  Reply r = s->define("task a {\n  turn_left until nowhere(1)\n}", {"lua", 4, 1, ""});
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.text.substr(0, r.text.find('\n')),
+            "lua:5:19: error: unknown predicate 'nowhere'; the predicates are at, orientation, movedBy, turnedBy, "
+            "objectSpotted, adjacent, near, clear, obstacle");
+  EXPECT_NE(r.text.find("nothing was defined"), std::string::npos) << r.text;
+  EXPECT_EQ(s->text(), before);
+  EXPECT_FALSE(s->define("task b { missing }", {}).ok);
+  EXPECT_EQ(s->text(), before);
+}
+
 TEST(Session, ABrokenDefinitionChangesNothingAndSaysWhereInTheTypedLine) {
   auto s = open_hall();
   ASSERT_TRUE(s->define("task a { forward until movedBy(1) }", {}).ok);
