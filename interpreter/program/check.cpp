@@ -68,6 +68,18 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string_vi
   return near.empty() ? "" : "; did you mean '" + std::string(near) + "'?";
 }
 
+// A call of no task whose name is close to a motor state or a command ('forwards',
+// 'turnleft', 'go_to') was most likely meant as that step.
+std::string like_a_step(std::string_view word) {
+  std::vector<std::string_view> motors(std::begin(syntax::kMotorStates), std::end(syntax::kMotorStates));
+  std::string_view motor = closest_word(word, motors);
+  if (!motor.empty()) return "; did you mean the motor state '" + std::string(motor) + "', as in: " + std::string(motor) + " until ...?";
+  std::vector<std::string_view> commands;
+  for (const auto& c : syntax::kCommands) commands.push_back(c.name);
+  std::string_view command = closest_word(word, commands);
+  return command.empty() ? "" : "; did you mean the command '" + std::string(command) + "'?";
+}
+
 // How a parameter is used in its task's body: the kind of the first place it stands in.
 struct ParamUse {
   ArgKind kind;
@@ -593,7 +605,9 @@ class Checker {
     if (!callee) {
       std::vector<std::string_view> names;
       for (const auto& t : program_.tasks) names.push_back(t.name);
-      error(s.where, "unknown task '" + s.name + "'" + did_you_mean(s.name, names));
+      std::string near = did_you_mean(s.name, names);
+      if (near.empty()) near = like_a_step(s.name);
+      error(s.where, "unknown task '" + s.name + "'" + near);
       return;
     }
     const auto& uses = uses_[static_cast<size_t>(callee - program_.tasks.data())];

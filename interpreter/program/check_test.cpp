@@ -140,6 +140,15 @@ TEST(Check, AMovingMotorStateWithoutAGuardIsWarnedAbout) {
             "'turn_left' has no 'until': it ends at once, and the robot does not move; say when it ends, as in: turn_left until turnedBy(90)");
 }
 
+// A call of no task named like a motor state or a command was meant as that step.
+TEST(Check, ACallOfNoTaskThatLooksLikeAStepSaysWhichStep) {
+  CheckResult r = checked("task a {\n  forwards\n  turnleft\n  goto_\n}\n");
+  ASSERT_EQ(r.diagnostics.size(), 3u);
+  EXPECT_EQ(r.diagnostics[0].message, "unknown task 'forwards'; did you mean the motor state 'forward', as in: forward until ...?");
+  EXPECT_EQ(r.diagnostics[1].message, "unknown task 'turnleft'; did you mean the motor state 'turn_left', as in: turn_left until ...?");
+  EXPECT_EQ(r.diagnostics[2].message, "unknown task 'goto_'; did you mean the command 'goto'?");
+}
+
 TEST(Check, AGuessWithoutAGuardIsAnError) {
   CheckResult motor = checked("task d {\n  forward @(1, 0, 0) guessed\n}\n");
   ASSERT_EQ(motor.diagnostics.size(), 2u);  // and the warning that a bare forward ends at once

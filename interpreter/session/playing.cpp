@@ -6,8 +6,25 @@
 #include "session/session_impl.h"
 #include "spbd/control/footprint.h"
 #include "spbd/control/planner.h"
+#include "spbd/syntax/diagnostic.h"
+#include "spbd/syntax/token.h"
 
 namespace spbd::session {
+
+namespace {
+
+// A step that a word asked to run as a task is: a motor state or a command, written out.
+std::optional<std::string> step_named(const std::string& word) {
+  if (word == "neutral") return "neutral until clear(front)";
+  if (word == "forward" || word == "backward") return word + " until movedBy(1)";
+  if (syntax::is_motor_state(word)) return word + " until turnedBy(90)";
+  if (word == "goto") return "goto(1, 2)";
+  if (word == "move_by") return "move_by(0.5)";
+  if (syntax::find_command(word)) return word + "(90)";
+  return std::nullopt;
+}
+
+}  // namespace
 
 Reply Session::begin(const std::string& task, const std::vector<std::string>& args) {
   if (impl_->demo) return failure("a demonstration is being recorded: demo stop before playing a task");
@@ -15,8 +32,15 @@ Reply Session::begin(const std::string& task, const std::vector<std::string>& ar
   if (!impl_->checked->ok()) return failure("the tasks have errors; check shows them");
   const program::Task* t = impl_->checked->program.find(task);
   if (!t) {
+    if (std::optional<std::string> step = step_named(task))
+      return failure("'" + task + "' is a " + (syntax::is_motor_state(task) ? "motor state" : "command") +
+                     ", not a task; a task runs it, as in: task go { " + *step + " }");
     std::string names;
     for (const std::string& n : task_names()) names += (names.empty() ? "" : ", ") + n;
+    std::vector<std::string> known = task_names();
+    std::vector<std::string_view> candidates(known.begin(), known.end());
+    std::string_view near = syntax::closest_word(task, candidates);
+    if (!near.empty()) return failure("there is no task named '" + task + "'; did you mean '" + std::string(near) + "'?");
     return failure("there is no task named '" + task + "'" + (names.empty() ? "" : " (tasks: " + names + ")"));
   }
   std::map<std::string, program::Value> bound;
