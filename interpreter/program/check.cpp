@@ -68,6 +68,12 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string_vi
   return near.empty() ? "" : "; did you mean '" + std::string(near) + "'?";
 }
 
+// "a distance", "an angle".
+std::string a_kind(ArgKind kind) {
+  std::string name(arg_kind_name(kind));
+  return (name.starts_with('a') ? "an " : "a ") + name;
+}
+
 // A call of no task whose name is close to a motor state or a command ('forwards',
 // 'turnleft', 'go_to') was most likely meant as that step.
 std::string like_a_step(std::string_view word) {
@@ -555,9 +561,7 @@ class Checker {
       error(v.where, "'" + v.text + "' is not an object: give its name, or its fiducial id (a whole number), for " + what);
       return false;
     }
-    std::string kind_name(arg_kind_name(kind));
-    error(v.where, "'" + v.text + (kind_name.starts_with('a') ? "' is not an " : "' is not a ") + kind_name + "; " + what + " is one of " +
-                       symbol_list(kind));
+    error(v.where, "'" + v.text + "' is not " + a_kind(kind) + "; " + what + " is one of " + symbol_list(kind));
     return false;
   }
 
@@ -571,14 +575,11 @@ class Checker {
       for (const auto& p : task_->params) params.push_back(p.name);
       std::string not_a = params_allowed_ ? "' is not a number or a parameter of task '" + task_->name + "'; "
                                           : "' is not a number; ";
-      std::string kind_name(arg_kind_name(kind));
-      error(v.where, "'" + v.text + not_a + what + (kind_name.starts_with('a') ? " is an " : " is a ") + kind_name +
-                         (params_allowed_ ? did_you_mean(v.text, params) : ""));
+      error(v.where, "'" + v.text + not_a + what + " is " + a_kind(kind) + (params_allowed_ ? did_you_mean(v.text, params) : ""));
       return false;
     }
-    std::string kind_name(arg_kind_name(kind));
-    error(v.where, "'" + v.text + (kind_name.starts_with('a') ? "' is not an " : "' is not a ") + kind_name + "; " + what + " is one of " +
-                       symbol_list(kind) + did_you_mean(v.text, symbols));
+    error(v.where, "'" + v.text + "' is not " + a_kind(kind) + "; " + what + " is one of " + symbol_list(kind) +
+                       did_you_mean(v.text, symbols));
     return false;
   }
 
@@ -689,8 +690,9 @@ namespace {
 // Of the checks of meaning on text that does not parse, those about tasks the parser
 // found nothing wrong in: in a broken task they would only repeat the parser's
 // complaints in other words, but one syntax error must not hide an unknown predicate in
-// another task. A task that the parser complained about is broken, and so is one whose
-// name a clean task calls that is broken (what the call says of it may be wrong).
+// another task. Messages about a broken task ("task 'NAME' ...", from a call of it in a
+// clean one) are left out too, since the parser may have lost part of it; after a
+// complaint between tasks, where a whole task may be lost, every such message is.
 std::vector<Diagnostic> meaning_of_clean_tasks(const ParseResult& parsed, const Catalog& catalog) {
   std::vector<Span> broken;
   std::vector<std::string> broken_names;
