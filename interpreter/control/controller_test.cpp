@@ -121,14 +121,22 @@ TEST(Stall, ARobotDrivingIntoAWallFails) {
   EXPECT_LT(run.pose.x, 1.0);
 }
 
+// A wall 1 m ahead of a Pioneer at the origin, and a move_by that drives it in.
+world::Simulator pioneer_before_a_wall() {
+  world::OccupancyGrid g = room(-10, -10, 20, 20);
+  testing::fill(g, 1.0, -2, 1.2, 2);
+  return world::Simulator(world_with(g, {0, 0, 0}), 1);
+}
+testing::Run drive_into_the_wall(world::Simulator& sim) {
+  MoveByController into(3.0, sim.robot(0).description().limits);
+  return drive(sim, into, 20);
+}
+
 // A robot left against a wall (a command drove it in) can still turn: the turn backs it
 // out of the contact first, then turns it, without failing as stuck.
 TEST(WayOut, ATurnBegunAgainstAWallBacksAwayFirst) {
-  world::OccupancyGrid g = room(-10, -10, 20, 20);
-  testing::fill(g, 1.0, -2, 1.2, 2);
-  world::Simulator sim(world_with(g, {0, 0, 0}), 1);
-  MoveByController into(3.0, sim.robot(0).description().limits);
-  testing::Run stuck = drive(sim, into, 20);
+  world::Simulator sim = pioneer_before_a_wall();
+  testing::Run stuck = drive_into_the_wall(sim);
   ASSERT_EQ(stuck.status, Status::Failed);
   TurnByController turn(90 * kDeg, sim.robot(0).description().limits);
   bool backed = false;
@@ -141,11 +149,8 @@ TEST(WayOut, ATurnBegunAgainstAWallBacksAwayFirst) {
 
 // Backing away is the way out itself: move_by(-0.3) from the wall moves 0.3 m, not more.
 TEST(WayOut, BackingAwayNeedsNoWayOut) {
-  world::OccupancyGrid g = room(-10, -10, 20, 20);
-  testing::fill(g, 1.0, -2, 1.2, 2);
-  world::Simulator sim(world_with(g, {0, 0, 0}), 1);
-  MoveByController into(3.0, sim.robot(0).description().limits);
-  testing::Run stuck = drive(sim, into, 20);
+  world::Simulator sim = pioneer_before_a_wall();
+  testing::Run stuck = drive_into_the_wall(sim);
   ASSERT_EQ(stuck.status, Status::Failed);
   MoveByController back(-0.3, sim.robot(0).description().limits);
   testing::Run run = drive(sim, back, 20);
