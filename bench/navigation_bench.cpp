@@ -5,7 +5,11 @@
 // searches alone (no lattice), and by the disc alone (the planner before the footprint).
 // Only pairs that the exhaustive lattice search (control/lattice_search.h) can join count. Two bands of goal: 0.22-0.40 m from the nearest obstacle, and farther.
 //
-//   spbd_bench_navigation [--pairs N] [--world uoa|hospital|all] [--seed S]
+//   spbd_bench_navigation [--pairs N] [--world uoa|hospital|all] [--seed S] [--verbose]
+//                         [--corpus PREFIX] [--plan-only [--repeat N]]
+//
+// --corpus keeps each world's corpus in PREFIX.WORLD.PAIRS.SEED and reads it from there
+// the next time; --plan-only plans without following (each query N times), for profiling.
 //
 // Prints, per world, band and planner: reached (followed to within 0.10 m, no
 // collision), collisions, planning time p50 and p99, and the path's length against the
@@ -87,9 +91,9 @@ std::vector<Query> corpus(const control::ClearanceMap& map, const control::PoseS
   return out;
 }
 
-// Plans the query, then follows the plan on the simulator for at most 120 s, or four
-// times as long as the plan takes at top speed.
-Outcome run(const world::World& world, const control::Planner& planner, const Query& q) {
+// Plans the query, then (when asked) follows the plan on the simulator for at most 120 s,
+// or four times as long as the plan takes at top speed.
+Outcome run(const world::World& world, const control::Planner& planner, const Query& q, bool follow) {
   Outcome o;
   auto t0 = std::chrono::steady_clock::now();
   control::Plan plan = planner.plan(q.start, q.goal);
@@ -98,6 +102,7 @@ Outcome run(const world::World& world, const control::Planner& planner, const Qu
   o.reason = plan.reason;
   if (!o.planned) return o;
   o.ratio = plan.length() / q.shortest;
+  if (!follow) return o;
   world::World w = world;
   w.robots.resize(1);  // alone, with nothing moving: the corpus measures planning and following
   std::erase_if(w.objects, [](const world::WorldObject& object) { return object.motion.has_value(); });
@@ -112,6 +117,30 @@ Outcome run(const world::World& world, const control::Planner& planner, const Qu
   o.reached = followed.status == control::Status::Done && !o.collided;
   if (followed.status == control::Status::Failed) o.reason = followed.reason;
   return o;
+}
+
+// The corpus from `path` when it is there (written by an earlier run with the same world,
+// pairs and seed: the exhaustive search takes minutes), else drawn and written there.
+std::vector<Query> cached_corpus(const std::string& path, const control::ClearanceMap& map, const control::PoseSpace& space,
+                                 int pairs, unsigned seed) {
+  std::vector<Query> out;
+  if (FILE* f = path.empty() ? nullptr : std::fopen(path.c_str(), "r")) {
+    Query q;
+    int tight = 0;
+    while (std::fscanf(f, "%lf %lf %lf %lf %lf %lf %d", &q.start.x, &q.start.y, &q.start.yaw, &q.goal.x, &q.goal.y, &q.shortest,
+                       &tight) == 7)
+      q.tight = tight != 0, out.push_back(q);
+    std::fclose(f);
+    return out;
+  }
+  out = corpus(map, space, pairs, seed);
+  if (FILE* f = path.empty() ? nullptr : std::fopen(path.c_str(), "w")) {
+    for (const Query& q : out)
+      std::fprintf(f, "%.17g %.17g %.17g %.17g %.17g %.17g %d\n", q.start.x, q.start.y, q.start.yaw, q.goal.x, q.goal.y, q.shortest,
+                   q.tight ? 1 : 0);
+    std::fclose(f);
+  }
+  return out;
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -135,16 +164,19 @@ void report(const char* world, const char* band, const char* planner, const std:
 }  // namespace
 
 int main(int argc, char** argv) {
-  int pairs = 100;
+  int pairs = 100, repeat = 1;
   unsigned seed = 7;
-  std::string which = "all";
-  bool verbose = false;
+  std::string which = "all", cache;
+  bool verbose = false, plan_only = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc) pairs = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--world") && i + 1 < argc) which = argv[++i];
     else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
-    else return std::fprintf(stderr, "usage: %s [--pairs N] [--world uoa|hospital|all] [--seed S] [--verbose]\n", argv[0]), 2;
+    else if (!std::strcmp(argv[i], "--corpus") && i + 1 < argc) cache = argv[++i];
+    else if (!std::strcmp(argv[i], "--plan-only")) plan_only = true;
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    else return std::fprintf(stderr, "usage: %s [--pairs N] [--world uoa|hospital|all] [--seed S] [--verbose] [--corpus PREFIX] [--plan-only [--repeat N]]\n", argv[0]), 2;
   }
   std::printf("| world | goals | planner | reached | collisions | plan p50 ms | plan p99 ms | length p50 | length max |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
@@ -155,22 +187,28 @@ int main(int argc, char** argv) {
     control::Footprint footprint = control::Footprint::of(w.robots.at(0).description);
     control::ClearanceMap clearance(map);
     control::PoseSpace space(clearance, footprint, control::PlannerOptions{}.footprint_margin);
-    std::vector<Query> queries = corpus(clearance, space, pairs, seed);
+    std::string cached = cache.empty() ? "" : cache + "." + name + "." + std::to_string(pairs) + "." + std::to_string(seed);
+    std::vector<Query> queries = cached_corpus(cached, clearance, space, pairs, seed);
     control::Planner with_footprint(map, footprint), ompl_alone(map, footprint, {.lattice = false}),
         disc_alone(map, footprint, {.footprint = false});
     for (int band = 0; band < 2; ++band) {
       std::vector<Outcome> now, ompl, before;
       for (const Query& q : queries) {
         if (q.tight != (band == 0)) continue;
-        now.push_back(run(w, with_footprint, q));
-        ompl.push_back(run(w, ompl_alone, q));
-        before.push_back(run(w, disc_alone, q));
+        now.push_back(run(w, with_footprint, q, !plan_only));
+        if (plan_only) {
+          for (int again = 1; again < repeat; ++again) now.push_back(run(w, with_footprint, q, false));
+          continue;
+        }
+        ompl.push_back(run(w, ompl_alone, q, true));
+        before.push_back(run(w, disc_alone, q, true));
         if (verbose && !now.back().reached)
           std::fprintf(stderr, "%s: (%.2f, %.2f, %.0f) -> (%.2f, %.2f): %s%s\n", name, q.start.x, q.start.y, q.start.yaw * 180 / M_PI,
                        q.goal.x, q.goal.y, now.back().reason.c_str(), now.back().collided ? " (collided)" : "");
       }
       const char* label = band == 0 ? "0.22-0.40 m" : "over 0.40 m";
       report(name, label, "footprint", now);
+      if (plan_only) continue;
       report(name, label, "footprint, OMPL alone", ompl);
       report(name, label, "disc alone", before);
     }

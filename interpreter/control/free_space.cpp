@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <numbers>
 
@@ -102,8 +101,9 @@ void FreeSpace::allow_near(Point2D p) {
 
 void FreeSpace::allow_near(Point2D p, double threshold, double within) { eased_.push_back({p, threshold, within}); }
 
-bool FreeSpace::free_cell(int cx, int cy) const {
-  if (!map_.grid().in_bounds(cx, cy)) return false;
+bool FreeSpace::free_cell(int cx, int cy) const { return map_.grid().in_bounds(cx, cy) && free_on_grid(cx, cy); }
+
+bool FreeSpace::free_on_grid(int cx, int cy) const {
   double c = map_.cell_clearance(cx, cy);
   if (c >= inflation_) return true;
   if (c <= 0) return false;
@@ -140,33 +140,51 @@ double FreeSpace::free_fraction(Point2D a, Point2D b) const {
   return free_cell(ex, ey) ? 1 : std::clamp((entered + 1) / 2, 0.0, 1.0);
 }
 
-// Breadth-first over the free cells from a's cell until b's is reached, then back along
-// the cells each was reached from.
+// Best first over the free cells from a's cell until b's is reached, then back along the
+// cells each was reached from. A cell's estimate is its steps so far and at least those
+// left (the larger of the rows and the columns to b), a whole number that no step lowers:
+// so the cells wait in buckets, one per estimate, the latest first, and the search runs
+// straight at b until something is in the way. Each cell is taken once, when first seen.
 std::vector<Point2D> FreeSpace::chain(Point2D a, Point2D b) const {
   const world::OccupancyGrid& g = map_.grid();
   int ax = g.cell_x(a.x), ay = g.cell_y(a.y), bx = g.cell_x(b.x), by = g.cell_y(b.y);
   if (!free_cell(ax, ay) || !free_cell(bx, by)) return {};
-  auto index = [&](int x, int y) { return static_cast<int32_t>(y * g.width() + x); };
-  std::vector<int32_t> from(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), -1);
-  std::deque<std::pair<int, int>> frontier{{ax, ay}};
-  from[static_cast<size_t>(index(ax, ay))] = index(ax, ay);
-  while (!frontier.empty()) {
-    auto [x, y] = frontier.front();
-    frontier.pop_front();
-    if (x == bx && y == by) break;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        int nx = x + dx, ny = y + dy;
-        if (!g.in_bounds(nx, ny) || from[static_cast<size_t>(index(nx, ny))] >= 0 || !free_cell(nx, ny)) continue;
-        from[static_cast<size_t>(index(nx, ny))] = index(x, y);
-        frontier.emplace_back(nx, ny);
-      }
+  const int w = g.width(), h = g.height();
+  const int32_t start = ay * w + ax, goal = by * w + bx;
+  auto left = [&](int x, int y) { return std::max(std::abs(x - bx), std::abs(y - by)); };
+  struct Seen {
+    int x, y, steps;
+  };
+  std::vector<int32_t> from(static_cast<size_t>(w) * static_cast<size_t>(h), -1);
+  std::vector<std::vector<Seen>> buckets(1);
+  const int lowest = left(ax, ay);
+  buckets[0].push_back({ax, ay, 0});
+  from[static_cast<size_t>(start)] = start;
+  for (size_t now = 0; now < buckets.size(); ++now) {
+    while (!buckets[now].empty()) {
+      Seen c = buckets[now].back();
+      buckets[now].pop_back();
+      int32_t i = c.y * w + c.x;
+      if (i == goal) break;
+      bool inside = c.x > 0 && c.y > 0 && c.x + 1 < w && c.y + 1 < h;  // all eight neighbours on the grid
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          int nx = c.x + dx, ny = c.y + dy;
+          int32_t j = i + dy * w + dx;
+          if ((!inside && !g.in_bounds(nx, ny)) || from[static_cast<size_t>(j)] >= 0 || !free_on_grid(nx, ny)) continue;
+          from[static_cast<size_t>(j)] = i;
+          size_t bucket = static_cast<size_t>(c.steps + 1 + left(nx, ny) - lowest);
+          if (bucket >= buckets.size()) buckets.resize(bucket + 1);
+          buckets[bucket].push_back({nx, ny, c.steps + 1});
+        }
+    }
+    if (from[static_cast<size_t>(goal)] >= 0) break;
   }
-  if (from[static_cast<size_t>(index(bx, by))] < 0) return {};
+  if (from[static_cast<size_t>(goal)] < 0) return {};
   std::vector<Point2D> cells;
-  for (int32_t i = index(bx, by);; i = from[static_cast<size_t>(i)]) {
-    cells.push_back(map_.cell_centre(i % g.width(), i / g.width()));
-    if (i == index(ax, ay)) break;
+  for (int32_t i = goal;; i = from[static_cast<size_t>(i)]) {
+    cells.push_back(map_.cell_centre(i % w, i / w));
+    if (i == start) break;
   }
   std::reverse(cells.begin(), cells.end());
   return cells;

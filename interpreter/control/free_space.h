@@ -66,14 +66,16 @@ class FreeSpace {
   // of a and b. Every segment the checks above accept runs along such a chain, so false
   // means that no search can succeed.
   bool connected(Point2D a, Point2D b) const { return !chain(a, b).empty(); }
-  // That chain (the centres of its cells, from a's to b's), one of the fewest cells;
-  // empty when there is none.
+  // That chain (the centres of its cells, from a's to b's), found best first (straight
+  // at b where nothing is in the way), so short but not always the shortest; empty when
+  // there is none.
   std::vector<Point2D> chain(Point2D a, Point2D b) const;
 
   const ClearanceMap& map() const { return map_; }
   double inflation() const { return inflation_; }
 
  private:
+  bool free_on_grid(int cx, int cy) const;  // free_cell for a cell known to be on the grid
   struct Eased {
     Point2D centre;
     double threshold;  // the clearance a cell needs near this endpoint

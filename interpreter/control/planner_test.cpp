@@ -258,6 +258,61 @@ TEST(FreeSpace, ASegmentMayNotCutTheCornerOfABlockedCell) {
   EXPECT_EQ(space.free_fraction({1.5, 1.5}, {3.5, 3.5}), 0);  // starts in the blocked cell
 }
 
+// The fewest cells of any chain from a's cell to b's: a plain breadth-first search.
+size_t fewest_cells(const FreeSpace& space, const world::OccupancyGrid& g, Point2D a, Point2D b) {
+  std::vector<int> steps(static_cast<size_t>(g.width() * g.height()), -1);
+  std::vector<std::pair<int, int>> queue{{g.cell_x(a.x), g.cell_y(a.y)}};
+  steps[static_cast<size_t>(queue[0].second * g.width() + queue[0].first)] = 1;
+  for (size_t n = 0; n < queue.size(); ++n) {
+    auto [x, y] = queue[n];
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        int nx = x + dx, ny = y + dy;
+        if (!space.free_cell(nx, ny) || steps[static_cast<size_t>(ny * g.width() + nx)] >= 0) continue;
+        steps[static_cast<size_t>(ny * g.width() + nx)] = steps[static_cast<size_t>(y * g.width() + x)] + 1;
+        queue.push_back({nx, ny});
+      }
+  }
+  return static_cast<size_t>(steps[static_cast<size_t>(g.cell_y(b.y) * g.width() + g.cell_x(b.x))]);
+}
+
+// The chain the flood fill finds (best first) joins the two cells through free cells that
+// touch by an edge or a corner, is about as short as the fewest, and runs along the
+// grid's edge as well as anywhere.
+TEST(FreeSpace, TheChainIsOfTouchingFreeCellsFromEndToEndAndShort) {
+  world::OccupancyGrid g = room(-5, -5, 10, 10);
+  for (int i = 0; i < 5; ++i) {
+    double y = -3.3 + 1.65 * i;
+    if (i % 2 == 0) fill(g, -5, y - 0.05, 3.8, y + 0.05);
+    else fill(g, -3.8, y - 0.05, 5, y + 0.05);
+  }
+  ClearanceMap map(g);
+  FreeSpace space(map, kPioneer);
+  Point2D a{-4, -4.3}, b{4, 4.3};
+  std::vector<Point2D> cells = space.chain(a, b);
+  ASSERT_FALSE(cells.empty());
+  EXPECT_EQ(g.cell_x(cells.front().x), g.cell_x(a.x));
+  EXPECT_EQ(g.cell_y(cells.front().y), g.cell_y(a.y));
+  EXPECT_EQ(g.cell_x(cells.back().x), g.cell_x(b.x));
+  EXPECT_EQ(g.cell_y(cells.back().y), g.cell_y(b.y));
+  for (size_t i = 0; i < cells.size(); ++i) {
+    EXPECT_TRUE(space.free(cells[i])) << i;
+    if (i == 0) continue;
+    EXPECT_LE(std::abs(g.cell_x(cells[i].x) - g.cell_x(cells[i - 1].x)), 1) << i;
+    EXPECT_LE(std::abs(g.cell_y(cells[i].y) - g.cell_y(cells[i - 1].y)), 1) << i;
+  }
+  size_t fewest = fewest_cells(space, g, a, b);
+  EXPECT_GE(cells.size(), fewest);
+  EXPECT_LE(static_cast<double>(cells.size()), 1.1 * static_cast<double>(fewest));
+
+  world::OccupancyGrid open(10, 10, 1.0, 0, 0);  // nothing occupied: the edge cells are free too
+  ClearanceMap open_map(open);
+  FreeSpace edge(open_map, 0.5);
+  EXPECT_EQ(edge.chain({0.5, 0.5}, {9.5, 0.5}).size(), 10u);
+  EXPECT_EQ(edge.chain({9.5, 9.5}, {0.5, 0.5}).size(), 10u);
+  EXPECT_TRUE(edge.chain({0.5, 0.5}, {10.5, 0.5}).empty());  // off the grid
+}
+
 TEST(ClearanceMap, AnEmptyGridIsClearEverywhereOnItAndNowhereOff) {
   ClearanceMap map(world::OccupancyGrid(10, 10, 0.1, 0, 0));
   EXPECT_TRUE(std::isinf(map.clearance({0.5, 0.5})));

@@ -73,51 +73,60 @@ class Box {
 // clear (nearly a lower bound of the robot's way): Dijkstra from the lattice points about
 // the goal, to the eight neighbours of each (a knight's move of the lattice costs 8 %
 // more so, which the weighted search does not mind), until it has gone a little past the
-// start. Points it did not reach are taken to be `limit` away.
+// start. Points it did not reach are taken to be `limit` away. Lengths are counted in
+// whole units, 70 to a spacing and 99 to a diagonal (within 0.005 % of its length), so
+// the points wait in a ring of buckets, one per length (Dial's), not in a heap.
 class WayToGoal {
  public:
-  WayToGoal(const Box& box, const PoseSpace& space, Point2D to, Point2D from) : way_(box.points(), kFar) {
+  WayToGoal(const Box& box, const PoseSpace& space, Point2D to, Point2D from)
+      : unit_(box.spacing() / kStraight), way_(box.points(), kFar) {
     const ClearanceMap& map = space.map();
-    float understated = static_cast<float>(map.grid().resolution() * std::numbers::sqrt2);
-    float inscribed = static_cast<float>(space.footprint().inscribed());
-    auto might_fit = [&](uint32_t i) { return static_cast<float>(map.clearance(box.point(i))) + understated >= inscribed; };
-    using Entry = std::pair<float, uint32_t>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+    double understated = map.grid().resolution() * std::numbers::sqrt2;
+    double inscribed = space.footprint().inscribed();
+    auto might_fit = [&](uint32_t i) { return map.clearance(box.point(i)) + understated >= inscribed; };
+    std::vector<uint32_t> ring[kRing];
+    size_t waiting = 0;
+    auto wait = [&](uint32_t i, uint32_t way) { way_[i] = way, ring[way % kRing].push_back(i), ++waiting; };
     for (uint32_t i : box.near(to, kCandidates * box.spacing()))
-      if (might_fit(i)) way_[i] = static_cast<float>(distance(box.point(i), to)), open.push({way_[i], i});
+      if (might_fit(i)) wait(i, static_cast<uint32_t>(std::lround(distance(box.point(i), to) / unit_)));
     std::vector<uint32_t> start_points = box.near(from, kCandidates * box.spacing());
-    const float step[2] = {static_cast<float>(box.spacing()), static_cast<float>(box.spacing() * std::numbers::sqrt2)};
-    while (!open.empty()) {
-      auto [d, i] = open.top();
-      open.pop();
-      if (d > way_[i]) continue;
-      if (d > limit_) break;
-      if (limit_ == kFar && std::find(start_points.begin(), start_points.end(), i) != start_points.end())
-        limit_ = d + kBeyond;
-      for (int k = 0; k < 8; ++k) {
-        int x = box.x_of(i) + kNeighbourX[k], y = box.y_of(i) + kNeighbourY[k];
-        if (!box.holds(x, y)) continue;
-        uint32_t j = box.point_index(x, y);
-        float next = d + step[k % 2];
-        if (next >= way_[j]) continue;
-        if (way_[j] == kFar && !might_fit(j)) {
-          way_[j] = kBlocked;  // looked at once
-          continue;
+    const uint32_t step[2] = {kStraight, kDiagonal};
+    for (uint32_t d = 0; waiting > 0 && d <= limit_; ++d) {
+      std::vector<uint32_t>& now = ring[d % kRing];
+      for (uint32_t i : now) {  // every step is longer than 0: nothing joins this bucket meanwhile
+        --waiting;
+        if (way_[i] != d) continue;  // reached more cheaply since
+        if (limit_ == kFar && std::find(start_points.begin(), start_points.end(), i) != start_points.end())
+          limit_ = d + static_cast<uint32_t>(kBeyond / unit_);
+        for (int k = 0; k < 8; ++k) {
+          int x = box.x_of(i) + kNeighbourX[k], y = box.y_of(i) + kNeighbourY[k];
+          if (!box.holds(x, y)) continue;
+          uint32_t j = box.point_index(x, y);
+          uint32_t next = d + step[k % 2];
+          if (next >= way_[j]) continue;
+          if (way_[j] == kFar && !might_fit(j)) {
+            way_[j] = kBlocked;  // looked at once
+            continue;
+          }
+          if (way_[j] != kBlocked) wait(j, next);
         }
-        if (way_[j] != kBlocked) way_[j] = next, open.push({next, j});
       }
+      now.clear();
     }
   }
-  double operator()(uint32_t point) const { return way_[point] >= kBlocked ? limit_ : std::min<double>(way_[point], limit_); }
+  double operator()(uint32_t point) const { return unit_ * (way_[point] >= kBlocked ? limit_ : std::min(way_[point], limit_)); }
   bool reached_start() const { return limit_ != kFar; }
 
  private:
-  static constexpr float kFar = std::numeric_limits<float>::infinity();
-  static constexpr float kBlocked = std::numeric_limits<float>::max();  // no place for the point
-  static constexpr float kBeyond = 2.0f;  // metres past the start's way: the detours the footprint may need
+  static constexpr uint32_t kStraight = 70, kDiagonal = 99;
+  static constexpr size_t kRing = 256;  // more lengths than lie between the nearest waiting and the farthest
+  static constexpr uint32_t kFar = std::numeric_limits<uint32_t>::max();
+  static constexpr uint32_t kBlocked = kFar - 1;  // no place for the point
+  static constexpr double kBeyond = 2.0;  // metres past the start's way: the detours the footprint may need
   static constexpr int kNeighbourX[8] = {1, 1, 0, -1, -1, -1, 0, 1}, kNeighbourY[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-  std::vector<float> way_;
-  float limit_ = kFar;
+  double unit_;  // metres
+  std::vector<uint32_t> way_;
+  uint32_t limit_ = kFar;
 };
 
 // One corner of a path: where the robot turns, and the heading it turns by when turning
