@@ -162,6 +162,24 @@ std::optional<std::string> LiveDriver::insert(size_t before, robot::Point2D poin
   return std::nullopt;
 }
 
+std::optional<std::string> LiveDriver::hold(const std::string& state, double seconds) {
+  State& s = *state_;
+  if (!motor_state_named(state)) return "'" + state + "' is not a motor state (forward, backward, turn_left, turn_right, neutral)";
+  if (auto bad = bad_command(state, {seconds})) return bad;
+  if (s.current && s.current->name == state && s.queue.empty()) {
+    s.hold_end = std::max(s.hold_end, s.now + seconds);
+    return std::nullopt;
+  }
+  if (!s.queue.empty() && s.queue.back().name == state) return std::nullopt;  // held on: it starts after the pause
+  return give(state, {seconds});
+}
+
+void LiveDriver::release() {
+  State& s = *state_;
+  std::erase_if(s.queue, [](const Order& o) { return motor_state_named(o.name).has_value(); });
+  if (s.current && motor_state_named(s.current->name)) s.hold_end = std::min(s.hold_end, s.now);
+}
+
 void LiveDriver::cancel() {
   State& s = *state_;
   if (!s.current && s.queue.empty()) return;

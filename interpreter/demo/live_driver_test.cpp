@@ -192,6 +192,39 @@ TEST(LiveDriver, CancellingDropsWhatWasQueuedAndStopsTheRobot) {
   EXPECT_EQ(states(r), "neutral->forward forward->neutral ");
 }
 
+// A drive button held: each "held" while the state is under way extends it (one command,
+// one run, however many times it is said); let go, the robot stops at once; fallen silent,
+// it stops by itself when the last hold runs out.
+TEST(LiveDriver, AHeldButtonKeepsItsMotorStateGoingAndLettingGoEndsIt) {
+  Live live;
+  ASSERT_FALSE(live.driver.hold("forward", 0.5));
+  for (int i = 0; i < 30; ++i) {  // 3 s, "held" every 0.3 s
+    if (i % 3 == 0) {
+      ASSERT_FALSE(live.driver.hold("forward", 0.5));
+    }
+    live.recorder.tick();
+  }
+  EXPECT_GT(live.robot.velocity().linear, 0);
+  live.driver.release();
+  live.recorder.tick();
+  EXPECT_EQ(live.robot.velocity().linear, 0);
+  double x = live.robot.pose().x;
+  live.until_idle();
+  EXPECT_NEAR(live.robot.pose().x, x, 1e-9) << "let go: no further";
+
+  ASSERT_FALSE(live.driver.hold("turn_left", 0.5));  // held once, then silent
+  int ticks = live.until_idle();
+  EXPECT_LE(ticks, 5 + 1 + 5 + 1) << "0.5 s turning, 0.5 s standing still";
+  const Recording& r = live.recorder.finish();
+  EXPECT_EQ(states(r), "neutral->forward forward->neutral neutral->turn_left turn_left->neutral ");
+  ASSERT_EQ(r.commands.size(), 2u);
+  EXPECT_EQ(r.commands[0].name, "forward");
+  std::string text = compile(r, "push", "push.json");
+  EXPECT_NE(text.find("  forward until movedBy("), std::string::npos) << text;
+  EXPECT_NE(live.driver.hold("sideways", 1), std::nullopt);
+  EXPECT_NE(live.driver.hold("forward", 0), std::nullopt);
+}
+
 TEST(LiveDriver, AGotoThatFindsNoWayFailsOnceAndTheRecordingGoesOn) {
   Live live;
   ASSERT_FALSE(live.driver.give("goto", {30, 0}));  // outside the room

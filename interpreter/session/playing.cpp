@@ -1,6 +1,7 @@
 // The session's playback: beginning a task or a drive command, advancing it tick by
 // tick (to the end, a number of ticks or seconds, or the next transition), pausing
 // when the user cancels, stopping. The robot is stopped whenever playback pauses or ends.
+#include <algorithm>
 #include <cmath>
 
 #include "session/session_impl.h"
@@ -65,9 +66,73 @@ Reply Session::drive(const std::string& command, const std::vector<double>& valu
   return impl_->begin_program(checked, "drive", {}, "");
 }
 
+Reply Session::hold(const std::string& state, double seconds) {
+  Impl& s = *impl_;
+  std::optional<program::MotorState> motor = demo::motor_state_named(state);
+  if (!motor || *motor == program::MotorState::Neutral)
+    return failure("hold takes a motor state that moves (forward, backward, turn_left, turn_right), not '" + state + "'");
+  if (!std::isfinite(seconds) || seconds <= 0) return failure("hold takes the seconds to hold it, more than 0");
+  if (s.demo) {
+    if (auto why = s.demo->driver->hold(state, seconds)) return failure(*why);
+    return {true, ""};
+  }
+  double now = time();
+  if (s.held && s.held->state == state) {
+    s.held->until = std::max(s.held->until, now + seconds);
+    return {true, ""};
+  }
+  std::string ended = s.stop_playback().text;
+  s.held = Impl::Held{state, now + seconds};
+  s.context.origin.begin(perception::best_pose(s.robot().sense()));
+  return {true, ended};
+}
+
+Reply Session::release() {
+  Impl& s = *impl_;
+  if (s.demo) return s.demo->driver->release(), Reply{true, ""};
+  if (!s.held) return {true, "nothing is held\n"};
+  return s.let_go();
+}
+
+// The held motor state at the robot's speeds, tick by tick, until it is let go or no
+// longer said to be held, or as `how` says.
+Reply Session::Impl::advance_held(const Advance& how, const std::function<bool()>& cancelled) {
+  double start = backend->time();
+  robot::MotorSpeeds speeds = robot().description().motor_speeds.value_or(robot::MotorSpeeds{});
+  robot::Velocity velocity = demo::velocity_of(*demo::motor_state_named(held->state), speeds);
+  for (long ticks = 1;; ++ticks) {
+    robot::SensorFrame sensed = robot().sense();
+    if (!sensed.fault.empty()) return let_go(), failure(sensed.fault);
+    if (backend->time() >= held->until - 1e-9) return let_go();
+    robot().act(velocity);
+    robot().wait(runtime::PlaybackOptions{}.tick);  // the ticks of a playback
+    robot::Pose2D p = backend->pose();
+    trail.push_back({p.x, p.y});
+    double now = backend->time();
+    bool done = how.until == Advance::Until::End ? false
+                : how.until == Advance::Until::Ticks ? ticks >= std::lround(how.amount)
+                : how.until == Advance::Until::Seconds ? now >= start + how.amount - 1e-9
+                                                       : false;
+    bool interrupted = cancelled && cancelled();
+    if (interrupted) return let_go();
+    if (done) return {true, "at " + number_text(now) + " s, " + runtime::pose_text(p) + ": " + held->state + " held\n"};
+  }
+}
+
+// The button let go: the robot stops where it is.
+Reply Session::Impl::let_go() {
+  std::string state = held->state;
+  held.reset();
+  robot().stop();
+  robot::Pose2D p = perception::best_pose(robot().sense());
+  context.origin.begin(p);
+  return {true, "let go of " + state + " at " + number_text(backend->time()) + " s, " + runtime::pose_text(p) + "\n"};
+}
+
 Reply Session::Impl::begin_program(std::shared_ptr<const program::CheckResult> program, const std::string& task,
                                    const std::map<std::string, program::Value>& args, const std::string& file_name) {
   playback.reset();  // stops the robot if something ran
+  if (held) let_go();
   playing = std::move(program);
   runtime::PlaybackOptions o;
   o.max_time = options.max_time;
@@ -96,6 +161,7 @@ Reply Session::Impl::begin_program(std::shared_ptr<const program::CheckResult> p
 
 Reply Session::advance(const Advance& how, const std::function<bool()>& cancelled) {
   if (impl_->demo) return impl_->advance_demo(how, cancelled);
+  if (impl_->held) return impl_->advance_held(how, cancelled);
   auto& pb = impl_->playback;
   if (!pb || pb->outcome() != runtime::Outcome::Running) return failure("nothing is running: run NAME first");
   double until = time() + how.amount;
@@ -132,6 +198,7 @@ Reply Session::Impl::end_of(const runtime::Result& result) {
 }
 
 Reply Session::Impl::stop_playback() {
+  if (held) return let_go();
   if (!playback) return {true, ""};
   playback->stop();
   return end_of(playback->result());
@@ -168,10 +235,11 @@ Reply Session::put_back() {
   return place(*start);
 }
 
-bool Session::running() const { return impl_->playback != nullptr; }
+bool Session::running() const { return impl_->playback != nullptr || impl_->held; }
 
 std::string Session::running_task() const {
   if (impl_->demo) return "demo";
+  if (impl_->held) return impl_->held->state + " held";
   if (!impl_->playback) return "";
   std::vector<std::string> where = impl_->playback->where();
   return where.empty() ? "" : where.back();

@@ -47,6 +47,12 @@ class Session::Impl {
   std::deque<std::string> trace_lines;        // the last ones, for show()
   std::vector<robot::Point2D> trail;          // where the robot went, for render()
   bool transition_seen = false;               // advance(Transition) waits for one
+  // A motor state held by a button (hold()), instead of a playback: it ends at `until`.
+  struct Held {
+    std::string state;
+    double until = 0;  // the session's robot time
+  };
+  std::optional<Held> held;
 
   // The demonstration being recorded, and the last one recorded.
   struct Demonstration {
@@ -68,8 +74,10 @@ class Session::Impl {
   Reply begin_program(std::shared_ptr<const program::CheckResult> program, const std::string& task,
                       const std::map<std::string, program::Value>& args, const std::string& file_name);
   Reply end_of(const runtime::Result& result);
-  // Ends the playback, if one runs (a demonstration goes on).
+  // Ends the playback or the hold, if one runs (a demonstration goes on).
   Reply stop_playback();
+  Reply advance_held(const Advance& how, const std::function<bool()>& cancelled);
+  Reply let_go();  // ends the hold: the robot stops
   void look();
   // A fragment typed by the user, put inside `before` + fragment + `after` to parse it:
   // its diagnostics rendered at the fragment's place in the typed line.

@@ -312,6 +312,48 @@ TEST(Session, ADemonstrationDrivenLiveIsRecordedSavedAndCompiledIntoATask) {
   EXPECT_NE(s->text().find("task demo_2 from \"demo_2.json\" {}"), std::string::npos) << s->text();
 }
 
+// A drive button held: the robot drives while it is said to be held, stops when let go
+// or when it is no longer said; while demonstrating, the hold is a motor state recorded.
+TEST(Session, AHeldDriveButtonDrivesTheRobotUntilLetGoOrNoLongerHeld) {
+  auto s = open_hall();
+  robot::Pose2D start = s->pose();
+  ASSERT_TRUE(s->hold("forward", 0.5).ok);
+  for (int i = 0; i < 10; ++i) {  // 2 s, said every 0.2 s
+    ASSERT_TRUE(s->advance({Advance::Until::Seconds, 0.2, false}).ok);
+    ASSERT_TRUE(s->hold("forward", 0.5).ok);
+  }
+  EXPECT_TRUE(s->running());
+  EXPECT_GT(std::hypot(s->pose().x - start.x, s->pose().y - start.y), 0.3);
+  Reply r = s->release();
+  EXPECT_TRUE(r.ok) << r.text;
+  EXPECT_FALSE(s->running());
+  EXPECT_EQ(s->release().text, "nothing is held\n");
+
+  ASSERT_TRUE(s->hold("turn_left", 0.5).ok);  // said once: it runs out
+  double yaw = s->pose().yaw;
+  r = s->advance({Advance::Until::Seconds, 5, false});
+  EXPECT_TRUE(s->advance({}).text.find("nothing is running") != std::string::npos);
+  EXPECT_FALSE(s->running()) << r.text;
+  EXPECT_GT(s->pose().yaw, yaw + 0.05);
+  EXPECT_LT(s->pose().yaw, yaw + 0.5 * 0.5 + 0.1) << "no longer than held";
+  EXPECT_FALSE(s->hold("neutral", 1).ok);
+  EXPECT_FALSE(s->hold("forward", -1).ok);
+
+  scratch("held_demo");
+  ASSERT_TRUE(s->load(write("held_demo/mine.task", "").string()).ok);
+  ASSERT_TRUE(s->demo_start().ok);
+  ASSERT_TRUE(s->hold("forward", 0.5).ok);
+  for (int i = 0; i < 8; ++i) {
+    ASSERT_TRUE(s->advance({Advance::Until::Seconds, 0.2, false}).ok);
+    ASSERT_TRUE(s->hold("forward", 0.5).ok);
+  }
+  ASSERT_TRUE(s->release().ok);
+  ASSERT_TRUE(s->advance({}).ok);
+  ASSERT_TRUE(s->demo_stop().ok);
+  ASSERT_TRUE(s->demo_compile("push").ok);
+  EXPECT_NE(s->text().find("  forward until movedBy("), std::string::npos) << s->text();
+}
+
 TEST(Session, ADiscardedTransitionIsRestoredWhereItBelongsFromTheRecording) {
   auto s = open_hall();
   fs::path folder = scratch("restoring");

@@ -161,6 +161,14 @@ class LiveDriver : public Driver {
   // way to `before`, it heads for the new one first. The new waypoint's index is the next
   // one, as a tap's would be; why not, when `before` is not ahead.
   std::optional<std::string> insert(size_t before, robot::Point2D point);
+  // A motor state held as a person holds a button: given again while it is under way
+  // (nothing queued after it), its hold is extended to `seconds` from now instead of
+  // queued anew, so a button that keeps saying "held" keeps the robot going, and one that
+  // falls silent lets it stop. Why not, when `state` is not a motor state or seconds <= 0.
+  std::optional<std::string> hold(const std::string& state, double seconds);
+  // The button let go: the motor state under way ends now (the pause after it follows)
+  // and any still queued is dropped.
+  void release();
   // Drops the command under way and those queued: the robot stops.
   void cancel();
   // Nothing under way or queued, and the pause after the last command is over.

@@ -108,6 +108,14 @@ class Session {
   // Begins one command: "goto" (x, y), "move_by" (d), "turn_by" (a), "turn_to" (a), in
   // metres and degrees; advance() then carries it out.
   Reply drive(const std::string& command, const std::vector<double>& values);
+  // Holds a motor state (forward, backward, turn_left, turn_right) as a person holds a
+  // drive button: for `seconds` of robot time from now, and said again while it is held,
+  // that much longer (not begun again); a hold no longer said runs out and the robot
+  // stops, so a page that lost its connection stops the robot. While demonstrating it is
+  // recorded as that motor state held; otherwise it runs as that motor state's step.
+  Reply hold(const std::string& state, double seconds);
+  // The button let go: the held motor state ends now and the robot stops.
+  Reply release();
   // Advances the playback; `cancelled` is polled every tick (Ctrl-C): the playback
   // pauses, the robot is stopped and waits. The reply says how it ended or where it is.
   Reply advance(const Advance& how, const std::function<bool()>& cancelled = {});
