@@ -164,6 +164,12 @@ function showTasks() {
     li.append(name, run);
     return li;
   }));
+  if (!tasks.length && doc) {  // the words of the screen, not of the language
+    const empty = document.createElement('li');
+    empty.className = 'empty';
+    empty.textContent = 'No tasks yet: press Demonstrate, then tap the floor or hold the drive buttons to teach one.';
+    $('tasks').append(empty);
+  }
   const task = tasks.find((t) => t.name === studio.selectedTask);
   capture.showLeftOut(task, doc ? doc.version : 0);
   $('steps-title').textContent = task ? `Steps of ${task.name}` : 'Steps';
@@ -305,6 +311,52 @@ function listen() {
   };
   studio.events = source;
 }
+
+// --- the drive buttons ---------------------------------------------------------------
+// Held, the robot drives in that motor state; while demonstrating each press is recorded
+// as one. The page says "held" again every HOLD_EVERY_MS, each time for HOLD_SECONDS of
+// robot time: a page that falls silent (a lost connection, a closed tab) lets the robot
+// stop within a second. Each request waits for the one before, so a release never
+// overtakes the last "held".
+const HOLD_SECONDS = 1.0, HOLD_EVERY_MS = 300;
+const KEYS = { ArrowUp: 'forward', ArrowDown: 'backward', ArrowLeft: 'turn_left', ArrowRight: 'turn_right' };
+let holding = null;
+let holdChain = Promise.resolve();
+const send = (path, body) => (holdChain = holdChain.then(() => api(path, body)));
+
+function press(state) {
+  if (holding && holding.state === state) return;
+  if (holding) letGo();
+  const button = document.querySelector(`[data-hold="${state}"]`);
+  button.classList.add('held');
+  holding = { state, button, timer: setInterval(() => send('hold', { state, seconds: HOLD_SECONDS }), HOLD_EVERY_MS) };
+  send('hold', { state, seconds: HOLD_SECONDS });
+}
+
+function letGo() {
+  if (!holding) return;
+  clearInterval(holding.timer);
+  holding.button.classList.remove('held');
+  holding = null;
+  send('release', {});
+}
+studio.press = press;
+studio.letGo = letGo;
+
+for (const b of document.querySelectorAll('[data-hold]')) {
+  b.addEventListener('pointerdown', (e) => { e.preventDefault(); b.setPointerCapture(e.pointerId); press(b.dataset.hold); });
+  for (const ev of ['pointerup', 'pointercancel', 'lostpointercapture']) b.addEventListener(ev, letGo);
+  b.addEventListener('contextmenu', (e) => e.preventDefault());
+}
+const typing = (e) => /^(INPUT|TEXTAREA|SELECT)$/.test(e.target.tagName);
+document.addEventListener('keydown', (e) => {
+  if (!KEYS[e.key] || typing(e)) return;
+  e.preventDefault();
+  press(KEYS[e.key]);
+});
+document.addEventListener('keyup', (e) => { if (holding && KEYS[e.key] === holding.state) letGo(); });
+window.addEventListener('blur', letGo);
+document.addEventListener('visibilitychange', () => { if (document.hidden) letGo(); });
 
 // Demonstrate: start recording (taps then make the robot's path); again: stop, compile
 // the recording into a new task of the text, and show its transitions' dots.

@@ -121,6 +121,8 @@ class Studio::Impl {
   void on_run(const httplib::Request& req, httplib::Response& res);
   void on_drive(const httplib::Request& req, httplib::Response& res);
   void on_place(const httplib::Request& req, httplib::Response& res);
+  void on_hold(const httplib::Request& req, httplib::Response& res);
+  void on_release(httplib::Response& res);
   void on_control(const std::string& what, httplib::Response& res);
   void on_open(const httplib::Request& req, httplib::Response& res);
   void on_demo(const std::string& what, const httplib::Request& req, httplib::Response& res);
@@ -318,6 +320,32 @@ void Studio::Impl::on_drive(const httplib::Request& req, httplib::Response& res)
   answer(res, r);
 }
 
+// A drive button held: {"state": "forward", "seconds": 1}, said again while it is held
+// (the page repeats it, so that a page that falls silent lets the robot stop).
+void Studio::Impl::on_hold(const httplib::Request& req, httplib::Response& res) {
+  auto body = body_object(req, res);
+  if (!body) return;
+  if (!body->contains("state") || !(*body)["state"].is_string() || !body->contains("seconds") || !(*body)["seconds"].is_number())
+    return send_error(res, 400, "hold is {\"state\": \"forward\", \"seconds\": 1}");
+  std::lock_guard lock(m);
+  std::string state = (*body)["state"].get<std::string>();
+  bool held = session->running() && session->running_task() == state + " held";
+  session::Reply r = session->hold(state, (*body)["seconds"].get<double>());
+  if (!r.ok) return send_error(res, 422, r.text);
+  if (!held) start(Mode::Running, session->demonstrating() ? "demonstrating: " + state + " held" : state + " held");
+  answer(res, r);
+}
+
+// The drive button let go: the robot stops.
+void Studio::Impl::on_release(httplib::Response& res) {
+  std::lock_guard lock(m);
+  session::Reply r = session->release();
+  if (!r.ok) return send_error(res, 422, r.text);
+  if (!session->demonstrating()) mode = Mode::Idle, outcome = r.text;
+  wake.notify_all();
+  answer(res, r);
+}
+
 // The robot carried: {"x", "y", "a"?} (metres, degrees; without "a", as it faces), or
 // {"start": true}, back where its world starts it. What ran ends.
 void Studio::Impl::on_place(const httplib::Request& req, httplib::Response& res) {
@@ -384,7 +412,9 @@ void Studio::Impl::on_demo(const std::string& what, const httplib::Request& req,
       if (path.empty()) return send_error(res, 403, error);
     }
     r = session->demo_start(path);
-    if (r.ok) start(Mode::Demonstrating, r.text);
+    std::string into = fs::path(session->demo_path()).lexically_proximate(folder).string();
+    // Said in the page's words: what to touch, not the REPL's commands.
+    if (r.ok) start(Mode::Demonstrating, "demonstrating into " + into + ": tap the floor or hold the drive buttons; Stop demonstrating ends it");
   } else if (what == "stop") {
     r = session->demo_stop();
     if (r.ok) mode = Mode::Idle, outcome = r.text;
@@ -518,6 +548,8 @@ void Studio::Impl::routes() {
   server.Post("/api/run", [this](const httplib::Request& req, httplib::Response& res) { on_run(req, res); });
   server.Post("/api/drive", [this](const httplib::Request& req, httplib::Response& res) { on_drive(req, res); });
   server.Post("/api/place", [this](const httplib::Request& req, httplib::Response& res) { on_place(req, res); });
+  server.Post("/api/hold", [this](const httplib::Request& req, httplib::Response& res) { on_hold(req, res); });
+  server.Post("/api/release", [this](const httplib::Request&, httplib::Response& res) { on_release(res); });
   server.Post("/api/open", [this](const httplib::Request& req, httplib::Response& res) { on_open(req, res); });
   server.Get("/api/transitions", [this](const httplib::Request& req, httplib::Response& res) { on_transitions(req, res); });
   server.Post("/api/restore", [this](const httplib::Request& req, httplib::Response& res) { on_restore(req, res); });

@@ -260,6 +260,28 @@ TEST_F(StudioTest, DriveTakesTheRobotToATappedPoint) {
   EXPECT_EQ(s["outcome"].get<std::string>().rfind("completed", 0), 0u) << s["outcome"];
 }
 
+// A drive button: held, the robot drives ahead until let go; said once and not again, it
+// stops by itself when the hold runs out.
+TEST_F(StudioTest, AHeldDriveButtonDrivesUntilLetGoOrNoLongerHeld) {
+  auto [status, answer] = post("/api/hold", R"j({"state": "forward", "seconds": 30})j");
+  ASSERT_EQ(status, 200) << answer;
+  EXPECT_EQ(answer["state"]["mode"], "running") << answer;
+  wait_for([](const json& j) { return j["robot"]["pose"]["y"].get<double>() > 0.2; }, 20);
+  auto [let_go, state] = post("/api/release", "{}");
+  ASSERT_EQ(let_go, 200) << state;
+  EXPECT_EQ(state["state"]["mode"], "idle") << state;
+  EXPECT_EQ(state["message"].get<std::string>().rfind("let go of forward at ", 0), 0u) << state;
+  double y = state["state"]["robot"]["pose"]["y"].get<double>();
+
+  // 2 s backward at 0.2 m/s, once the robot has come to rest from going ahead
+  ASSERT_EQ(post("/api/hold", R"j({"state": "backward", "seconds": 2})j").first, 200);
+  json s = wait_for([](const json& j) { return j["mode"] == "idle"; }, 20);
+  EXPECT_LT(s["robot"]["pose"]["y"].get<double>(), y);
+  EXPECT_GT(s["robot"]["pose"]["y"].get<double>(), y - 0.4) << "no farther than 2 s backward";
+  EXPECT_EQ(post("/api/hold", R"j({"state": "sideways", "seconds": 1})j").first, 422);
+  EXPECT_EQ(post("/api/hold", R"j({"state": "forward"})j").first, 400);
+}
+
 // The robot carried on the map, and put back where the hall starts it; not into the
 // pillar, nor by a body that is not a place.
 TEST_F(StudioTest, TheRobotIsPlacedAndPutBack) {

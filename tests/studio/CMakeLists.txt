@@ -14,7 +14,8 @@ set(SPBD_BROWSER_TESTS TextToGraphicsToText=text_round_trip TwoPagesStayConsiste
                        DemonstrateByTapping=demonstrate DragAWaypoint=drag_waypoint
                        BendThePath=bend_path
                        CaptureIntentions=capture BreakOnABlock=capture_block
-                       TeachNaiveTracking=teach_naive_tracking ComposeTasks=compose RestoreByTouch=restore_by_touch)
+                       TeachNaiveTracking=teach_naive_tracking ComposeTasks=compose RestoreByTouch=restore_by_touch
+                       HoldToDrive=hold_to_drive)
 foreach(entry ${SPBD_BROWSER_TESTS})
   string(REPLACE "=" ";" pair ${entry})
   list(GET pair 0 name)

@@ -1,0 +1,63 @@
+// Teach motion by touch: while demonstrating, a finger held on ▲ drives the robot ahead
+// and one held on ⟲ turns it, each press a motor state recorded; the compiled task has
+// the run and the turn. Outside a demonstration the arrow keys drive it too, and the
+// robot stops when the key is let go.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { startStudio, startBrowser, keep, until, stopDemonstrating } from './harness.mjs';
+
+// A finger put down on the drive button for `state`, held until `done` holds on the
+// page, and lifted: real touch events, as a tablet makes them.
+async function holdByTouch(page, cdp, state, done) {
+  const box = await page.locator(`[data-hold="${state}"]`).boundingBox();
+  const at = [{ x: box.x + box.width / 2, y: box.y + box.height / 2 }];
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: at });
+  await until(page, (s) => document.querySelector(`[data-hold="${s}"]`).classList.contains('held'), state);
+  await until(page, done, undefined, 30000);
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  await until(page, (s) => !document.querySelector(`[data-hold="${s}"]`).classList.contains('held'), state);
+}
+
+test('HoldToDrive', { timeout: 90000 }, async () => {
+  const studio = await startStudio('held', '# taught by holding\n');
+  const browser = await startBrowser();
+  try {
+    const page = await browser.page(studio.address);
+    const cdp = await browser.context.newCDPSession(page);
+    assert.match(await page.locator('#tasks').textContent(), /^No tasks yet: press Demonstrate/);
+    await page.locator('#demo').tap();
+    await until(page, () => window.studio.mode === 'demonstrating');
+    assert.match(await page.locator('#said').textContent(),
+                 /^demonstrating into demo_1\.json: tap the floor or hold the drive buttons/);
+    // The robot starts at (0, 0) facing 90 degrees: ahead is +y.
+    await holdByTouch(page, cdp, 'forward', () => window.studio.robot.pose.y > 0.5);
+    // Let go, it comes to rest: it goes no farther than its braking takes it.
+    const stoppedAt = await page.evaluate(() => window.studio.robot.pose.y);
+    await holdByTouch(page, cdp, 'turn_left', () => window.studio.robot.pose.a > 150);
+    const turned = await page.evaluate(() => window.studio.robot.pose);
+    assert.ok(turned.y < stoppedAt + 0.2, `ran on to ${turned.y} after let go at ${stoppedAt}`);
+    await keep(page, 'held_to_drive');
+
+    await stopDemonstrating(page);
+    const text = await page.locator('#text').inputValue();
+    assert.match(text, /task demo_1 from "demo_1\.json" \{\n/);
+    assert.match(text, /\n {2}forward until movedBy\(0\.[5-9]\d\)/, text);
+    assert.match(text, /\n {2}turn_left until turnedBy\(\d+\)/, text);
+    assert.doesNotMatch(text, /achieve at\(/, text);
+
+    // Outside a demonstration: the down arrow key held drives it back, let go it stops.
+    const before = await page.evaluate(() => window.studio.robot.pose);
+    await page.locator('#map').click({ position: { x: 5, y: 5 }, trial: true });
+    await page.keyboard.down('ArrowDown');
+    await until(page, () => window.studio.mode === 'running');
+    await until(page, (b) => {
+      const p = window.studio.robot.pose;
+      return Math.hypot(p.x - b.x, p.y - b.y) > 0.2;
+    }, before, 30000);
+    await page.keyboard.up('ArrowDown');
+    await until(page, () => window.studio.mode === 'idle' && /^let go of backward/.test(window.studio.state.outcome || ''));
+  } finally {
+    await browser.stop();
+    await studio.stop();
+  }
+});
