@@ -25,7 +25,7 @@ function distanceToSegment(px, py, a, b) {
 }
 
 export class MapView {
-  constructor(canvas, { onTap, onDot, onDrag, onBend, onLeftOut }) {
+  constructor(canvas, { onTap, onDot, onDrag, onBend, onLeftOut, onPlace }) {
     this.canvas = canvas;
     this.ctx = canvas.getContext('2d');
     this.onTap = onTap;
@@ -33,6 +33,7 @@ export class MapView {
     this.onLeftOut = onLeftOut;              // (a hollow dot) when one is touched: restore it
     this.onDrag = onDrag;                    // ({index, x, y}) once a dragged waypoint is let go
     this.onBend = onBend;                    // ({before, x, y}) once the path bent is let go
+    this.onPlace = onPlace;                  // ({x, y, a}) once the robot carried (or turned) is let go
     this.onView = null;                      // () after every draw
     this.view = { x: 0, y: 0, scale: 50 };   // world point at the canvas centre, px per metre
     this.world = null;
@@ -47,6 +48,7 @@ export class MapView {
     this.target = null;                      // the last tapped point
     this.moved = null;                       // {index, x, y}: a waypoint dragged, shown there until the server has it
     this.bent = null;                        // {before, x, y}: a waypoint put into the path, likewise
+    this.placed = null;                      // {x, y, a}: the robot carried there, likewise
     this.pointers = new Map();
     this.gesture = null;
     this.listen();
@@ -303,9 +305,17 @@ export class MapView {
     c.moveTo(s.x, s.y - 18); c.lineTo(s.x, s.y + 18); c.stroke();
   }
 
+  // Where the robot is drawn: where a finger carries (or turns) it, or where it was let
+  // go until the server has it there, else where it is.
+  robotPose() {
+    const g = this.gesture;
+    if (g && (g.kind === 'carry' || g.kind === 'aim') && g.moved) return g.pose;
+    return this.placed || this.robot.pose;
+  }
+
   drawRobot() {
     if (!this.robot || !this.world) return;
-    const c = this.ctx, p = this.robot.pose, r = this.world.robot;
+    const c = this.ctx, p = this.robotPose(), r = this.world.robot;
     c.fillStyle = cssColour(r.color); c.strokeStyle = '#000'; c.lineWidth = 1.5;
     this.polygon(r.footprint, p); c.fill(); c.stroke();
     const s = this.toScreen(p.x, p.y), a = p.a * Math.PI / 180, len = Math.max(24, (r.radius + 0.2) * this.view.scale);
@@ -327,7 +337,11 @@ export class MapView {
       el.setPointerCapture(e.pointerId);
       this.pointers.set(e.pointerId, { x: e.offsetX, y: e.offsetY, x0: e.offsetX, y0: e.offsetY });
       const grabbed = this.pointers.size === 1 && this.waypointAt(e.offsetX, e.offsetY);
-      if (grabbed) {
+      const robot = this.pointers.size === 1 && !grabbed && this.robotPartAt(e.offsetX, e.offsetY);
+      if (robot) {
+        const f = this.toWorld(e.offsetX, e.offsetY), p = this.robot.pose;
+        this.gesture = { kind: robot, moved: false, pose: { ...p }, dx: p.x - f.x, dy: p.y - f.y };
+      } else if (grabbed) {
         // Held where it was grabbed: the waypoint keeps its offset from the finger.
         const f = this.toWorld(e.offsetX, e.offsetY);
         const t = this.target;  // the tap's mark stays behind no more when its waypoint moves
@@ -350,7 +364,11 @@ export class MapView {
       if (!this.gesture) return;
       const far = Math.hypot(p.x - p.x0, p.y - p.y0) > TAP_SLOP;
       if (this.gesture.kind === 'tap' && far) this.gesture.kind = 'pan';
-      if (this.gesture.kind === 'drag') {
+      if (this.gesture.kind === 'carry' || this.gesture.kind === 'aim') {
+        if (far) this.gesture.moved = true;
+        if (this.gesture.moved) this.gesture.pose = this.carried(p);
+        this.scheduleDraw();
+      } else if (this.gesture.kind === 'drag') {
         if (far) this.gesture.moved = true;
         if (this.gesture.moved) Object.assign(this.gesture, this.held(p));
         this.scheduleDraw();
@@ -375,7 +393,9 @@ export class MapView {
       this.pointers.delete(e.pointerId);
       const g = this.gesture, up = p && g && e.type === 'pointerup';
       // A waypoint or the path touched but not moved was a tap, as anywhere else.
-      if (up && (g.kind === 'tap' || ((g.kind === 'drag' || g.kind === 'bend') && !g.moved))) this.tap(p.x0, p.y0);
+      const held = g && ['drag', 'bend', 'carry', 'aim'].includes(g.kind);
+      if (up && (g.kind === 'tap' || (held && !g.moved))) this.tap(p.x0, p.y0);
+      if (up && (g.kind === 'carry' || g.kind === 'aim') && g.moved) this.place(this.carried(p));
       if (up && g.kind === 'drag' && g.moved) this.drop({ index: g.index, ...this.held(p) });
       if (up && g.kind === 'bend' && g.moved) this.putIn({ before: g.before, ...this.toWorld(p.x, p.y) });
       this.gesture = this.pointers.size ? { kind: 'none' } : null;
@@ -420,6 +440,35 @@ export class MapView {
       from = to;
     }
     return best;
+  }
+
+  // The part of the robot under (px, py): the tip of its heading arrow ('aim': turn it
+  // about its centre), else its body ('carry': move it, facing as it faces); else null.
+  robotPartAt(px, py) {
+    if (!this.robot || !this.world) return null;
+    const p = this.robot.pose, s = this.toScreen(p.x, p.y), a = p.a * Math.PI / 180;
+    const len = Math.max(24, (this.world.robot.radius + 0.2) * this.view.scale);
+    if (Math.hypot(px - (s.x + Math.cos(a) * len), py - (s.y - Math.sin(a) * len)) <= 22) return 'aim';
+    if (Math.hypot(px - s.x, py - s.y) <= Math.max(22, this.world.robot.radius * this.view.scale)) return 'carry';
+    return null;
+  }
+
+  // The robot's pose with the finger at `p` (canvas px): carried, it keeps the offset it
+  // was grabbed with and its heading; turned, it faces the finger (whole degrees).
+  carried(p) {
+    const g = this.gesture, f = this.toWorld(p.x, p.y), from = this.robot.pose;
+    if (g.kind === 'aim') return { x: from.x, y: from.y, a: Math.round(Math.atan2(f.y - from.y, f.x - from.x) * 180 / Math.PI) };
+    return { x: Math.round((f.x + g.dx) * 100) / 100, y: Math.round((f.y + g.dy) * 100) / 100, a: from.a };
+  }
+
+  // The robot let go at `pose`: drawn there while the server is told (its answer has it
+  // there, or says why not, and it is drawn where it is).
+  async place(pose) {
+    this.placed = pose;
+    try { await this.onPlace(pose); } finally {
+      if (this.placed === pose) this.placed = null;
+      this.scheduleDraw();
+    }
   }
 
   // Where the waypoint dragged is with the finger at `p` (canvas px).

@@ -27,6 +27,7 @@ const map = new MapView($('map'), {
   onDrag: (w) => api('demo/repoint', { index: w.index, x: round2(w.x), y: round2(w.y) }),
   onBend: (w) => api('demo/insert', { before: w.before, x: round2(w.x), y: round2(w.y) }),
   onLeftOut: (d) => capture.restore(d.task, d.index),
+  onPlace: (p) => api('place', { x: p.x, y: p.y, a: p.a }),
 });
 studio.map = map;
 const capture = new Capture({ api, map, studio, $ });  // the touched step's predicates: shapes and tools
@@ -48,6 +49,13 @@ async function api(path, body) {
 async function refresh() {
   const res = await fetch('/api/state');
   if (res.ok) show(await res.json());
+}
+
+// A taught task plays from where its demonstration began (the robot is put there first)
+// unless "From its start" is unticked; another from where the robot is.
+function runTask(name) {
+  const task = studio.good && studio.good.tasks.find((t) => t.name === name);
+  return api('run', { task: name, from_start: $('from-start').checked && !!(task && task.recording) });
 }
 
 function drive(p) {
@@ -159,7 +167,7 @@ function showTasks() {
       studio.selectedTask = t.name; showTasks();
     });
     name.className = 'name';
-    const run = button('▶ Run', () => api('run', { task: t.name }));
+    const run = button('▶ Run', () => runTask(t.name));
     run.setAttribute('aria-label', `Run ${t.name}`);
     li.append(name, run);
     return li;
@@ -372,7 +380,7 @@ $('demo').addEventListener('click', async () => {
 });
 
 $('laser').addEventListener('change', () => { studio.events.close(); listen(); });
-$('run').addEventListener('click', () => studio.selectedTask && api('run', { task: studio.selectedTask }));
+$('run').addEventListener('click', () => studio.selectedTask && runTask(studio.selectedTask));
 for (const what of ['pause', 'continue', 'step', 'stop', 'undo']) $(what).addEventListener('click', () => api(what));
 $('fit').addEventListener('click', () => map.fit());
 

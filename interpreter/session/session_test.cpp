@@ -354,6 +354,28 @@ TEST(Session, AHeldDriveButtonDrivesTheRobotUntilLetGoOrNoLongerHeld) {
   EXPECT_NE(s->text().find("  forward until movedBy("), std::string::npos) << s->text();
 }
 
+// A replay from where it was shown: the robot put where the task's demonstration began.
+TEST(Session, TheRobotIsPutWhereATasksDemonstrationBegan) {
+  auto s = open_hall();
+  scratch("begun_demo");
+  ASSERT_TRUE(s->load(write("begun_demo/mine.task", "task plain { forward until movedBy(1) }\n").string()).ok);
+  ASSERT_TRUE(s->place({1, 0.5, 0}).ok);
+  ASSERT_TRUE(s->demo_start().ok);
+  ASSERT_TRUE(s->drive("move_by", {0.5}).ok);
+  ASSERT_TRUE(s->advance({}).ok);
+  ASSERT_TRUE(s->demo_stop().ok);
+  ASSERT_TRUE(s->demo_compile("hop").ok);
+  ASSERT_TRUE(s->place({-1, -1, 1}).ok);
+  Reply r = s->put_at_demonstration_start("hop");
+  ASSERT_TRUE(r.ok) << r.text;
+  EXPECT_EQ(r.text, "where the demonstration of 'hop' began: placed the robot at (1.00, 0.50, 0)\n");
+  EXPECT_NEAR(s->pose().x, 1, 1e-9);
+  EXPECT_NEAR(s->pose().y, 0.5, 1e-9);
+  EXPECT_EQ(s->put_at_demonstration_start("plain").text,
+            "task 'plain' was not compiled from a recording (it has no from \"...\")\n");
+  EXPECT_EQ(s->put_at_demonstration_start("nope").text, "there is no task named 'nope'\n");
+}
+
 TEST(Session, ADiscardedTransitionIsRestoredWhereItBelongsFromTheRecording) {
   auto s = open_hall();
   fs::path folder = scratch("restoring");

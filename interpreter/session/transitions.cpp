@@ -63,6 +63,17 @@ Transitions Session::transitions(const std::string& name) const {
   return out;
 }
 
+Reply Session::put_at_demonstration_start(const std::string& name) {
+  const program::Task* task = impl_->checked->program.find(name);
+  if (!task) return failure("there is no task named '" + name + "'");
+  Reply why;
+  std::optional<demo::Recording> r = recording_of(*task, impl_->path, why);
+  if (!r) return why;
+  Reply placed = place(r->header.start);
+  if (placed.ok) placed.text = "where the demonstration of '" + name + "' began: " + placed.text;
+  return placed;
+}
+
 Reply Session::restore(const std::string& name, size_t index) {
   const program::Task* task = impl_->checked->program.find(name);
   if (!task) return failure("there is no task named '" + name + "'");

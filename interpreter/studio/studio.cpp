@@ -291,8 +291,14 @@ void Studio::Impl::on_run(const httplib::Request& req, httplib::Response& res) {
     for (const auto& [name, value] : (*body)["args"].items())
       args.push_back(name + "=" + (value.is_string() ? value.get<std::string>() : value.dump()));
   }
+  if (body->contains("from_start") && !(*body)["from_start"].is_boolean())
+    return send_error(res, 400, "\"from_start\" is true (from where its demonstration began) or false (from here)");
   std::lock_guard lock(m);
   std::string task = (*body)["task"].get<std::string>();
+  if (body->value("from_start", false)) {
+    session::Reply placed = session->put_at_demonstration_start(task);
+    if (!placed.ok) return send_error(res, 422, "not run: " + placed.text);
+  }
   session::Reply r = session->begin(task, args);
   if (!r.ok) return send_error(res, 422, r.text);
   start(Mode::Running, session->running() ? "running " + task : r.text);

@@ -126,6 +126,9 @@ class Session {
   Reply place(const robot::Pose2D& pose);
   // The robot back where its world starts it (place() at the world's start).
   Reply put_back();
+  // The robot where the demonstration that task `name` was compiled from began (place()
+  // at its recording's start): a replay from where it was shown.
+  Reply put_at_demonstration_start(const std::string& name);
   // Tells the robot to stop, and nothing else: a paused playback or demonstration goes on
   // when advanced again (the studio's pause).
   void halt();
