@@ -278,7 +278,12 @@ int place(lua_State* L) {
   double yaw = lua_isnoneornil(L, 4) ? s.pose().yaw : luaL_checknumber(L, 4) * std::numbers::pi / 180;
   return reply(L, s.place({x, y, yaw}));
 }
-int reset(lua_State* L) { return reply(L, session(L).put_back()); }
+// reset(): the world as its file starts it; reset(task): the robot where that task's
+// demonstration began.
+int reset(lua_State* L) {
+  Session& s = session(L);
+  return reply(L, lua_isnoneornil(L, 2) ? s.reset_world() : s.put_at_demonstration_start(string_at(L, 2)));
+}
 
 // In a protected call: the event (a light userdata at 1) as a table, to the function at 2.
 int deliver(lua_State* S) {

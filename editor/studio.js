@@ -383,6 +383,7 @@ $('laser').addEventListener('change', () => { studio.events.close(); listen(); }
 $('run').addEventListener('click', () => studio.selectedTask && runTask(studio.selectedTask));
 for (const what of ['pause', 'continue', 'step', 'stop', 'undo']) $(what).addEventListener('click', () => api(what));
 $('fit').addEventListener('click', () => map.fit());
+$('reset').addEventListener('click', () => api('reset', {}));
 
 async function start() {
   const world = await (await fetch('/api/world')).json();

@@ -52,7 +52,7 @@ constexpr Command kCommands[] = {
     {"place", "place X Y [A]", "place 1 2 90",
      "put the simulated robot at (X, Y), metres, facing A degrees (default: as it faces), standing still"},
     {"reset", "reset [TASK]", "reset demo_1",
-     "put the simulated robot back where its world starts it (TASK: where TASK's demonstration began)"},
+     "put the simulated world back as its file starts it: robots, moving objects (TASK: the robot where TASK's demonstration began)"},
     {"demo", "demo start [FILE] | stop", "demo start",
      "record a demonstration while you drive the robot (goto, forward, turn)"},
     {"demo compile", "demo compile [NAME]", "demo compile fetch", "make the last demonstration a task (its guesses marked)"},
@@ -331,7 +331,7 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
   }
   if (cmd == "reset") {
     if (!arity(w, 0, 1, line, c->usage)) return;
-    return show(w.size() == 1 ? session_.put_back() : session_.put_at_demonstration_start(w[1].text));
+    return show(w.size() == 1 ? session_.reset_world() : session_.put_at_demonstration_start(w[1].text));
   }
   if (cmd == "place") {
     if (!arity(w, 2, 3, line, c->usage)) return;

@@ -32,6 +32,10 @@ class SimulatedBackend final : public Backend {
     sim_.place_robot(0, pose);
     return "";
   }
+  std::string reset_world() override {
+    sim_.reset_world();
+    return "";
+  }
   std::optional<robot::Pose2D> start() const override { return sim_.world().robots.at(0).start; }
 
  private:

@@ -235,6 +235,21 @@ Reply Session::put_back() {
   return place(*start);
 }
 
+Reply Session::reset_world() {
+  Impl& s = *impl_;
+  if (s.demo) return failure("a demonstration is being recorded: demo stop first (a world put back would break it)");
+  std::string ended = s.playback || s.held ? s.stop_playback().text : "";
+  if (std::string why = s.backend->reset_world(); !why.empty()) return failure(why);
+  robot::Pose2D now = perception::best_pose(s.robot().sense());
+  s.context.origin.begin(now);
+  s.trail.clear();
+  s.trail.push_back({now.x, now.y});
+  size_t moving = 0;
+  for (const world::WorldObject& o : s.backend->world()->objects) moving += o.motion.has_value();
+  std::string objects = moving == 0 ? "" : moving == 1 ? ", the moving object at its start" : ", the " + std::to_string(moving) + " moving objects at their starts";
+  return {true, ended + "the world as its file starts it: the robot at " + runtime::pose_text(now) + objects + "\n"};
+}
+
 bool Session::running() const { return impl_->playback != nullptr || impl_->held; }
 
 std::string Session::running_task() const {

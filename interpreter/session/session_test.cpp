@@ -376,6 +376,32 @@ TEST(Session, TheRobotIsPutWhereATasksDemonstrationBegan) {
   EXPECT_EQ(s->put_at_demonstration_start("nope").text, "there is no task named 'nope'\n");
 }
 
+// The world put back as its file starts it: the robot against the crate is at its start
+// again, the intruder walks from where it began, the trail starts over; the clock goes on.
+TEST(Session, AResetPutsTheWholeWorldBackAsItsFileStartsIt) {
+  auto s = open_hall();
+  auto intruder = [&] { return nlohmann::json::parse(s->robot_json(false))["objects"].at(0)["pose"]; };
+  nlohmann::json at_first = intruder();
+  ASSERT_TRUE(s->drive("move_by", {4}).ok);  // into the crate
+  s->advance({});
+  ASSERT_TRUE(s->hold("turn_left", 50).ok);  // on the spot while the intruder waits 40 s, then walks
+  s->advance({Advance::Until::Seconds, 45, true});
+  s->release();
+  ASSERT_NE(intruder(), at_first);
+  double then = s->time();
+  Reply r = s->reset_world();
+  ASSERT_TRUE(r.ok) << r.text;
+  EXPECT_EQ(r.text, "the world as its file starts it: the robot at (0.00, 0.00, 90), the moving object at its start\n");
+  EXPECT_EQ(intruder(), at_first);
+  EXPECT_EQ(s->time(), then);
+  ASSERT_TRUE(s->drive("move_by", {0.5}).ok);  // free again
+  r = s->advance({});
+  EXPECT_EQ(r.text.rfind("completed", 0), 0u) << r.text;
+  ASSERT_TRUE(s->demo_start((scratch("reset_demo") / "demo.json").string()).ok);
+  EXPECT_FALSE(s->reset_world().ok);
+  s->demo_stop();
+}
+
 TEST(Session, ADiscardedTransitionIsRestoredWhereItBelongsFromTheRecording) {
   auto s = open_hall();
   fs::path folder = scratch("restoring");

@@ -123,6 +123,7 @@ class Studio::Impl {
   void on_place(const httplib::Request& req, httplib::Response& res);
   void on_hold(const httplib::Request& req, httplib::Response& res);
   void on_release(httplib::Response& res);
+  void on_reset(httplib::Response& res);
   void on_control(const std::string& what, httplib::Response& res);
   void on_open(const httplib::Request& req, httplib::Response& res);
   void on_demo(const std::string& what, const httplib::Request& req, httplib::Response& res);
@@ -352,6 +353,16 @@ void Studio::Impl::on_release(httplib::Response& res) {
   answer(res, r);
 }
 
+// The whole world back as its file starts it.
+void Studio::Impl::on_reset(httplib::Response& res) {
+  std::lock_guard lock(m);
+  session::Reply r = session->reset_world();
+  if (!r.ok) return send_error(res, 422, r.text);
+  mode = Mode::Idle, outcome = r.text;
+  wake.notify_all();
+  answer(res, r);
+}
+
 // The robot carried: {"x", "y", "a"?} (metres, degrees; without "a", as it faces), or
 // {"start": true}, back where its world starts it. What ran ends.
 void Studio::Impl::on_place(const httplib::Request& req, httplib::Response& res) {
@@ -556,6 +567,7 @@ void Studio::Impl::routes() {
   server.Post("/api/place", [this](const httplib::Request& req, httplib::Response& res) { on_place(req, res); });
   server.Post("/api/hold", [this](const httplib::Request& req, httplib::Response& res) { on_hold(req, res); });
   server.Post("/api/release", [this](const httplib::Request&, httplib::Response& res) { on_release(res); });
+  server.Post("/api/reset", [this](const httplib::Request&, httplib::Response& res) { on_reset(res); });
   server.Post("/api/open", [this](const httplib::Request& req, httplib::Response& res) { on_open(req, res); });
   server.Get("/api/transitions", [this](const httplib::Request& req, httplib::Response& res) { on_transitions(req, res); });
   server.Post("/api/restore", [this](const httplib::Request& req, httplib::Response& res) { on_restore(req, res); });

@@ -295,6 +295,11 @@ TEST_F(StudioTest, TheRobotIsPlacedAndPutBack) {
   auto [back, state] = post("/api/place", R"j({"start": true})j");
   ASSERT_EQ(back, 200) << state;
   EXPECT_EQ(state["state"]["robot"]["pose"], json({{"x", 0.0}, {"y", 0.0}, {"a", 90.0}})) << state;
+  ASSERT_EQ(post("/api/place", R"j({"x": 2, "y": 1, "a": 0})j").first, 200);
+  auto [reset, world] = post("/api/reset", "{}");
+  ASSERT_EQ(reset, 200) << world;
+  EXPECT_EQ(world["state"]["robot"]["pose"], json({{"x", 0.0}, {"y", 0.0}, {"a", 90.0}})) << world;
+  EXPECT_EQ(world["message"].get<std::string>().rfind("the world as its file starts it", 0), 0u) << world;
 }
 
 TEST_F(StudioTest, TheEventStreamCarriesThePoseAndTheTraceTwentyTimesASecond) {

@@ -235,6 +235,17 @@ void Simulator::place_robot(size_t i, Pose2D pose) {
   seen_at_[i].step.store(UINT64_MAX, std::memory_order_release);  // read at the old pose
 }
 
+void Simulator::reset_world() {
+  put_robots_back();
+  walks_from_ = time();
+  for (size_t i = 0; i < world_.objects.size(); ++i) {
+    object_poses_[i] = world_.objects[i].pose;
+    object_next_waypoint_[i] = 0;
+    object_shapes_[i].clear();
+    for (const auto& s : world_.objects[i].shapes) object_shapes_[i].push_back(transform(object_poses_[i], s));
+  }
+}
+
 robot::Robot* Simulator::find_robot(const std::string& name) {
   for (size_t i = 0; i < robots_.size(); ++i)
     if (world_.robots[i].description.name == name) return robots_[i].get();
@@ -369,7 +380,7 @@ void Simulator::move_object(size_t i) {
   double left = m.speed * world_.step;
   if (m.start_after > 0) {
     // It waits where it stands until start_after, and walks the rest of that step.
-    double begin = time(), end = begin + world_.step;
+    double begin = time() - walks_from_, end = begin + world_.step;
     if (end <= m.start_after) return;
     if (begin < m.start_after) left = m.speed * (end - m.start_after);
   }

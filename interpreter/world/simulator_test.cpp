@@ -302,6 +302,35 @@ TEST(Simulator, AnObjectWithStartAfterWaitsWhereItStandsThenWalks) {
   EXPECT_NEAR(now.object_pose(0).x, 0.05, 1e-12);
 }
 
+// The world back as its file starts it: the robot at its start, the intruder at its pose
+// waiting its start_after again and walking as it did the first time; the clock goes on.
+TEST(Simulator, AResetWorldStartsOverButItsClockGoesOn) {
+  World w = room();
+  WorldObject o;
+  o.name = "intruder";
+  o.pose = {0, 0, 0};
+  o.shapes = {{{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}}};
+  o.motion = Motion{{{0, 0}, {4, 0}}, 0.5, false, 1.05};
+  w.objects.push_back(o);
+  w.robots.push_back(instant(pioneer_at({-5, -5, 0})));
+  Simulator sim(w, 1);
+  sim.robot(0).act({0.5, 0});
+  sim.robot(0).wait(3.0);
+  ASSERT_GT(sim.object_pose(0).x, 0.5);
+  ASSERT_GT(sim.true_pose(0).x, -4);
+  double before = sim.time();
+  sim.reset_world();
+  EXPECT_EQ(sim.time(), before);
+  EXPECT_EQ(sim.object_pose(0).x, 0);
+  EXPECT_NEAR(sim.true_pose(0).x, -5, 1e-12);
+  EXPECT_EQ(sim.robot(0).sense().velocity.linear, 0);
+  sim.robot(0).wait(1.0);
+  EXPECT_EQ(sim.object_pose(0).x, 0);  // waiting again
+  sim.step();
+  EXPECT_NEAR(sim.object_pose(0).x, 0.025, 1e-12);
+  EXPECT_NEAR(sim.true_pose(0).x, -5, 1e-12) << "its command went with it";
+}
+
 TEST(Simulator, OdometryDriftsByTheDrawnErrorButTheTruePoseDoesNot) {
   World w = room();
   w.robots.push_back(instant(pioneer_at({0, 0, 0}, false)));  // odom_error 3 % in x

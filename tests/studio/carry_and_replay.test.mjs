@@ -1,7 +1,7 @@
 // Put the robot back by touch: taught a run, the robot is carried across the hall by
 // dragging it and turned by dragging its arrow; Run plays the taught task from where
-// its demonstration began (the robot put there first), unless "From its start" is
-// unticked.
+// its demonstration began (the robot put there first), unless "Run a taught task from where it was shown" is
+// unticked; Reset puts the whole world back.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { startStudio, startBrowser, keep, onMap, until, stopDemonstrating } from './harness.mjs';
@@ -59,6 +59,12 @@ test('CarryAndReplay', { timeout: 90000 }, async () => {
     await until(page, (h) => window.studio.mode === 'idle' && window.studio.robot.pose.y > h.y + 0.3, here, 30000);
     const after = await pose(page);
     assert.ok(after.y > here.y + 0.3, `${JSON.stringify(here)} -> ${JSON.stringify(after)}`);
+
+    // Reset: the whole world as its file starts it, the robot at (0, 0) facing 90.
+    await page.locator('#reset').tap();
+    await until(page, () => /^the world as its file starts it/.test(window.studio.state.outcome || ''));
+    const reset = await pose(page);
+    assert.ok(Math.hypot(reset.x, reset.y) < 1e-6 && Math.abs(reset.a - 90) < 1e-6, JSON.stringify(reset));
   } finally {
     await browser.stop();
     await studio.stop();

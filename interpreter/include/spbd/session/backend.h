@@ -80,6 +80,9 @@ class Backend {
     (void)pose;
     return "the robot is " + label() + ": only a simulated robot can be placed (carry it there)";
   }
+  // The whole world back as its file starts it (Simulator::reset_world); "" when done,
+  // else why not (a real room cannot be put back by software).
+  virtual std::string reset_world() { return "the robot is " + label() + ": only a simulated world can be reset"; }
   // Where the robot starts in its world, if this backend knows.
   virtual std::optional<robot::Pose2D> start() const { return std::nullopt; }
   // The simulator, when this backend is one: the overhead view is drawn from it.

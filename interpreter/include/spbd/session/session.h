@@ -126,6 +126,11 @@ class Session {
   Reply place(const robot::Pose2D& pose);
   // The robot back where its world starts it (place() at the world's start).
   Reply put_back();
+  // The whole world back as its file starts it: the robots at their starts, standing
+  // still, the moving objects at theirs, their walks begun anew; the trail drawn so far
+  // cleared. What ran ends; refused while a demonstration is recorded, and for a real
+  // robot. The robot's clock goes on.
+  Reply reset_world();
   // The robot where the demonstration that task `name` was compiled from began (place()
   // at its recording's start): a replay from where it was shown.
   Reply put_at_demonstration_start(const std::string& name);

@@ -59,6 +59,10 @@ class Simulator {
   void put_robots_back();
   // Robot `index` at `pose`, the same way (the caller checks that it fits there).
   void place_robot(size_t index, Pose2D pose);
+  // The whole world back as its file starts it: every robot put back as above, every
+  // object at its pose with its walk begun anew (its start_after counted from now). The
+  // clock goes on, so that no time (a trace's, a recording's) ever goes back.
+  void reset_world();
 
   // Collisions since the start, in order.
   const std::vector<CollisionEvent>& collisions() const { return collisions_; }
@@ -134,6 +138,7 @@ class Simulator {
   std::vector<double> object_radius_;     // of a circle about each object's origin holding it
   std::vector<Pose2D> object_poses_;
   std::vector<size_t> object_next_waypoint_;
+  double walks_from_ = 0;  // the time the objects' walks began (reset_world())
   std::vector<std::vector<std::vector<Point2D>>> object_shapes_;  // in the world, this step
   std::vector<CollisionEvent> collisions_;
   std::mt19937_64 rng_;
