@@ -228,6 +228,19 @@ export class Capture {
         this.edit(a.chosen ? 'unchoose' : 'choose', { atom: a.text });
       });
       name.className = 'atom-name';
+      // The model's sentence ("moved 1.45 m") first, the atom as written beneath it.
+      const sentence = (step.sentences || {})[a.text];
+      if (sentence) {
+        name.replaceChildren();
+        const said = document.createElement('span');
+        said.className = 'sentence';
+        said.textContent = sentence;
+        const written = document.createElement('span');
+        written.className = 'written';
+        written.textContent = a.text;
+        name.append(said, written);
+        name.setAttribute('aria-label', `${sentence}: ${a.text}`);
+      }
       const tools = this.button('✎', () => this.select(a.text === this.selectedAtom ? null : a.text));
       tools.className = 'atom-tools';
       tools.setAttribute('aria-label', `Change ${a.text}`);

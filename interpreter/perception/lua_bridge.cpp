@@ -12,12 +12,12 @@ namespace spbd::perception {
 
 namespace {
 
-char kModelsKey;   // registry[&kModelsKey]: name -> { test, observe, draw, params }
+char kModelsKey;   // registry[&kModelsKey]: name -> { test, observe, draw, describe, params }
 char kFrameKey;    // registry[&kFrameKey]: the frame table of the latest look()
 char kContextKey;  // registry[&kContextKey]: its context table
 
 constexpr const char* kAchievable[] = {"goto", "turn_to", "move_by", "turn_by"};
-constexpr const char* kFields[] = {"signature", "achieve", "params", "test", "observe", "draw"};
+constexpr const char* kFields[] = {"signature", "achieve", "params", "test", "observe", "draw", "describe"};
 
 // What a protected call works on: inputs, outputs, and the message of an error.
 struct Job {
@@ -31,6 +31,7 @@ struct Job {
   bool holds = false;
   std::vector<std::vector<Arg>>* tuples = nullptr;
   std::vector<Shape>* shapes = nullptr;
+  std::string* sentence = nullptr;
   std::string param;
   double value = 0;
   std::string message;
@@ -163,12 +164,12 @@ bool read_params(lua_State* L, Job& job, Declaration& d, const char* name) {
   return true;
 }
 
-// Stores { test, observe, draw, params } (params on the stack's top) as models[name].
+// Stores { test, observe, draw, describe, params } (params on the stack's top) as models[name].
 void store_model(lua_State* L, const char* name) {
-  lua_createtable(L, 0, 4);
+  lua_createtable(L, 0, 5);
   lua_insert(L, -2);
   lua_setfield(L, -2, "params");
-  for (const char* f : {"test", "observe", "draw"}) {
+  for (const char* f : {"test", "observe", "draw", "describe"}) {
     lua_getfield(L, 1, f);
     lua_setfield(L, -2, f);
   }
@@ -181,6 +182,7 @@ void store_model(lua_State* L, const char* name) {
 bool declare(lua_State* L, Job& job, const char* name, Declaration& d) {
   if (!check_fields(L, job, name) || !check_function(L, job, name, "test", true) ||
       !check_function(L, job, name, "observe", false) || !check_function(L, job, name, "draw", false) ||
+      !check_function(L, job, name, "describe", false) ||
       !read_signature(L, job, d, name) || !read_achieve(L, job, d, name) || !read_params(L, job, d, name))
     return false;
   store_model(L, name);
@@ -541,6 +543,22 @@ int run_draw(lua_State* L) {
   return 0;
 }
 
+// describe(args, params): the atom as a sentence for a person, with no frame (the page
+// says it beside a step's atoms long after the robot was there).
+int run_describe(lua_State* L) {
+  Job& job = job_of(L);
+  if (!push_model_function(L, job.info->name, "describe")) return 0;
+  push_args(L, *job.atom, *job.sig);
+  lua_pushvalue(L, -3);  // params
+  lua_call(L, 2, 1);
+  if (lua_type(L, -1) != LUA_TSTRING) {
+    job.message = std::string("describe() gave ") + luaL_typename(L, -1) + ", not a string";
+    return raise(L, job);
+  }
+  *job.sentence = lua_tostring(L, -1);
+  return 0;
+}
+
 int set_param(lua_State* L) {
   Job& job = job_of(L);
   lua_rawgetp(L, LUA_REGISTRYINDEX, &kModelsKey);
@@ -587,6 +605,15 @@ std::optional<LuaError> call_draw(LuaSandbox& lua, const Atom& atom, const Signa
   Job job;
   job.atom = &atom, job.sig = &sig, job.info = &info, job.shapes = &out;
   auto error = protected_call(lua, run_draw, job);
+  if (error) out.clear();
+  return error;
+}
+
+std::optional<LuaError> call_describe(LuaSandbox& lua, const Atom& atom, const Signature& sig, const ModelInfo& info,
+                                      std::string& out) {
+  Job job;
+  job.atom = &atom, job.sig = &sig, job.info = &info, job.sentence = &out;
+  auto error = protected_call(lua, run_describe, job);
   if (error) out.clear();
   return error;
 }

@@ -30,6 +30,9 @@ std::optional<LuaError> call_observe(LuaSandbox& lua, const Signature& sig, cons
                                      std::vector<std::vector<Arg>>& out);
 std::optional<LuaError> call_draw(LuaSandbox& lua, const Atom& atom, const Signature& sig, const ModelInfo& info,
                                   std::vector<Shape>& out);
+// The model's sentence for the atom ("" when it has no describe()).
+std::optional<LuaError> call_describe(LuaSandbox& lua, const Atom& atom, const Signature& sig, const ModelInfo& info,
+                                      std::string& out);
 // Sets the parameter in the table the Lua model is given.
 bool set_lua_param(LuaSandbox& lua, const std::string& model, const std::string& param, double value);
 

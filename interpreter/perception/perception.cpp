@@ -218,6 +218,22 @@ std::vector<Shape> Perception::Impl::draw(const Atom& atom, std::vector<ModelErr
   return shapes;
 }
 
+std::string Perception::Impl::describe(const Atom& atom, std::vector<ModelError>* errors) {
+  auto report = [&](ModelError e) {
+    if (errors) errors->push_back(std::move(e));
+    return std::string();
+  };
+  auto i = index_of(atom.predicate);
+  if (!i) return report(atom_error(atom, "there is no model of the predicate '" + atom.predicate + "'"));
+  size_t wanted = signatures_[*i].kinds.size();  // no frame, no objects: the number of arguments alone
+  if (atom.args.size() != wanted)
+    return report(atom_error(atom, atom.predicate + " takes " + std::to_string(wanted) + " argument" + (wanted == 1 ? "" : "s") +
+                                       ", not " + std::to_string(atom.args.size())));
+  std::string sentence;
+  if (auto e = call_describe(lua_, atom, signatures_[*i], infos_[*i], sentence)) return report(error_from(*e, atom.predicate));
+  return sentence;
+}
+
 bool Perception::Impl::tune(std::string_view predicate, std::string_view param, double value) {
   auto i = index_of(predicate);
   if (!i || !infos_[*i].params.count(std::string(param))) return false;
@@ -261,6 +277,9 @@ Verdict Perception::test(const Atom& atom) { return impl_->test(atom); }
 Observation Perception::observe() { return impl_->observe(); }
 std::vector<Shape> Perception::draw(const Atom& atom, std::vector<ModelError>* errors) {
   return impl_->draw(atom, errors);
+}
+std::string Perception::describe(const Atom& atom, std::vector<ModelError>* errors) {
+  return impl_->describe(atom, errors);
 }
 
 std::optional<std::string> Perception::achieve(std::string_view predicate) const {

@@ -46,6 +46,7 @@ class Perception::Impl {
   Verdict test(const Atom& atom);
   Observation observe();
   std::vector<Shape> draw(const Atom& atom, std::vector<ModelError>* errors);
+  std::string describe(const Atom& atom, std::vector<ModelError>* errors);
   bool tune(std::string_view predicate, std::string_view param, double value);
 
   const std::vector<ModelInfo>& infos() const { return infos_; }

@@ -300,6 +300,31 @@ TEST(Perception, AtomsAsTextInDegrees) {
   EXPECT_EQ(to_text({"near", {Arg::of(std::string("robot")), Arg::any()}}, p.find("near")), "near(robot, _)");
 }
 
+// Each standard model says its atom as a sentence for the page, in the text's units.
+TEST(Perception, AtomsAsSentencesFromTheirModels) {
+  auto created = Perception::create();
+  ASSERT_TRUE(created.perception);
+  Perception& p = *created.perception;
+  auto word = [](const char* w) { return Arg::of(std::string(w)); };
+  EXPECT_EQ(p.describe({"movedBy", {Arg::of(1.45)}}), "moved 1.45 m");
+  EXPECT_EQ(p.describe({"movedBy", {Arg::of(-0.5)}}), "moved 0.5 m");
+  EXPECT_EQ(p.describe({"turnedBy", {Arg::of(deg(90))}}), "turned 90°");
+  EXPECT_EQ(p.describe({"orientation", {Arg::of(deg(-45))}}), "faces -45°");
+  EXPECT_EQ(p.describe({"at", {Arg::of(1.5), Arg::of(2.0)}}), "is at (1.5, 2)");
+  EXPECT_EQ(p.describe({"at", {Arg::of(-0.004), Arg::of(-1.256)}}), "is at (0, -1.26)");
+  EXPECT_EQ(p.describe({"objectSpotted", {word("target"), word("left")}}), "sees the target on the left");
+  EXPECT_EQ(p.describe({"objectSpotted", {Arg::any(), word("center")}}), "sees something straight ahead");
+  EXPECT_EQ(p.describe({"adjacent", {word("front")}}), "touching something in front");
+  EXPECT_EQ(p.describe({"clear", {word("back")}}), "nothing close behind");
+  EXPECT_EQ(p.describe({"obstacle", {word("left"), word("near")}}), "something near on the left");
+  EXPECT_EQ(p.describe({"near", {word("robot"), word("intruder")}}), "the robot is near the intruder");
+  std::vector<ModelError> errors;
+  EXPECT_EQ(p.describe({"flying", {}}, &errors), "");
+  EXPECT_EQ(p.describe({"movedBy", {}}, &errors), "");
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[1].message, "movedBy takes 1 argument, not 0");
+}
+
 TEST(Perception, ModelErrorsSayFileAndLine) {
   ModelError e{"at", "my.lua", 12, "boom"};
   EXPECT_EQ(e.text(), "my.lua:12: error: in the model of at: boom");

@@ -65,6 +65,35 @@ model "facingNorth" {
   EXPECT_EQ(o.atoms.back(), atom("facingNorth", {}));
 }
 
+// A user's own model gives its own sentence; one without describe() gives none, and a
+// describe() that answers no string is an error with its file and line.
+TEST(UserModels, AModelSaysItsAtomAsItsOwnSentence) {
+  Loaded l("charging.lua", R"lua(
+model "charging" {
+  signature = "charging(level: distance)",
+  test = function(args, frame, ctx, p) return false end,
+  describe = function(args, p) return "charging to " .. words_number(args[1] * 100) .. " %" end,
+}
+model "silent" {
+  signature = "silent()",
+  test = function(args, frame, ctx, p) return false end,
+}
+model "wrong" {
+  signature = "wrong()",
+  test = function(args, frame, ctx, p) return false end,
+  describe = function(args, p) return 42 end,
+}
+)lua");
+  EXPECT_EQ(l.p->describe(atom("charging", {n(0.8)})), "charging to 80 %");
+  std::vector<ModelError> errors;
+  EXPECT_EQ(l.p->describe(atom("silent", {}), &errors), "");
+  EXPECT_TRUE(errors.empty());
+  EXPECT_EQ(l.p->describe(atom("wrong", {}), &errors), "");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].message, "describe() gave number, not a string") << errors[0].text();
+  EXPECT_EQ(errors[0].line, 11) << errors[0].text();
+}
+
 TEST(UserModels, RedefiningAStandardModelReplacesItsNativeTwin) {
   Loaded l("at_exact.lua", R"lua(model "at" {
   signature = "at(x: coordinate, y: coordinate)",

@@ -189,6 +189,10 @@ TEST(Session, TheDocumentInJsonHasEachStepWithItsPoseAndWhatWasSeen) {
   EXPECT_EQ(steps[1]["text"], "loop 2 { turn_left until turnedBy(90) }");
   EXPECT_EQ(steps[2]["path"], "2.1");
   EXPECT_EQ(steps[2]["guard"], nlohmann::json::array({"turnedBy(90)"}));
+  // Each atom's sentence, from its model, for the page to show beside it.
+  EXPECT_EQ(steps[0]["sentences"], nlohmann::json::parse(R"j({"movedBy(1)": "moved 1 m", "at(1.5, -2)": "is at (1.5, -2)",
+                                                              "clear(front)": "nothing close in front"})j"));
+  EXPECT_EQ(steps[2]["sentences"]["turnedBy(90)"], "turned 90°");
 }
 
 TEST(Session, ABlockInTheDocumentInJsonHasItsBreaks) {

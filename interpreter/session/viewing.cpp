@@ -2,6 +2,7 @@
 // edits in their JSON form, and the document, the world and the robot as JSON.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
@@ -60,7 +61,10 @@ syntax::TextChange change_between(const std::string& before, const std::string& 
 // Reads the checked document's text and places: what document_json() reports.
 class DocumentWriter {
  public:
-  DocumentWriter(const std::string& name, const std::string& text) : source_(name, text), text_(text) {}
+  // `say` gives an atom's sentence for a person ("" for none).
+  using Say = std::function<std::string(const program::Guard&)>;
+  DocumentWriter(const std::string& name, const std::string& text, Say say)
+      : source_(name, text), text_(text), say_(std::move(say)) {}
 
   json place(uint32_t offset) const {
     syntax::LineCol lc = source_.locate(offset);
@@ -142,14 +146,20 @@ class DocumentWriter {
       if (s.until) atoms_of(*s.until, atoms);
       if (s.kind == program::Step::Kind::Achieve) atoms_of(s.goal, atoms);
       step["guard"] = json::array();
-      for (const program::Guard* a : atoms) step["guard"].push_back(written(a->where));
+      json sentences = json::object();  // each atom's sentence, by the atom as written
+      auto said = [&](const program::Guard& g) {
+        if (std::string sentence = say_(g); !sentence.empty()) sentences[written(g.where)] = sentence;
+        return written(g.where);
+      };
+      for (const program::Guard* a : atoms) step["guard"].push_back(said(*a));
       if (s.provenance) {
         const program::Provenance& p = *s.provenance;
         step["guessed"] = p.guessed;
         if (p.has_pose) step["pose"] = pose_json(p.x, p.y, p.yaw);
         step["seen"] = json::array();
-        for (const program::Guard& g : p.seen) step["seen"].push_back(written(g.where));
+        for (const program::Guard& g : p.seen) step["seen"].push_back(said(g));
       }
+      step["sentences"] = sentences;
       if (s.block) {
         step["block"] = s.block->kind == program::Block::Kind::Loop ? "loop"
                         : s.block->kind == program::Block::Kind::Or ? "or" : "sequence";
@@ -162,7 +172,21 @@ class DocumentWriter {
 
   syntax::SourceText source_;
   const std::string& text_;
+  Say say_;
 };
+
+// The atom's sentence from its model ("moved 1.45 m"); "" for one with a parameter (its
+// value is known only when the task runs) or a model that gives none.
+std::string sentence_of(perception::Perception& perception, const program::Guard& g) {
+  perception::Atom atom{g.predicate, {}};
+  for (const program::Value& v : g.args) {
+    if (v.kind == program::Value::Kind::Param) return "";
+    atom.args.push_back(v.kind == program::Value::Kind::Number ? perception::Arg::of(v.number)
+                        : v.kind == program::Value::Kind::Any  ? perception::Arg::any()
+                                                               : perception::Arg::of(v.text));
+  }
+  return perception.describe(atom);
+}
 
 }  // namespace
 
@@ -186,7 +210,9 @@ uint64_t Session::version() const { return impl_->version; }
 
 std::string Session::document_json() const {
   const Impl& s = *impl_;
-  DocumentWriter w(s.path.empty() ? "session" : s.path, s.text);
+  perception::Perception& perception = impl_->perception;
+  DocumentWriter w(s.path.empty() ? "session" : s.path, s.text,
+                   [&perception](const program::Guard& g) { return sentence_of(perception, g); });
   json out = {{"version", s.version}, {"path", s.path}, {"ok", s.checked->ok() && !s.text.empty()},
               {"undo", !s.undos.empty()}};
   out["diagnostics"] = json::array();

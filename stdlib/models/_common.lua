@@ -176,3 +176,28 @@ function side_sectors(frame, ctx, side, half_width, distance)
   end
   return shapes
 end
+
+-- --- words for people: the sentences of describe(args, p) ------------------------------
+
+-- A number as a person reads it: at most two decimals, no trailing zeros ("1.45", "2").
+function words_number(x)
+  local hundredths = math.floor(math.abs(x) * 100 + 0.5)
+  local sign = (x < 0 and hundredths > 0) and "-" or ""
+  if hundredths % 100 == 0 then return sign .. string.format("%d", hundredths // 100) end
+  if hundredths % 10 == 0 then return sign .. string.format("%.1f", hundredths / 100) end
+  return sign .. string.format("%.2f", hundredths / 100)
+end
+
+-- An angle (radians) in whole degrees, as the text writes it: "90°".
+function words_degrees(a) return words_number(math.floor(a * 180 / pi + 0.5)) .. "°" end
+
+-- An object as a person names it: "the target", "the robot", "fiducial 7", "something".
+function words_object(what)
+  if what == "_" then return "something" end
+  if tonumber(what) then return "fiducial " .. tostring(what) end
+  return "the " .. tostring(what)
+end
+
+-- A side of the robot: "in front", "behind", "on the left", "on the right", "on any side".
+local SIDE_WORDS = { front = "in front", back = "behind", left = "on the left", right = "on the right", _ = "on any side" }
+function words_side(side) return SIDE_WORDS[side] or ("on the " .. tostring(side)) end

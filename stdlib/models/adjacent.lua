@@ -24,4 +24,7 @@ model "adjacent" {
   draw = function(args, frame, ctx, p)
     return side_sectors(frame, ctx, args[1], p.sector, p.distance)
   end,
+  describe = function(args, p)
+    return "touching something " .. words_side(args[1])
+  end,
 }

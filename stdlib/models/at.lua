@@ -5,7 +5,8 @@
 -- command that makes it true, if any; `params` are what a user may tune:
 --   tune("at", { tolerance = 0.05 })
 -- test() says whether an atom holds now; observe() lists the atoms that hold now, with
--- measured values, each as its list of arguments; draw() gives shapes for the editor.
+-- measured values, each as its list of arguments; draw() gives shapes for the editor;
+-- describe() says the atom as a sentence for a person (the studio shows it beside it).
 model "at" {
   signature = "at(x: coordinate, y: coordinate)",
   achieve = "goto",
@@ -21,5 +22,8 @@ model "at" {
   end,
   draw = function(args, frame, ctx, p)
     return { circle(args[1], args[2], p.tolerance) }
+  end,
+  describe = function(args, p)
+    return "is at (" .. words_number(args[1]) .. ", " .. words_number(args[2]) .. ")"
   end,
 }

@@ -28,4 +28,8 @@ model "clear" {
   draw = function(args, frame, ctx, p)
     return side_sectors(frame, ctx, args[1], p.sector, p.distance)
   end,
+  describe = function(args, p)
+    if args[1] == "_" then return "nothing close on any side" end
+    return "nothing close " .. words_side(args[1])
+  end,
 }

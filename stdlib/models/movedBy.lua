@@ -19,4 +19,8 @@ model "movedBy" {
   draw = function(args, frame, ctx, p)
     return { circle(ctx.start.x, ctx.start.y, math.abs(args[1])) }
   end,
+  describe = function(args, p)
+    if args[1] == "_" then return "has moved" end
+    return "moved " .. words_number(math.abs(args[1])) .. " m"
+  end,
 }

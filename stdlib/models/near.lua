@@ -40,6 +40,10 @@ model "near" {
     end
     return shapes
   end,
+  describe = function(args, p)
+    local who = args[1] == "robot" and "the robot" or words_object(args[1])
+    return who .. " is near " .. (args[2] == "robot" and "the robot" or words_object(args[2]))
+  end,
 }
 
 -- The things an argument names: "robot" the robot; "_" every object of the world and

@@ -37,6 +37,10 @@ model "objectSpotted" {
     elseif where == "_" then from, to = deg(-90), deg(90) end
     return { sector(pose.x, pose.y, range, pose.yaw + from, pose.yaw + to) }
   end,
+  describe = function(args, p)
+    local where = { left = " on the left", center = " straight ahead", right = " on the right", _ = "" }
+    return "sees " .. words_object(args[1]) .. (where[args[2]] or (" " .. tostring(args[2])))
+  end,
 }
 
 -- Where a bearing lies in the field of view: "left", "center" or "right".

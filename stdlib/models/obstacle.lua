@@ -27,6 +27,10 @@ model "obstacle" {
     local reach = args[2] == "near" and p.near or p.far
     return side_sectors(frame, ctx, args[1], p.sector, reach)
   end,
+  describe = function(args, p)
+    local how = args[2] == "_" and "" or (args[2] .. " ")
+    return "something " .. how .. words_side(args[1])
+  end,
 }
 
 -- "near", "far" or nil for a clearance.

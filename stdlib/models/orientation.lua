@@ -16,4 +16,8 @@ model "orientation" {
     local pose = frame.pose
     return { sector(pose.x, pose.y, 1.0, args[1] - p.tolerance, args[1] + p.tolerance) }
   end,
+  describe = function(args, p)
+    if args[1] == "_" then return "faces some way" end
+    return "faces " .. words_degrees(args[1])
+  end,
 }

@@ -20,4 +20,8 @@ model "turnedBy" {
     local from = math.min(0, to)
     return { sector(start.x, start.y, 0.5, start.yaw + from, start.yaw + from + math.abs(to)) }
   end,
+  describe = function(args, p)
+    if args[1] == "_" then return "has turned" end
+    return "turned " .. words_degrees(math.abs(args[1]))
+  end,
 }

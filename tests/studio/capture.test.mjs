@@ -75,6 +75,9 @@ test('CaptureIntentions', { timeout: 90000 }, async () => {
     await keep(page, 'capture_shapes');
 
     // Touching an atom's ✎ highlights its shape and opens its tools.
+    // Each atom is said as its model's sentence, the atom as written beneath it.
+    assert.equal(await page.locator('#seen .atom[data-atom="clear(front)"] .sentence').textContent(), 'nothing close in front');
+    assert.equal(await page.locator('#seen .atom[data-atom="clear(front)"] .written').textContent(), 'clear(front)');
     const clear = page.locator('#seen .atom[data-atom="clear(front)"] button.atom-tools');
     await clear.tap();
     await until(page, () => document.querySelector('#shapes g.highlight')?.dataset.atom === 'clear(front)');

@@ -162,6 +162,9 @@ class Perception {
   Verdict test(const Atom& atom);
   Observation observe();
   std::vector<Shape> draw(const Atom& atom, std::vector<ModelError>* errors = nullptr);
+  // The atom as a sentence for a person, from its model's describe() ("moved 1.45 m",
+  // "sees the target on the left"); "" when the model gives none. Needs no look().
+  std::string describe(const Atom& atom, std::vector<ModelError>* errors = nullptr);
   // The command that achieves the predicate, if any.
   std::optional<std::string> achieve(std::string_view predicate) const;
 
