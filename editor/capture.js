@@ -123,6 +123,10 @@ export const SHAPES = {
 
 // --- the panel and the shapes --------------------------------------------------------
 
+// What the robot did in each motor state, as a person says it.
+const MOTION_WORDS = { forward: 'forward', backward: 'backward', turn_left: 'turn left', turn_right: 'turn right',
+                       neutral: 'a pause' };
+
 export class Capture {
   // `api(path, body)` posts to the server and shows the state it answers with;
   // `map` is the MapView; `studio` the page's state (studio.js).
@@ -197,11 +201,19 @@ export class Capture {
     this.$('left-out-list').replaceChildren(...out.map((t) => {
       const li = document.createElement('li');
       li.dataset.transition = t.index;
-      const b = this.button(`Restore ${t.index}: ${t.from} → ${t.to}`, () => this.restore(task.name, t.index));
+      li.dataset.from = t.from;
+      li.dataset.to = t.to;
+      // In the user's words: what the robot did until then, and when.
+      const b = this.button(`restore: ${MOTION_WORDS[t.from] || t.from} (at ${Number(t.time || 0).toFixed(1)} s)`,
+                            () => this.restore(task.name, t.index));
+      b.title = t.step_text;
+      const step = document.createElement('span');
+      step.className = 'step';
+      step.textContent = t.step_text.split(' @(')[0];  // the step it puts back, without its pose and what was seen
       const why = document.createElement('span');
       why.className = 'why';
-      why.textContent = `${t.step_text}  (${t.why})`;
-      li.append(b, why);
+      why.textContent = t.why;
+      li.append(b, step, why);
       return li;
     }));
     const note = this.$('left-out-error');

@@ -50,7 +50,7 @@ Transitions Session::transitions(const std::string& name) const {
   for (size_t i = 0; i < r->transitions.size(); ++i) {
     const demo::Transition& t = r->transitions[i];
     demo::GuessedStep g = demo::guess_step(*r, i);
-    TransitionView v{i, t.pose, std::string(program::motor_state_name(t.from)),
+    TransitionView v{i, t.pose, t.time, std::string(program::motor_state_name(t.from)),
                      std::string(program::motor_state_name(t.to)), std::nullopt, g.text,
                      (g.kept ? "kept: " : "left out: ") + g.why, {}};
     for (size_t k = 0; k < matches.size(); ++k)

@@ -134,14 +134,14 @@ test('CaptureIntentions', { timeout: 90000 }, async () => {
     await page.locator('#discard').tap();
     text = await textWhen(page, (t) => !t.includes('achieve at(0.6'));
     assert.equal(await page.locator('#steps li').count(), 1);
-    const back = page.locator('#left-out-list li button', { hasText: '→ neutral' }).last();
+    const back = page.locator('#left-out-list li[data-to="neutral"] button').last();
     await back.waitFor();
     await back.tap();
     text = await textWhen(page, (t) => t.includes('achieve at(0.6'));
     await until(page, () => document.querySelectorAll('#steps li').length === 2 && window.studio.map.dots.length === 2);
 
     // Restore the turn between them too (compile left it out): a motor step, between the two.
-    const turn = page.locator('#left-out-list li button', { hasText: /turn_(left|right) → forward/ }).first();
+    const turn = page.locator('#left-out-list li[data-to="forward"] button', { hasText: /^restore: turn (left|right) \(at \d+\.\d s\)$/ }).first();
     await turn.waitFor();
     await turn.tap();
     await until(page, () => document.querySelectorAll('#steps li').length === 3);

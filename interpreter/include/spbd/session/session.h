@@ -62,6 +62,7 @@ struct Advance {
 struct TransitionView {
   size_t index = 0;                  // in the recording, from 0
   robot::Pose2D pose;                // metres, radians
+  double time = 0;                   // seconds since the recording began
   std::string from, to;              // motor states
   std::optional<size_t> step;        // the task's step (1-based) that came from it; none: left out or discarded
   std::string step_text;             // the step compile writes for it: what restoring inserts
