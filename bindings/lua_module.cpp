@@ -207,7 +207,7 @@ int restore(lua_State* L) {
   Session& s = session(L);
   luaL_checkstring(L, 2);
   lua_Integer k = luaL_checkinteger(L, 3);
-  if (k < 0) luaL_argerror(L, 3, "a transition is 0 or more");
+  if (k < 1) luaL_argerror(L, 3, "a transition is counted from 1");
   return reply(L, s.restore(lua_tostring(L, 2), static_cast<size_t>(k)));
 }
 

@@ -197,15 +197,15 @@ export class Capture {
   listLeftOut(task) {
     const { list, error } = this.transitions;
     const out = (list || []).filter((t) => t.step === null || t.step === undefined);
-    this.map.setLeftOut(out.map((t) => ({ ...t.pose, task: task.name, index: t.index })));
+    this.map.setLeftOut(out.map((t) => ({ ...t.pose, task: task.name, number: t.number })));
     this.$('left-out-list').replaceChildren(...out.map((t) => {
       const li = document.createElement('li');
-      li.dataset.transition = t.index;
+      li.dataset.transition = t.number;
       li.dataset.from = t.from;
       li.dataset.to = t.to;
       // In the user's words: what the robot did until then, and when.
       const b = this.button(`restore: ${MOTION_WORDS[t.from] || t.from} (at ${Number(t.time || 0).toFixed(1)} s)`,
-                            () => this.restore(task.name, t.index));
+                            () => this.restore(task.name, t.number));
       b.title = t.step_text;
       const step = document.createElement('span');
       step.className = 'step';
@@ -220,8 +220,8 @@ export class Capture {
     note.textContent = error || (list && !out.length ? 'Every transition of the recording is in the task.' : '');
   }
 
-  async restore(task, index) {
-    const answer = await this.api('restore', { task, transition: index });
+  async restore(task, number) {
+    const answer = await this.api('restore', { task, transition: number });
     this.$('left-out-error').textContent = answer.error || '';
   }
 
@@ -482,7 +482,7 @@ export class Capture {
   startOf(task, step) {
     const list = this.transitions.task === task.name ? this.transitions.list : null;
     const own = list && list.find((t) => t.step !== null && String(t.step) === step.path);
-    if (own && own.index > 0) return list[own.index - 1].pose;
+    if (own && own.number > 1) return list[own.number - 2].pose;
     const before = task.steps.slice(0, task.steps.indexOf(step)).filter((s) => s.pose);
     return before.length ? before[before.length - 1].pose : null;
   }

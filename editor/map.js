@@ -43,7 +43,7 @@ export class MapView {
     this.trail = [];
     this.laser = [];
     this.dots = [];                          // {x, y, a, colour, label, key}
-    this.leftOut = [];                       // {x, y, a, task, index}: transitions not in the task, hollow
+    this.leftOut = [];                       // {x, y, a, task, number}: transitions not in the task, hollow
     this.selectedDot = null;
     this.target = null;                      // the last tapped point
     this.moved = null;                       // {index, x, y}: a waypoint dragged, shown there until the server has it

@@ -26,7 +26,7 @@ const map = new MapView($('map'), {
   onDot: (d) => selectStep(d.task, d.path),
   onDrag: (w) => api('demo/repoint', { index: w.index, x: round2(w.x), y: round2(w.y) }),
   onBend: (w) => api('demo/insert', { before: w.before, x: round2(w.x), y: round2(w.y) }),
-  onLeftOut: (d) => capture.restore(d.task, d.index),
+  onLeftOut: (d) => capture.restore(d.task, d.number),
   onPlace: (p) => api('place', { x: p.x, y: p.y, a: p.a }),
 });
 studio.map = map;

@@ -41,7 +41,7 @@ struct CompileOptions {
 
 struct StepOptions {
   std::string recording, task_file, task;
-  size_t transition = 0;
+  size_t transition = 1;  // counted from 1
 };
 
 // The driver the options ask for, with its source read and checked; null (errors
@@ -214,10 +214,11 @@ int compile(const CompileOptions& o) {
 int step(const StepOptions& o) {
   std::optional<demo::Recording> r = load_recording("step", o.recording);
   if (!r) return kExitDiagnostics;
-  if (o.transition >= r->transitions.size())
-    return std::cerr << "spbd demo step: the recording has " << r->transitions.size() << " transitions (0 to "
-                     << r->transitions.size() - 1 << "), not " << o.transition << "\n", kExitUsage;
-  std::string text = demo::guess_step(*r, o.transition).text;
+  if (o.transition < 1 || o.transition > r->transitions.size())
+    return std::cerr << "spbd demo step: the recording has " << r->transitions.size() << " transitions (1 to "
+                     << r->transitions.size() << "), not " << o.transition << "\n", kExitUsage;
+  size_t index = o.transition - 1;  // counted from 1, as transitions are listed
+  std::string text = demo::guess_step(*r, index).text;
   if (o.task_file.empty()) return std::cout << text << "\n", kExitOk;
   storage::ReadResult read = storage::read_file(o.task_file, kMaxInputBytes);
   if (!read.text) return std::cerr << "spbd demo step: " << read.error << "\n", kExitUsage;
@@ -226,14 +227,14 @@ int step(const StepOptions& o) {
   if (!checked.ok()) return kExitDiagnostics;
   const program::Task* task = checked.program.find(o.task);
   if (!task) return std::cerr << "spbd demo step: " << o.task_file << " has no task named '" << o.task << "'\n", kExitUsage;
-  std::cout << demo::restore_position(demo::match_task(*r, *task), o.transition) + 1 << "\t" << text << "\n";
+  std::cout << demo::restore_position(demo::match_task(*r, *task), index) + 1 << "\t" << text << "\n";
   return kExitOk;
 }
 
 void add_step(CLI::App& demo, std::shared_ptr<StepOptions> o) {
   auto* cmd = demo.add_subcommand("step", "Print the step of one transition of a recording (to restore it).");
   cmd->add_option("recording", o->recording, "the recording")->required();
-  cmd->add_option("transition", o->transition, "the transition's index (0 is the first)")->required();
+  cmd->add_option("transition", o->transition, "the transition's number (1 is the first)")->required();
   auto* in = cmd->add_option("--in", o->task_file, "a .task file compiled from the recording: print first where the step goes");
   cmd->add_option("--task", o->task, "the task of --in the step belongs to")->needs(in);
   in->needs(cmd->get_option("--task"));

@@ -277,7 +277,7 @@ void Repl::dispatch(const std::vector<Word>& w, const std::string& line) {
     if (!arity(w, 2, 2, line, c->usage)) return;
     auto k = number(w, 2, line, "the transition");
     if (!k) return;
-    if (*k < 0 || *k != std::floor(*k)) return error_at(w[2], line, "the transition is a whole number, 0 or more");
+    if (*k < 1 || *k != std::floor(*k)) return error_at(w[2], line, "the transition is a whole number, 1 or more");
     return show(session_.restore(w[1].text, static_cast<size_t>(*k)));
   }
   if (cmd == "trace") {

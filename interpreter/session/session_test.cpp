@@ -437,19 +437,22 @@ TEST(Session, ADiscardedTransitionIsRestoredWhereItBelongsFromTheRecording) {
   EXPECT_FALSE(nlohmann::json::parse(s->transitions_json("nothing"))["ok"].get<bool>());
   ASSERT_TRUE(s->edit({"discard", "zig", "2"}).ok);
   EXPECT_FALSE(s->transitions("zig").list[3].step);
-  Reply r = s->restore("zig", 3);
+  EXPECT_EQ(ts.list[3].number, 4u);  // counted from 1, as a person counts
+  EXPECT_EQ(js["transitions"][3]["number"], 4);
+  Reply r = s->restore("zig", 4);
   ASSERT_TRUE(r.ok) << r.text;
   EXPECT_EQ(s->text(), compiled);  // back where it was, byte for byte
-  EXPECT_EQ(s->restore("zig", 3).text, "transition 3 is step 2 of 'zig' already\n");
-  EXPECT_EQ(s->restore("zig", 6).text, "the recording of 'zig' has 6 transitions (0 to 5), not 6\n");
+  EXPECT_EQ(s->restore("zig", 4).text, "transition 4 is step 2 of 'zig' already\n");
+  EXPECT_EQ(s->restore("zig", 7).text, "the recording of 'zig' has 6 transitions (1 to 6), not 7\n");
+  EXPECT_EQ(s->restore("zig", 0).text, "the recording of 'zig' has 6 transitions (1 to 6), not 0\n");
   // A restored neutral step (left out by compile) goes between the steps around it.
-  ASSERT_TRUE(s->restore("zig", 2).ok);
+  ASSERT_TRUE(s->restore("zig", 3).ok);
   EXPECT_EQ(s->transitions("zig").list[2].step, std::optional<size_t>(2));
   ASSERT_TRUE(s->undo().ok);
   EXPECT_EQ(s->text(), compiled);
   fs::remove(folder / "demo_1.json");
   EXPECT_FALSE(s->transitions("zig").reply.ok);
-  EXPECT_FALSE(s->restore("zig", 2).ok);
+  EXPECT_FALSE(s->restore("zig", 3).ok);
 }
 
 // The studio draws the planned trajectory: the corners still to go of the goto under way,

@@ -35,7 +35,7 @@ std::string listing_line(const TransitionView& v) {
   std::string pose = runtime::pose_text(v.pose);
   pose.resize(std::max<size_t>(pose.size(), 20), ' ');
   std::string step = v.step ? "step " + std::to_string(*v.step) : "not in the task";
-  return "  " + std::to_string(v.index) + "  " + states + pose + step + "  (" + v.why + ")\n";
+  return "  " + std::to_string(v.number) + "  " + states + pose + step + "  (" + v.why + ")\n";
 }
 
 }  // namespace
@@ -50,7 +50,7 @@ Transitions Session::transitions(const std::string& name) const {
   for (size_t i = 0; i < r->transitions.size(); ++i) {
     const demo::Transition& t = r->transitions[i];
     demo::GuessedStep g = demo::guess_step(*r, i);
-    TransitionView v{i, t.pose, t.time, std::string(program::motor_state_name(t.from)),
+    TransitionView v{i + 1, t.pose, t.time, std::string(program::motor_state_name(t.from)),
                      std::string(program::motor_state_name(t.to)), std::nullopt, g.text,
                      (g.kept ? "kept: " : "left out: ") + g.why, {}};
     for (size_t k = 0; k < matches.size(); ++k)
@@ -74,18 +74,19 @@ Reply Session::put_at_demonstration_start(const std::string& name) {
   return placed;
 }
 
-Reply Session::restore(const std::string& name, size_t index) {
+Reply Session::restore(const std::string& name, size_t number) {
   const program::Task* task = impl_->checked->program.find(name);
   if (!task) return failure("there is no task named '" + name + "'");
   Reply why;
   std::optional<demo::Recording> r = recording_of(*task, impl_->path, why);
   if (!r) return why;
-  if (index >= r->transitions.size())
-    return failure("the recording of '" + name + "' has " + std::to_string(r->transitions.size()) + " transitions (0 to " +
-                   std::to_string(r->transitions.size() - 1) + "), not " + std::to_string(index));
+  if (number < 1 || number > r->transitions.size())
+    return failure("the recording of '" + name + "' has " + std::to_string(r->transitions.size()) + " transitions (1 to " +
+                   std::to_string(r->transitions.size()) + "), not " + std::to_string(number));
+  size_t index = number - 1;
   std::vector<std::optional<size_t>> matches = demo::match_task(*r, *task);
   for (size_t k = 0; k < matches.size(); ++k)
-    if (matches[k] == index) return failure("transition " + std::to_string(index) + " is step " + std::to_string(k + 1) +
+    if (matches[k] == index) return failure("transition " + std::to_string(number) + " is step " + std::to_string(k + 1) +
                                             " of '" + name + "' already");
   size_t place = demo::restore_position(matches, index) + 1;
   return edit({"insert", name, std::to_string(place), demo::guess_step(*r, index).text});

@@ -337,7 +337,7 @@ std::string Session::transitions_json(const std::string& task) const {
   Transitions found = transitions(task);
   json list = json::array();
   for (const TransitionView& t : found.list)
-    list.push_back({{"index", t.index}, {"pose", pose_json(t.pose.x, t.pose.y, t.pose.yaw)},
+    list.push_back({{"number", t.number}, {"pose", pose_json(t.pose.x, t.pose.y, t.pose.yaw)},
                     {"time", std::round(t.time * 1000) / 1000},
                     {"from", t.from}, {"to", t.to}, {"step", t.step ? json(*t.step) : json(nullptr)},
                     {"step_text", t.step_text}, {"why", t.why}, {"observed", t.observed}});

@@ -455,7 +455,9 @@ TEST_F(StudioTest, ADemonstrationByTapsIsRecordedAndCompiledIntoTheText) {
   EXPECT_EQ(post("/api/restore", R"j({"task": "taught"})j").first, 400);
   EXPECT_EQ(post("/api/restore", R"j({"task": "taught", "transition": 99})j").first, 422);
   EXPECT_EQ(read(file), saved) << "a refused restore changes nothing";
-  auto [restored, put_back] = post("/api/restore", R"j({"task": "taught", "transition": 0})j");
+  EXPECT_EQ(post("/api/restore", R"j({"task": "taught", "transition": 0})j").first, 422) << "counted from 1";
+  EXPECT_EQ(ts["transitions"][0]["number"], 1) << ts;
+  auto [restored, put_back] = post("/api/restore", R"j({"task": "taught", "transition": 1})j");
   ASSERT_EQ(restored, 200) << put_back;
   EXPECT_EQ(read(file), put_back["state"]["text"].get<std::string>()) << "saved before it is answered";
   EXPECT_EQ(get("/api/transitions?task=taught")["transitions"][0]["step"], 1);

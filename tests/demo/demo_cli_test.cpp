@@ -118,10 +118,10 @@ TEST_F(DemoCli, ForeignAndCutShortRecordings) {
 TEST_F(DemoCli, AStepLeftOutIsRestoredWhereItBelongs) {
   ASSERT_EQ(record("--waypoints '0,1 -1,1'").status, 0);
   ASSERT_EQ(spbd("demo compile rec.json -o t.task").status, 0);
-  Outcome plain = spbd("demo step rec.json 3");
+  Outcome plain = spbd("demo step rec.json 4");  // counted from 1
   ASSERT_EQ(plain.status, 0) << plain.err;
   EXPECT_EQ(plain.out.rfind("turn_left until turnedBy(", 0), 0u) << plain.out;
-  Outcome placed = spbd("demo step rec.json 3 --in t.task --task rec");
+  Outcome placed = spbd("demo step rec.json 4 --in t.task --task rec");
   ASSERT_EQ(placed.status, 0) << placed.err;
   EXPECT_EQ(placed.out, "2\t" + plain.out);
   std::string text = plain.out.substr(0, plain.out.size() - 1);
@@ -136,6 +136,7 @@ TEST_F(DemoCli, AStepLeftOutIsRestoredWhereItBelongs) {
   Outcome missing = spbd("demo step rec.json 99");
   EXPECT_EQ(missing.status, 2);
   EXPECT_EQ(missing.err.rfind("spbd demo step: the recording has ", 0), 0u) << missing.err;
+  EXPECT_EQ(spbd("demo step rec.json 0").status, 2) << "the first is 1";
 }
 
 TEST_F(DemoCli, ABadNameIsRefused) {

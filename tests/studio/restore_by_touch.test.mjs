@@ -23,7 +23,7 @@ test('RestoreByTouch', { timeout: 60000 }, async () => {
     await page.locator('#tasks li[data-task="demo_1"] .name').tap();
     await until(page, () => window.studio.map.leftOut.length === 1);
     const hollow = await page.evaluate(() => window.studio.map.leftOut[0]);
-    assert.equal(hollow.index, 0, JSON.stringify(hollow));
+    assert.equal(hollow.number, 1, JSON.stringify(hollow));  // the first transition: counted from 1
     assert.ok(Math.hypot(hollow.x, hollow.y) < 0.05, JSON.stringify(hollow));
     const steps = await page.evaluate(() => window.studio.map.dots.length);
     await keep(page, 'left_out');

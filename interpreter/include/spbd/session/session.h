@@ -60,7 +60,7 @@ struct Advance {
 // A transition of the recording a task was compiled from, as the editor shows it: a dot
 // on the map at its pose, the step it became if the task still has it, what held there.
 struct TransitionView {
-  size_t index = 0;                  // in the recording, from 0
+  size_t number = 1;                 // in the recording, counted from 1 as a person counts
   robot::Pose2D pose;                // metres, radians
   double time = 0;                   // seconds since the recording began
   std::string from, to;              // motor states
@@ -165,9 +165,10 @@ class Session {
   // The transitions of the recording task `task` names (`from "..."`, relative to the
   // document's folder), each with the step it became.
   Transitions transitions(const std::string& task) const;
-  // Puts the step of transition `index` back into `task`, where it belongs among the
-  // steps that came from the recording (an `insert` edit: undo takes it back).
-  Reply restore(const std::string& task, size_t index);
+  // Puts the step of transition `number` (from 1, as transitions() lists them) back into
+  // `task`, where it belongs among the steps that came from the recording (an `insert`
+  // edit: undo takes it back).
+  Reply restore(const std::string& task, size_t number);
   // The recording's file while demonstrating, or the last one's after.
   std::string demo_path() const;
 
@@ -201,8 +202,9 @@ class Session {
   // being recorded and the waypoints it has yet to reach, the moving objects' poses, and
   // with `laser` the laser's hit points in world coordinates.
   std::string robot_json(bool laser) const;
-  // transitions(task) as JSON: {"ok", "message", "transitions": [{"index", "pose",
-  // "from", "to", "step" (null: not in the task), "step_text", "why", "observed"}]}.
+  // transitions(task) as JSON: {"ok", "message", "transitions": [{"number" (from 1),
+  // "pose", "time", "from", "to", "step" (null: not in the task), "step_text", "why",
+  // "observed"}]}.
   std::string transitions_json(const std::string& task) const;
   // The predicates a guard may use, for the editor's picker and its shapes: each with its
   // arguments (name, kind, whether a number, the words a symbolic kind takes), the command
