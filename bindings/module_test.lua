@@ -76,7 +76,9 @@ local folder = os.tmpname()
 os.remove(folder)
 local recording = folder .. ".json"
 check(s:demo_start(recording), "demo_start")
-check(s:drive("move_by", 0.5), "drive move_by")
+local queued, said = s:drive("move_by", 0.5)
+check(queued and said == "move_by(0.5) queued: the demonstration carries it out as it is advanced\n",
+      "drive says it queued the command: " .. tostring(said))
 check(s:advance(), "advance the demonstration")
 check(s:drive("turn_by", 90) and s:advance(), "drive turn_by")
 local stopped, summary = s:demo_stop()
@@ -84,6 +86,8 @@ check(stopped and has(summary, "recorded 4 transitions"), "demo_stop: " .. tostr
 local compiled, text = s:demo_compile("hop")
 check(compiled and has(text, "forward until movedBy(0.50)") and has(text, "turn_left until turnedBy(90)"),
       "demo_compile: " .. tostring(text))
+local back, began = s:reset("hop")
+check(back and has(began, "where the demonstration of 'hop' began"), "reset(task): " .. tostring(began))
 os.remove(recording)
 -- A commanded turn that happens to end facing the target is the turn commanded: the
 -- target, seen by chance, stays in seen { }.
@@ -96,8 +100,14 @@ do
         has(facing, "objectSpotted(target, center)"), "the turn commanded is the guard: " .. tostring(facing))
   os.remove(recording)
 end
--- The robot put back, and placed; not into the pillar.
-check(s:reset(), "reset")
+-- The world put back, and the robot placed;
+-- not into the pillar. A drive outside a demonstration is begun, then advanced.
+local reset, world = s:reset()
+check(reset and has(world, "the world as its file starts it: the robot at (0.00, 0.00, 90)"), "reset: " .. tostring(world))
+local begun, drove = s:drive("move_by", 0.3)
+check(begun and drove == "move_by(0.3) begun: advancing carries it out\n", "drive begun: " .. tostring(drove))
+check(s:advance(), "advance the drive")
+
 local placed, where = s:place(2, 1, 0)
 check(placed and has(where, "placed the robot at (2.00, 1.00, 0)"), "place: " .. tostring(where))
 local refused, why = s:place(5, 2)

@@ -56,14 +56,23 @@ Reply Session::begin(const std::string& task, const std::vector<std::string>& ar
   return impl_->begin_program(impl_->checked, task, bound, impl_->path.empty() ? "session" : impl_->path);
 }
 
+// The reply says what was done with the command: begun (advance() carries it out) or,
+// while demonstrating, queued behind what the live driver has yet to do.
 Reply Session::drive(const std::string& command, const std::vector<double>& values) {
-  if (impl_->demo) return impl_->drive_demo(command, values);
   std::string args;
   for (double v : values) args += (args.empty() ? "" : ", ") + number_text(v);
-  std::string text = "task drive { " + command + "(" + args + ") }\n";
+  std::string call = command + "(" + args + ")";
+  if (impl_->demo) {
+    Reply queued = impl_->drive_demo(command, values);
+    if (queued.ok) queued.text = call + " queued: the demonstration carries it out as it is advanced\n";
+    return queued;
+  }
+  std::string text = "task drive { " + call + " }\n";
   auto checked = std::make_shared<const program::CheckResult>(program::check_text(text, impl_->catalog));
   if (!checked->ok()) return failure(checked->diagnostics.front().message);
-  return impl_->begin_program(checked, "drive", {}, "");
+  Reply begun = impl_->begin_program(checked, "drive", {}, "");
+  if (begun.ok && running()) begun.text = call + " begun: advancing carries it out\n";
+  return begun;
 }
 
 Reply Session::hold(const std::string& state, double seconds) {

@@ -107,7 +107,8 @@ class Session {
   // Begins a task of the document; `args` as "name=value" (text units). Stops what ran.
   Reply begin(const std::string& task, const std::vector<std::string>& args);
   // Begins one command: "goto" (x, y), "move_by" (d), "turn_by" (a), "turn_to" (a), in
-  // metres and degrees; advance() then carries it out.
+  // metres and degrees; advance() then carries it out. While demonstrating it is queued
+  // behind what the live driver has yet to do. The reply says which.
   Reply drive(const std::string& command, const std::vector<double>& values);
   // Holds a motor state (forward, backward, turn_left, turn_right) as a person holds a
   // drive button: for `seconds` of robot time from now, and said again while it is held,
