@@ -3,6 +3,7 @@
 // when the user cancels, stopping. The robot is stopped whenever playback pauses or ends.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "session/session_impl.h"
 #include "spbd/control/footprint.h"
@@ -13,6 +14,17 @@
 namespace spbd::session {
 
 namespace {
+
+// A file as trace lines name it: relative to where spbd was started when it lies there
+// (the studio holds its file by its absolute path), else as it is.
+std::string shown_path(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::path here = std::filesystem::current_path(ec);
+  if (ec || !std::filesystem::path(path).is_absolute()) return path;
+  std::filesystem::path relative = std::filesystem::path(path).lexically_relative(here);
+  if (relative.empty() || *relative.begin() == "..") return path;
+  return relative.string();
+}
 
 // A step that a word asked to run as a task is: a motor state or a command, written out.
 std::optional<std::string> step_named(const std::string& word) {
@@ -53,7 +65,7 @@ Reply Session::begin(const std::string& task, const std::vector<std::string>& ar
     if (!v) return failure(error);
     bound[a.substr(0, eq)] = *v;
   }
-  return impl_->begin_program(impl_->checked, task, bound, impl_->path.empty() ? "session" : impl_->path);
+  return impl_->begin_program(impl_->checked, task, bound, impl_->path.empty() ? "session" : shown_path(impl_->path));
 }
 
 // The reply says what was done with the command: begun (advance() carries it out) or,

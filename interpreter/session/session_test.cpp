@@ -406,6 +406,27 @@ TEST(Session, AResetPutsTheWholeWorldBackAsItsFileStartsIt) {
   s->demo_stop();
 }
 
+// Trace lines name a file held by its absolute path (the studio's) relative to where
+// spbd was started, when it lies there; one elsewhere as it is.
+TEST(Session, TraceLinesNameTheFileRelativeToWhereSpbdWasStarted) {
+  fs::path folder = fs::canonical(scratch("trace_paths"));
+  fs::create_directories(folder / "tasks");
+  fs::path file = write("trace_paths/tasks/hop.task", "task hop { forward until movedBy(0.2) }\n");
+  fs::path started = fs::current_path();
+  fs::current_path(folder);
+  auto s = open_hall();
+  std::vector<std::string> where;
+  s->on_event([&](const runtime::TraceEvent& e) {
+    if (!e.where.empty()) where.push_back(e.where);
+  });
+  ASSERT_TRUE(s->load(fs::canonical(file).string()).ok);
+  ASSERT_TRUE(s->begin("hop", {}).ok);
+  s->advance({});
+  fs::current_path(started);
+  ASSERT_FALSE(where.empty());
+  EXPECT_EQ(where.front().rfind("tasks/hop.task:1:", 0), 0u) << where.front();
+}
+
 TEST(Session, ADiscardedTransitionIsRestoredWhereItBelongsFromTheRecording) {
   auto s = open_hall();
   fs::path folder = scratch("restoring");

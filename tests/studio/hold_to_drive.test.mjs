@@ -1,6 +1,6 @@
 // Teach motion by touch: while demonstrating, a finger held on ▲ drives the robot ahead
 // and one held on ⟲ turns it, each press a motor state recorded; the compiled task has
-// the run and the turn. Outside a demonstration the arrow keys drive it too, and the
+// the run and the turn, and replayed ends where the demonstration did. Outside a demonstration the arrow keys drive it too, and the
 // robot stops when the key is let go.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -44,6 +44,14 @@ test('HoldToDrive', { timeout: 90000 }, async () => {
     assert.match(text, /\n {2}forward until movedBy\(0\.[5-9]\d\)/, text);
     assert.match(text, /\n {2}turn_left until turnedBy\(\d+\)/, text);
     assert.doesNotMatch(text, /achieve at\(/, text);
+
+    // Replayed from where it was shown, the run and the turn end where the demonstration did.
+    await page.locator('#run').tap();
+    await until(page, () => window.studio.mode === 'idle' && /^completed/.test(window.studio.state.outcome || ''),
+                undefined, 30000);
+    const replayed = await page.evaluate(() => window.studio.robot.pose);
+    assert.ok(Math.hypot(replayed.x - turned.x, replayed.y - turned.y) < 0.15, `${JSON.stringify(replayed)} vs ${JSON.stringify(turned)}`);
+    assert.ok(Math.abs(replayed.a - turned.a) < 15, `${JSON.stringify(replayed)} vs ${JSON.stringify(turned)}`);
 
     // Outside a demonstration: the down arrow key held drives it back, let go it stops.
     const before = await page.evaluate(() => window.studio.robot.pose);
