@@ -49,6 +49,7 @@ export class MapView {
     this.moved = null;                       // {index, x, y}: a waypoint dragged, shown there until the server has it
     this.bent = null;                        // {before, x, y}: a waypoint put into the path, likewise
     this.placed = null;                      // {x, y, a}: the robot carried there, likewise
+    this.marked = null;                      // {x, y, a}: where a touched line of the log had the robot
     this.pointers = new Map();
     this.gesture = null;
     this.listen();
@@ -161,6 +162,7 @@ export class MapView {
     this.drawLaser();
     this.drawDots();
     this.drawTarget();
+    this.drawMark();
     this.drawRobot();
     if (this.onView) this.onView();  // a layer over the map follows its pan and zoom
   }
@@ -295,6 +297,20 @@ export class MapView {
       c.fillText(d.label, s.x, s.y);
       c.textAlign = 'start'; c.textBaseline = 'alphabetic';
     }
+  }
+
+  // Where the robot was at a line of the log the user touched: a ring and its heading.
+  mark(pose) {
+    this.marked = pose;
+    this.scheduleDraw();
+  }
+
+  drawMark() {
+    if (!this.marked) return;
+    const c = this.ctx, p = this.marked, s = this.toScreen(p.x, p.y), a = p.a * Math.PI / 180;
+    c.strokeStyle = '#ef6c00'; c.lineWidth = 3;
+    c.beginPath(); c.arc(s.x, s.y, 14, 0, 2 * Math.PI); c.stroke();
+    c.beginPath(); c.moveTo(s.x, s.y); c.lineTo(s.x + Math.cos(a) * 26, s.y - Math.sin(a) * 26); c.stroke();
   }
 
   drawTarget() {

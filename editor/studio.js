@@ -126,6 +126,7 @@ function show(state) {
     textarea.selectionStart = textarea.selectionEnd = Math.min(at, state.text.length);
   }
   if (!studio.dirty) $('saved').textContent = 'saved';
+  if (state.speed !== undefined) showSpeed(state.speed);
   showDiagnostics(doc);
   paintBackdrop();
   showRobot(state.robot, state.mode, state.outcome);
@@ -308,11 +309,42 @@ function follow(trace) {
   if (changed) { showTasks(); paintBackdrop(); }
 }
 
+// --- the log: the last run's trace, a line a touch; the playback speed --------------------
+const LOG_KEPT = 300;
+function log(trace) {
+  const list = $('log');
+  for (const e of trace) {
+    if (e.event === 'start') list.replaceChildren();  // a new run: its own log
+    const li = document.createElement('li');
+    li.className = e.event;
+    const where = e.pose ? ` (${e.pose[0].toFixed(2)}, ${e.pose[1].toFixed(2)}, ${Math.round(e.pose[2])}°)` : '';
+    const b = button(`${Number(e.t).toFixed(1)} s  ${e.text}${where}`, () => {
+      if (e.pose) map.mark({ x: e.pose[0], y: e.pose[1], a: e.pose[2] });
+    });
+    li.append(b);
+    list.append(li);
+  }
+  while (list.children.length > LOG_KEPT) list.firstChild.remove();
+  if (trace.length) list.lastChild.scrollIntoView({ block: 'nearest' });
+}
+studio.log = log;
+
+function showSpeed(speed) {
+  for (const b of document.querySelectorAll('[data-speed]')) {
+    const chosen = Number(b.dataset.speed) === speed;
+    b.classList.toggle('chosen', chosen);
+    b.setAttribute('aria-pressed', String(chosen));
+  }
+}
+for (const b of document.querySelectorAll('[data-speed]'))
+  b.addEventListener('click', () => api('speed', { speed: Number(b.dataset.speed) }));
+
 function listen() {
   const source = new EventSource('/api/events' + ($('laser').checked ? '?laser=1' : ''));
   source.onmessage = (m) => {
     const e = JSON.parse(m.data);
     follow(e.trace);
+    log(e.trace);
     if (studio.state) { studio.state.mode = e.mode; studio.state.outcome = e.outcome; studio.state.robot = e.robot; }
     showRobot(e.robot, e.mode, e.outcome);
     if (studio.state && e.version !== studio.state.document.version && !studio.sending) refresh();

@@ -28,6 +28,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr size_t kTraceKept = 500;           // trace lines a late page can still catch up on
 constexpr size_t kMaxPageFileBytes = size_t{4} << 20;
+constexpr double kFastestSpeed = 100;  // the most times real time asked for; a hold counts this when fastest
 
 // What the simulation thread does with the session's playback.
 enum class Mode { Idle, Running, Paused, Stepping, Demonstrating };
@@ -95,6 +96,9 @@ class Studio::Impl {
   bool transition = false;  // a guard held (or a break or branch fired) in the last tick
   bool quitting = false;
   Clock::time_point next_tick;  // when the simulation thread's next tick is due
+  // Robot time to wall time for playback (1 real time, 2, 5, ...; 0 as fast as the page
+  // still gets answers); a demonstration is always shown in real time.
+  double speed = 1;
   std::condition_variable wake;
 
   httplib::Server server;
@@ -124,6 +128,7 @@ class Studio::Impl {
   void on_hold(const httplib::Request& req, httplib::Response& res);
   void on_release(httplib::Response& res);
   void on_reset(httplib::Response& res);
+  void on_speed(const httplib::Request& req, httplib::Response& res);
   void on_control(const std::string& what, httplib::Response& res);
   void on_open(const httplib::Request& req, httplib::Response& res);
   void on_demo(const std::string& what, const httplib::Request& req, httplib::Response& res);
@@ -139,7 +144,8 @@ std::string Studio::Impl::state() const {
   std::string relative = fs::relative(session->path(), folder, ec).string();
   return "{\"document\":" + session->document_json() + ",\"text\":" + json(session->text()).dump() +
          ",\"robot\":" + session->robot_json(false) + ",\"mode\":\"" + mode_name(mode) +
-         "\",\"outcome\":" + json(outcome).dump() + ",\"file\":" + json(relative).dump() + "}";
+         "\",\"outcome\":" + json(outcome).dump() + ",\"file\":" + json(relative).dump() +
+         ",\"speed\":" + json(speed).dump() + "}";
 }
 
 // One event of the stream: the robot, the mode, the document's version, new trace lines.
@@ -207,8 +213,13 @@ void Studio::Impl::tick() {
     next_tick = now + std::chrono::milliseconds(1);
     return;
   }
-  next_tick = std::max(next_tick, now) +
-              std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(session->time() - before, 0.01)));
+  double pace = mode == Mode::Demonstrating ? 1 : speed;
+  if (pace <= 0) {  // as fast as possible: the lock let go a moment between ticks
+    next_tick = now + std::chrono::milliseconds(1);
+    return;
+  }
+  next_tick = std::max(next_tick, now) + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(std::max(session->time() - before, 0.01) / pace));
 }
 
 // While something runs: a tick whenever one is due. The lock is free while it waits.
@@ -337,7 +348,9 @@ void Studio::Impl::on_hold(const httplib::Request& req, httplib::Response& res) 
   std::lock_guard lock(m);
   std::string state = (*body)["state"].get<std::string>();
   bool held = session->running() && session->running_task() == state + " held";
-  session::Reply r = session->hold(state, (*body)["seconds"].get<double>());
+  // Said for seconds of wall time: as many more of robot time as playback runs faster.
+  double pace = session->demonstrating() ? 1 : speed <= 0 ? kFastestSpeed : speed;
+  session::Reply r = session->hold(state, (*body)["seconds"].get<double>() * pace);
   if (!r.ok) return send_error(res, 422, r.text);
   if (!held) start(Mode::Running, session->demonstrating() ? "demonstrating: " + state + " held" : state + " held");
   answer(res, r);
@@ -351,6 +364,21 @@ void Studio::Impl::on_release(httplib::Response& res) {
   if (!session->demonstrating()) mode = Mode::Idle, outcome = r.text;
   wake.notify_all();
   answer(res, r);
+}
+
+// Playback's pace: {"speed": 1} (real time), 2, 5, ..., or 0 (as fast as possible).
+void Studio::Impl::on_speed(const httplib::Request& req, httplib::Response& res) {
+  auto body = body_object(req, res);
+  if (!body) return;
+  if (!body->contains("speed") || !(*body)["speed"].is_number() || (*body)["speed"].get<double>() < 0 ||
+      (*body)["speed"].get<double>() > kFastestSpeed)
+    return send_error(res, 400, "speed is {\"speed\": 1} (real time), up to " + std::to_string(static_cast<int>(kFastestSpeed)) +
+                                    " times as fast, or 0 (as fast as possible)");
+  std::lock_guard lock(m);
+  speed = (*body)["speed"].get<double>();
+  next_tick = Clock::now();
+  wake.notify_all();
+  answer(res, {true, ""});
 }
 
 // The whole world back as its file starts it.
@@ -568,6 +596,7 @@ void Studio::Impl::routes() {
   server.Post("/api/hold", [this](const httplib::Request& req, httplib::Response& res) { on_hold(req, res); });
   server.Post("/api/release", [this](const httplib::Request&, httplib::Response& res) { on_release(res); });
   server.Post("/api/reset", [this](const httplib::Request&, httplib::Response& res) { on_reset(res); });
+  server.Post("/api/speed", [this](const httplib::Request& req, httplib::Response& res) { on_speed(req, res); });
   server.Post("/api/open", [this](const httplib::Request& req, httplib::Response& res) { on_open(req, res); });
   server.Get("/api/transitions", [this](const httplib::Request& req, httplib::Response& res) { on_transitions(req, res); });
   server.Post("/api/restore", [this](const httplib::Request& req, httplib::Response& res) { on_restore(req, res); });

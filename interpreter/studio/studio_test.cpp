@@ -282,6 +282,21 @@ TEST_F(StudioTest, AHeldDriveButtonDrivesUntilLetGoOrNoLongerHeld) {
   EXPECT_EQ(post("/api/hold", R"j({"state": "forward"})j").first, 400);
 }
 
+// Playback's pace: real time, faster, or as fast as possible; nothing else.
+TEST_F(StudioTest, ThePaceOfPlaybackIsChosen) {
+  EXPECT_EQ(state()["speed"], 1.0);
+  auto [status, answer] = post("/api/speed", R"j({"speed": 5})j");
+  ASSERT_EQ(status, 200) << answer;
+  EXPECT_EQ(answer["state"]["speed"], 5.0);
+  for (const char* bad : {R"j({"speed": -1})j", R"j({"speed": "fast"})j", R"j({"speed": 1000})j", R"j({})j"})
+    EXPECT_EQ(post("/api/speed", bad).first, 400) << bad;
+  ASSERT_EQ(post("/api/speed", R"j({"speed": 0})j").first, 200);
+  ASSERT_EQ(post("/api/drive", R"j({"command": "move_by", "values": [0.3]})j").first, 200);
+  json s = wait_for([](const json& j) { return j["mode"] == "idle"; }, 20);
+  EXPECT_EQ(s["outcome"].get<std::string>().rfind("completed", 0), 0u) << s["outcome"];
+  EXPECT_EQ(state()["speed"], 0.0);
+}
+
 // The robot carried on the map, and put back where the hall starts it; not into the
 // pillar, nor by a body that is not a place.
 TEST_F(StudioTest, TheRobotIsPlacedAndPutBack) {
