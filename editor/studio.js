@@ -23,7 +23,7 @@ window.studio = studio;  // for the browser tests and the curious
 
 const map = new MapView($('map'), {
   onTap: (p) => drive(p),
-  onDot: (d) => selectStep(d.task, d.path),
+  onDot: (d) => { selectStep(d.task, d.path); $('transition').scrollIntoView({ block: 'nearest' }); },
   onDrag: (w) => api('demo/repoint', { index: w.index, x: round2(w.x), y: round2(w.y) }),
   onBend: (w) => api('demo/insert', { before: w.before, x: round2(w.x), y: round2(w.y) }),
   onLeftOut: (d) => capture.restore(d.task, d.number),
