@@ -116,9 +116,10 @@ function paintBackdrop() {
 // --- showing the state ---------------------------------------------------------------
 
 function show(state) {
+  const another = studio.state && studio.state.file !== state.file;  // a file opened: its own last good
   studio.state = state;
   const doc = state.document;
-  if (doc.ok) studio.good = doc;
+  if (doc.ok || another) studio.good = doc;
   $('file').textContent = state.file;
   if (!studio.dirty && !studio.sending && textarea.value !== state.text) {
     const at = textarea.selectionStart;
@@ -308,6 +309,42 @@ function follow(trace) {
   }
   if (changed) { showTasks(); paintBackdrop(); }
 }
+
+// --- files: open another of the folder, a new one, the document under another name -------
+async function showFiles() {
+  const res = await fetch('/api/files');
+  const files = res.ok ? (await res.json()).files : [];
+  $('file-list').replaceChildren(...files.map((f) => {
+    const li = document.createElement('li');
+    if (studio.state && f === studio.state.file) li.className = 'current';
+    li.append(button(f, () => openFile({ path: f })));
+    return li;
+  }));
+}
+
+async function openFile(body) {
+  const answer = await api('open', body);
+  $('files-message').textContent = answer.error || '';
+  if (!answer.error) { studio.selectedTask = null; studio.selectedStep = null; showTasks(); showFiles(); }
+}
+
+const fileName = () => {
+  const name = $('file-name').value.trim();
+  return name.endsWith('.task') ? name : name + '.task';
+};
+$('file').addEventListener('click', () => {
+  const open = $('files').hidden;
+  $('files').hidden = !open;
+  $('file').setAttribute('aria-expanded', String(open));
+  if (open) showFiles();
+});
+$('file-new').addEventListener('click', () => $('file-name').value.trim() && openFile({ path: fileName(), create: true }));
+$('file-save-as').addEventListener('click', async () => {
+  if (!$('file-name').value.trim()) return;
+  const answer = await api('save_as', { path: fileName() });
+  $('files-message').textContent = answer.error || '';
+  if (!answer.error) showFiles();
+});
 
 // --- the log: the last run's trace, a line a touch; the playback speed --------------------
 const LOG_KEPT = 300;

@@ -131,6 +131,7 @@ class Studio::Impl {
   void on_speed(const httplib::Request& req, httplib::Response& res);
   void on_control(const std::string& what, httplib::Response& res);
   void on_open(const httplib::Request& req, httplib::Response& res);
+  void on_save_as(const httplib::Request& req, httplib::Response& res);
   void on_demo(const std::string& what, const httplib::Request& req, httplib::Response& res);
   void on_events(const httplib::Request& req, httplib::Response& res);
   void on_transitions(const httplib::Request& req, httplib::Response& res);
@@ -493,10 +494,33 @@ void Studio::Impl::on_open(const httplib::Request& req, httplib::Response& res) 
   std::string error;
   std::string path = path_inside(folder, (*body)["path"].get<std::string>(), error);
   if (path.empty()) return send_error(res, 403, error);
+  if (body->contains("create") && !(*body)["create"].is_boolean()) return send_error(res, 400, "\"create\" is true or false");
+  bool create = body->value("create", false);
   std::lock_guard lock(m);
-  session::Reply r = session->load(path);
-  if (session->path() != path) return send_error(res, 404, r.text);
+  std::error_code ec;
+  if (create && fs::exists(path, ec)) return send_error(res, 409, (*body)["path"].get<std::string>() + " exists already: open it");
+  session::Reply r = create ? session->open(path) : session->load(path);
+  if (create && r.ok) r = session->save();  // on disk at once, as the page says
+  if (session->path() != path || !r.ok) return send_error(res, create ? 500 : 404, r.text);
   mode = Mode::Idle;
+  answer(res, r);
+}
+
+// The document saved under another name of the folder ({"path"}), which it then is;
+// never over a file that exists.
+void Studio::Impl::on_save_as(const httplib::Request& req, httplib::Response& res) {
+  auto body = body_object(req, res);
+  if (!body) return;
+  if (!body->contains("path") || !(*body)["path"].is_string())
+    return send_error(res, 400, "save as is {\"path\": \"file.task\"}, relative to the studio's folder");
+  std::string error;
+  std::string path = path_inside(folder, (*body)["path"].get<std::string>(), error);
+  if (path.empty()) return send_error(res, 403, error);
+  std::lock_guard lock(m);
+  std::error_code ec;
+  if (fs::exists(path, ec)) return send_error(res, 409, (*body)["path"].get<std::string>() + " exists already: choose another name");
+  session::Reply r = session->save(path);
+  if (!r.ok) return send_error(res, 500, r.text);
   answer(res, r);
 }
 
@@ -598,6 +622,7 @@ void Studio::Impl::routes() {
   server.Post("/api/reset", [this](const httplib::Request&, httplib::Response& res) { on_reset(res); });
   server.Post("/api/speed", [this](const httplib::Request& req, httplib::Response& res) { on_speed(req, res); });
   server.Post("/api/open", [this](const httplib::Request& req, httplib::Response& res) { on_open(req, res); });
+  server.Post("/api/save_as", [this](const httplib::Request& req, httplib::Response& res) { on_save_as(req, res); });
   server.Get("/api/transitions", [this](const httplib::Request& req, httplib::Response& res) { on_transitions(req, res); });
   server.Post("/api/restore", [this](const httplib::Request& req, httplib::Response& res) { on_restore(req, res); });
   for (const char* what : {"start", "stop", "compile", "repoint", "insert"})

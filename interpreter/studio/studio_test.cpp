@@ -219,6 +219,28 @@ TEST_F(StudioTest, FilesOutsideTheFolderCannotBeOpened) {
   EXPECT_EQ(files, json::array({"link.task", "other.task", "tasks.task"}));
 }
 
+// New and save-as from the page: a new file is made (empty) and opened, the document is
+// saved under another name and then is that file; neither over a file that exists, nor
+// outside the folder.
+TEST_F(StudioTest, ANewFileAndSaveAsStayInTheFolderAndOverwriteNothing) {
+  auto [made, fresh] = post("/api/open", R"j({"path": "fresh.task", "create": true})j");
+  ASSERT_EQ(made, 200) << fresh;
+  EXPECT_EQ(fresh["state"]["file"], "fresh.task");
+  EXPECT_EQ(fresh["state"]["text"], "");
+  EXPECT_TRUE(fs::exists(folder / "fresh.task"));
+  EXPECT_EQ(post("/api/open", R"j({"path": "fresh.task", "create": true})j").first, 409);
+  ASSERT_EQ(post("/api/text", R"j({"text": "task mine { neutral }\n"})j").first, 200);
+  auto [saved_as, copy] = post("/api/save_as", R"j({"path": "copy.task"})j");
+  ASSERT_EQ(saved_as, 200) << copy;
+  EXPECT_EQ(copy["state"]["file"], "copy.task");
+  EXPECT_EQ(read(folder / "copy.task"), "task mine { neutral }\n");
+  EXPECT_EQ(read(folder / "tasks.task"), kTasks) << "the first file is as it was";
+  EXPECT_EQ(post("/api/save_as", R"j({"path": "tasks.task"})j").first, 409);
+  EXPECT_EQ(post("/api/save_as", R"j({"path": "../away.task"})j").first, 403);
+  EXPECT_EQ(post("/api/open", R"j({"path": "../away.task", "create": true})j").first, 403);
+  EXPECT_EQ(post("/api/save_as", R"j({"path": 3})j").first, 400);
+}
+
 TEST_F(StudioTest, RunPauseStepContinueAndStop) {
   auto [status, answer] = post("/api/run", R"j({"task": "far"})j");
   ASSERT_EQ(status, 200) << answer;
