@@ -3,6 +3,7 @@
 // and sends what the user touches or types (/api/...), and follows /api/events.
 import { MapView } from './map.js';
 import { Capture } from './capture.js';
+import { drawStructure } from './structure.js';
 
 const $ = (id) => document.getElementById(id);
 const TEXT_DELAY_MS = 150;           // typing pauses this long before the text is sent
@@ -182,6 +183,12 @@ function showTasks() {
   }
   const task = tasks.find((t) => t.name === studio.selectedTask);
   capture.showLeftOut(task, doc ? doc.version : 0);
+  const now = studio.currentStep, picked = studio.selectedStep;
+  drawStructure($('structure'), task, {
+    isCurrent: (s) => !!now && now.line === s.line && now.col === s.col,
+    isSelected: (s) => !!picked && picked.task === task.name && picked.path === s.path,
+    onSelect: (s) => selectStep(task.name, s.path),
+  });
   $('steps-title').textContent = task ? `Steps of ${task.name}` : 'Steps';
   const current = studio.currentStep;
   $('steps').replaceChildren(...(task ? task.steps : []).map((s) => {
