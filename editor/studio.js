@@ -432,6 +432,39 @@ for (const b of document.querySelectorAll('[data-hold]')) {
   for (const ev of ['pointerup', 'pointercancel', 'lostpointercapture']) b.addEventListener(ev, letGo);
   b.addEventListener('contextmenu', (e) => e.preventDefault());
 }
+// The joystick: the knob follows the finger within the ring; pushed past a third of the
+// way out, it holds the motor state of the nearest of the four directions (up forward,
+// down backward, left and right the turns), and changes it as the finger swings round.
+const JOYSTICK_DEAD = 1 / 3;
+function joystickState(dx, dy) {  // dx right, dy up, as fractions of the ring's radius
+  if (Math.hypot(dx, dy) < JOYSTICK_DEAD) return null;
+  if (Math.abs(dy) >= Math.abs(dx)) return dy > 0 ? 'forward' : 'backward';
+  return dx > 0 ? 'turn_right' : 'turn_left';
+}
+studio.joystickState = joystickState;
+{
+  const ring = $('joystick'), knob = $('knob');
+  const follow = (e) => {
+    const r = ring.getBoundingClientRect(), radius = r.width / 2;
+    let dx = (e.clientX - r.left - radius) / radius, dy = -(e.clientY - r.top - radius) / radius;
+    const far = Math.hypot(dx, dy);
+    if (far > 1) dx /= far, dy /= far;
+    knob.style.transform = `translate(${dx * (radius - 24)}px, ${-dy * (radius - 24)}px)`;
+    const state = joystickState(dx, dy);
+    if (state) press(state);
+    else letGo();
+    ring.classList.toggle('held', !!state);
+  };
+  const end = () => {
+    knob.style.transform = '';
+    ring.classList.remove('held');
+    letGo();
+  };
+  ring.addEventListener('pointerdown', (e) => { e.preventDefault(); ring.setPointerCapture(e.pointerId); follow(e); });
+  ring.addEventListener('pointermove', (e) => { if (ring.hasPointerCapture(e.pointerId)) follow(e); });
+  for (const ev of ['pointerup', 'pointercancel', 'lostpointercapture']) ring.addEventListener(ev, end);
+}
+
 const typing = (e) => /^(INPUT|TEXTAREA|SELECT)$/.test(e.target.tagName);
 document.addEventListener('keydown', (e) => {
   if (!KEYS[e.key] || typing(e)) return;

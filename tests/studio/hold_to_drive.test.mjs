@@ -1,7 +1,8 @@
 // Teach motion by touch: while demonstrating, a finger held on ▲ drives the robot ahead
 // and one held on ⟲ turns it, each press a motor state recorded; the compiled task has
-// the run and the turn, and replayed ends where the demonstration did. Outside a demonstration the arrow keys drive it too, and the
-// robot stops when the key is let go.
+// the run and the turn, and replayed ends where the demonstration did. Outside a
+// demonstration the arrow keys drive it too, and the robot stops when the key is let go;
+// so does the joystick, pushed up, swung round to the left, and let go.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { startStudio, startBrowser, keep, until, stopDemonstrating } from './harness.mjs';
@@ -64,6 +65,17 @@ test('HoldToDrive', { timeout: 90000 }, async () => {
     }, before, 30000);
     await page.keyboard.up('ArrowDown');
     await until(page, () => window.studio.mode === 'idle' && /^let go of backward/.test(window.studio.state.outcome || ''));
+
+    // The joystick: pushed up it drives ahead, swung round to the left it turns left, and
+    // let go the robot stops.
+    const ring = await page.locator('#joystick').boundingBox();
+    const centre = { x: ring.x + ring.width / 2, y: ring.y + ring.height / 2 }, r = ring.width / 2;
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: centre.x, y: centre.y - 0.8 * r }] });
+    await until(page, () => window.studio.robot.task === 'forward held');
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: centre.x - 0.8 * r, y: centre.y }] });
+    await until(page, () => window.studio.robot.task === 'turn_left held');
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+    await until(page, () => window.studio.mode === 'idle' && /^let go of turn_left/.test(window.studio.state.outcome || ''));
   } finally {
     await browser.stop();
     await studio.stop();
