@@ -14,14 +14,20 @@ export const spbd = process.env.SPBD_BINARY || join(sourceDir, 'build/interprete
 export const artefacts = process.env.SPBD_STUDIO_ARTEFACTS || join(sourceDir, 'build/tests/studio');
 const chromiumPath = process.env.SPBD_CHROMIUM || '/usr/bin/chromium';
 
-// Starts the studio on `text` (written to NAME.task in a fresh folder); resolves when it
-// has printed its address.
-export async function startStudio(name, text) {
+// Starts the studio on `text` (written to NAME.task in a fresh folder), with `models` (Lua,
+// written to models.lua beside it and given as --models) when there are any; resolves
+// when it has printed its address.
+export async function startStudio(name, text, { models } = {}) {
   const folder = mkdtempSync(join(tmpdir(), 'spbd-studio-'));
   const file = join(folder, `${name}.task`);
   writeFileSync(file, text);
+  const extra = [];
+  if (models) {
+    writeFileSync(join(folder, 'models.lua'), models);
+    extra.push('--models', join(folder, 'models.lua'));
+  }
   const child = spawn(spbd, ['studio', file, '--port', '0', '--world', join(sourceDir, 'examples/worlds/patrol.world'),
-                             '--editor', join(sourceDir, 'editor')], { stdio: ['ignore', 'pipe', 'pipe'] });
+                             '--editor', join(sourceDir, 'editor'), ...extra], { stdio: ['ignore', 'pipe', 'pipe'] });
   let errors = '';
   child.stderr.on('data', (d) => { errors += d; });
   const address = await new Promise((ok, fail) => {
