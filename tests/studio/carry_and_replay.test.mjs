@@ -1,7 +1,7 @@
 // Put the robot back by touch: taught a run, the robot is carried across the hall by
 // dragging it and turned by dragging its arrow; Run plays the taught task from where
 // its demonstration began (the robot put there first), unless "Run a taught task from where it was shown" is
-// unticked; Reset puts the whole world back.
+// unticked; Reset puts the whole world back, after driving into the crate too.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { startStudio, startBrowser, keep, onMap, until, stopDemonstrating } from './harness.mjs';
@@ -65,6 +65,21 @@ test('CarryAndReplay', { timeout: 90000 }, async () => {
     await until(page, () => /^the world as its file starts it/.test(window.studio.state.outcome || ''));
     const reset = await pose(page);
     assert.ok(Math.hypot(reset.x, reset.y) < 1e-6 && Math.abs(reset.a - 90) < 1e-6, JSON.stringify(reset));
+
+    // Driven into the crate (3.3 m ahead; as fast as the studio goes), then reset: back at
+    // the start, and free to drive again.
+    await page.locator('[data-speed="0"]').tap();
+    await page.keyboard.down('ArrowUp');
+    await until(page, () => window.studio.robot.pose.y > 3.0, undefined, 30000);
+    await page.keyboard.up('ArrowUp');
+    await until(page, () => window.studio.mode === 'idle');
+    const crashed = await pose(page);
+    assert.ok(crashed.y < 3.2, `stopped by the crate: ${JSON.stringify(crashed)}`);
+    await page.locator('#reset').tap();
+    await until(page, () => Math.hypot(window.studio.robot.pose.x, window.studio.robot.pose.y) < 1e-6);
+    await page.keyboard.down('ArrowUp');
+    await until(page, () => window.studio.robot.pose.y > 0.3, undefined, 30000);
+    await page.keyboard.up('ArrowUp');
   } finally {
     await browser.stop();
     await studio.stop();
