@@ -93,6 +93,7 @@ Reply Session::hold(const std::string& state, double seconds) {
   if (!motor || *motor == program::MotorState::Neutral)
     return failure("hold takes a motor state that moves (forward, backward, turn_left, turn_right), not '" + state + "'");
   if (!std::isfinite(seconds) || seconds <= 0) return failure("hold takes the seconds to hold it, more than 0");
+  if (s.options.max_time > 0) seconds = std::min(seconds, s.options.max_time);  // no longer than a playback may run
   if (s.demo) {
     if (auto why = s.demo->driver->hold(state, seconds)) return failure(*why);
     return {true, ""};

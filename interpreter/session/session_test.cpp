@@ -342,6 +342,11 @@ TEST(Session, AHeldDriveButtonDrivesTheRobotUntilLetGoOrNoLongerHeld) {
   EXPECT_LT(s->pose().yaw, yaw + 0.5 * 0.5 + 0.1) << "no longer than held";
   EXPECT_FALSE(s->hold("neutral", 1).ok);
   EXPECT_FALSE(s->hold("forward", -1).ok);
+  double before = s->time();  // held for ever: no longer than a playback may run
+  ASSERT_TRUE(s->hold("turn_left", 1e12).ok);
+  s->advance({});
+  EXPECT_FALSE(s->running());
+  EXPECT_NEAR(s->time() - before, 600, 0.11);
 
   scratch("held_demo");
   ASSERT_TRUE(s->load(write("held_demo/mine.task", "").string()).ok);
