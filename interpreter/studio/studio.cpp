@@ -348,12 +348,14 @@ void Studio::Impl::on_hold(const httplib::Request& req, httplib::Response& res) 
     return send_error(res, 400, "hold is {\"state\": \"forward\", \"seconds\": 1}");
   std::lock_guard lock(m);
   std::string state = (*body)["state"].get<std::string>();
-  bool held = session->running() && session->running_task() == state + " held";
   // Said for seconds of wall time: as many more of robot time as playback runs faster.
   double pace = session->demonstrating() ? 1 : speed <= 0 ? kFastestSpeed : speed;
   session::Reply r = session->hold(state, (*body)["seconds"].get<double>() * pace);
   if (!r.ok) return send_error(res, 422, r.text);
-  if (!held) start(Mode::Running, session->demonstrating() ? "demonstrating: " + state + " held" : state + " held");
+  std::string said = session->demonstrating() ? "demonstrating: " + state + " held" : state + " held";
+  // Ticking already (a hold said again, a demonstration): on at its pace, not a tick now.
+  if (mode == Mode::Running || mode == Mode::Demonstrating) outcome = said;
+  else start(Mode::Running, said);
   answer(res, r);
 }
 
