@@ -103,7 +103,7 @@ function paintBackdrop() {
   const lines = textarea.value.split('\n');
   const marks = new Map();
   const doc = studio.state && studio.state.document;
-  if (doc && !studio.dirty)
+  if (doc && !studio.dirty && !emptyFile())
     for (const d of doc.diagnostics)
       for (let l = d.line; l <= Math.max(d.line, d.end_line); ++l) marks.set(l, d.severity === 'error' ? 'err' : 'warn');
   if (studio.currentStep && !marks.has(studio.currentStep.line)) marks.set(studio.currentStep.line, 'current');
@@ -135,8 +135,21 @@ function show(state) {
   showTasks();
 }
 
+// A file with no task in it yet (and no error): said in the page's words, not as the
+// language's warning.
+const emptyFile = () => {
+  const doc = studio.state && studio.state.document;
+  return !!doc && !doc.tasks.length && !doc.diagnostics.some((d) => d.severity === 'error');
+};
+
 function showDiagnostics(doc) {
   const list = $('diagnostics');
+  if (emptyFile()) {
+    const li = document.createElement('li');
+    li.className = 'note';
+    li.textContent = 'No tasks yet: press Demonstrate to teach one, or type one here.';
+    return list.replaceChildren(li);
+  }
   list.replaceChildren(...doc.diagnostics.map((d) => {
     const li = document.createElement('li');
     li.className = d.severity;

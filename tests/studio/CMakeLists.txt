@@ -17,7 +17,8 @@ set(SPBD_BROWSER_TESTS TextToGraphicsToText=text_round_trip TwoPagesStayConsiste
                        TeachNaiveTracking=teach_naive_tracking ComposeTasks=compose RestoreByTouch=restore_by_touch
                        HoldToDrive=hold_to_drive CarryAndReplay=carry_and_replay
                        LogAndSpeed=log_and_speed SmallScreen=small_screen OpenNewSaveAs=files
-                       TheTaskAsAPicture=structure ASentenceFromAUsersOwnModel=own_sentence)
+                       TheTaskAsAPicture=structure ASentenceFromAUsersOwnModel=own_sentence
+                       DrawTheFourByTouch=draw_four)
 foreach(entry ${SPBD_BROWSER_TESTS})
   string(REPLACE "=" ";" pair ${entry})
   list(GET pair 0 name)

@@ -26,6 +26,7 @@ test('HoldToDrive', { timeout: 90000 }, async () => {
     const page = await browser.page(studio.address);
     const cdp = await browser.context.newCDPSession(page);
     assert.match(await page.locator('#tasks').textContent(), /^No tasks yet: press Demonstrate/);
+    assert.equal(await page.locator('#diagnostics').textContent(), 'No tasks yet: press Demonstrate to teach one, or type one here.');
     await page.locator('#demo').tap();
     await until(page, () => window.studio.mode === 'demonstrating');
     assert.match(await page.locator('#said').textContent(),
