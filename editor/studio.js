@@ -419,7 +419,8 @@ const HOLD_SECONDS = 1.0, HOLD_EVERY_MS = 300;
 const KEYS = { ArrowUp: 'forward', ArrowDown: 'backward', ArrowLeft: 'turn_left', ArrowRight: 'turn_right' };
 let holding = null;
 let holdChain = Promise.resolve();
-const send = (path, body) => (holdChain = holdChain.then(() => api(path, body)));
+// (A request that failed, the network gone, must not stop the ones after it.)
+const send = (path, body) => (holdChain = holdChain.then(() => api(path, body)).catch(() => {}));
 
 function press(state) {
   if (holding && holding.state === state) return;
