@@ -95,15 +95,20 @@ TEST(Planner, PlansAroundAWall) {
   EXPECT_GT(highest, 2.0);
 }
 
-// Five walls across a room, their gaps at alternate ends: the way runs back and forth,
-// about four times as long as the straight line.
-TEST(Planner, FindsTheWayThroughASerpentine) {
+// Five walls across a 10 m room, their gaps at alternate ends: the way from (-4, -4.3) to
+// (4, 4.3) runs back and forth, about four times as long as the straight line.
+world::OccupancyGrid serpentine() {
   world::OccupancyGrid g = room(-5, -5, 10, 10);
   for (int i = 0; i < 5; ++i) {
     double y = -3.3 + 1.65 * i;
     if (i % 2 == 0) fill(g, -5, y - 0.05, 3.8, y + 0.05);
     else fill(g, -3.8, y - 0.05, 5, y + 0.05);
   }
+  return g;
+}
+
+TEST(Planner, FindsTheWayThroughASerpentine) {
+  world::OccupancyGrid g = serpentine();
   Planner planner(g, kPioneerDisc);
   Plan plan = planner.plan({-4, -4.3}, {4, 4.3});
   expect_path_is_free(planner, plan, {-4, -4.3}, {4, 4.3});
@@ -280,12 +285,7 @@ size_t fewest_cells(const FreeSpace& space, const world::OccupancyGrid& g, Point
 // touch by an edge or a corner, is about as short as the fewest, and runs along the
 // grid's edge as well as anywhere.
 TEST(FreeSpace, TheChainIsOfTouchingFreeCellsFromEndToEndAndShort) {
-  world::OccupancyGrid g = room(-5, -5, 10, 10);
-  for (int i = 0; i < 5; ++i) {
-    double y = -3.3 + 1.65 * i;
-    if (i % 2 == 0) fill(g, -5, y - 0.05, 3.8, y + 0.05);
-    else fill(g, -3.8, y - 0.05, 5, y + 0.05);
-  }
+  world::OccupancyGrid g = serpentine();
   ClearanceMap map(g);
   FreeSpace space(map, kPioneer);
   Point2D a{-4, -4.3}, b{4, 4.3};

@@ -279,14 +279,19 @@ TEST(Simulator, ObjectsMoveAlongTheirWaypoints) {
   EXPECT_NEAR(sim.object_pose(0).y, 1.0, 1e-9);
 }
 
-TEST(Simulator, AnObjectWithStartAfterWaitsWhereItStandsThenWalks) {
-  World w = room();
+// An intruder at the origin that waits 1.05 s, then walks to (4, 0) at 0.5 m/s.
+WorldObject waiting_intruder() {
   WorldObject o;
   o.name = "intruder";
   o.pose = {0, 0, 0};
   o.shapes = {{{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}}};
   o.motion = Motion{{{0, 0}, {4, 0}}, 0.5, false, 1.05};
-  w.objects.push_back(o);
+  return o;
+}
+
+TEST(Simulator, AnObjectWithStartAfterWaitsWhereItStandsThenWalks) {
+  World w = room();
+  w.objects.push_back(waiting_intruder());
   w.robots.push_back(pioneer_at({-5, -5, 0}));
   Simulator sim(w, 1);
   sim.robot(0).wait(1.0);
@@ -306,12 +311,7 @@ TEST(Simulator, AnObjectWithStartAfterWaitsWhereItStandsThenWalks) {
 // waiting its start_after again and walking as it did the first time; the clock goes on.
 TEST(Simulator, AResetWorldStartsOverButItsClockGoesOn) {
   World w = room();
-  WorldObject o;
-  o.name = "intruder";
-  o.pose = {0, 0, 0};
-  o.shapes = {{{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}}};
-  o.motion = Motion{{{0, 0}, {4, 0}}, 0.5, false, 1.05};
-  w.objects.push_back(o);
+  w.objects.push_back(waiting_intruder());
   w.robots.push_back(instant(pioneer_at({-5, -5, 0})));
   Simulator sim(w, 1);
   sim.robot(0).act({0.5, 0});

@@ -4,16 +4,7 @@
 // a relative trajectory), and replayed from where it was shown, ending where it ended.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startStudio, startBrowser, keep, until, stopDemonstrating } from './harness.mjs';
-
-// A finger held on the drive button for `state` until `done(pose)` holds, then lifted.
-async function stroke(page, cdp, state, done) {
-  const box = await page.locator(`[data-hold="${state}"]`).boundingBox();
-  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: box.x + box.width / 2, y: box.y + box.height / 2 }] });
-  await until(page, done, undefined, 30000);
-  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
-  await until(page, (s) => !document.querySelector(`[data-hold="${s}"]`).classList.contains('held'), state);
-}
+import { startStudio, startBrowser, keep, until, stopDemonstrating, holdByTouch } from './harness.mjs';
 
 test('DrawTheFourByTouch', { timeout: 90000 }, async () => {
   const studio = await startStudio('four', '');
@@ -25,11 +16,11 @@ test('DrawTheFourByTouch', { timeout: 90000 }, async () => {
     await until(page, () => window.studio.mode === 'demonstrating');
     // From (0, 0) facing 90 degrees: up the stem, round to face south-west, down the
     // diagonal, round to face east, along the bar.
-    await stroke(page, cdp, 'forward', () => window.studio.robot.pose.y > 0.6);
-    await stroke(page, cdp, 'turn_left', () => { const a = window.studio.robot.pose.a; return a > -140 && a < -90; });
-    await stroke(page, cdp, 'forward', () => window.studio.robot.pose.y < 0.35);
-    await stroke(page, cdp, 'turn_left', () => { const a = window.studio.robot.pose.a; return a > -10 && a < 30; });
-    await stroke(page, cdp, 'forward', () => window.studio.robot.pose.x > 0.2);
+    await holdByTouch(page, cdp, 'forward', () => window.studio.robot.pose.y > 0.6);
+    await holdByTouch(page, cdp, 'turn_left', () => { const a = window.studio.robot.pose.a; return a > -140 && a < -90; });
+    await holdByTouch(page, cdp, 'forward', () => window.studio.robot.pose.y < 0.35);
+    await holdByTouch(page, cdp, 'turn_left', () => { const a = window.studio.robot.pose.a; return a > -10 && a < 30; });
+    await holdByTouch(page, cdp, 'forward', () => window.studio.robot.pose.x > 0.2);
     const shown = await page.evaluate(() => window.studio.robot.pose);
     await keep(page, 'four_drawn');
 

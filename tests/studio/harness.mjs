@@ -116,6 +116,18 @@ export async function dragByTouch(page, cdp, from, to, steps, beforeLifting = as
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
 }
 
+// A finger put down on the drive button for `state`, held until `done` holds on the page,
+// and lifted: real touch events, as a tablet makes them (`cdp`: the page's CDP session).
+export async function holdByTouch(page, cdp, state, done) {
+  const box = await page.locator(`[data-hold="${state}"]`).boundingBox();
+  const at = [{ x: box.x + box.width / 2, y: box.y + box.height / 2 }];
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: at });
+  await until(page, (s) => document.querySelector(`[data-hold="${s}"]`).classList.contains('held'), state);
+  await until(page, done, undefined, 30000);
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  await until(page, (s) => !document.querySelector(`[data-hold="${s}"]`).classList.contains('held'), state);
+}
+
 // Compares `actual` with the golden file tests/studio/NAME; SPBD_UPDATE_GOLDENS=1 writes
 // it instead (review the diff).
 export function expectGolden(name, actual, assertEqual) {

@@ -5,19 +5,7 @@
 // so does the joystick, pushed up, swung round to the left, and let go.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startStudio, startBrowser, keep, until, stopDemonstrating } from './harness.mjs';
-
-// A finger put down on the drive button for `state`, held until `done` holds on the
-// page, and lifted: real touch events, as a tablet makes them.
-async function holdByTouch(page, cdp, state, done) {
-  const box = await page.locator(`[data-hold="${state}"]`).boundingBox();
-  const at = [{ x: box.x + box.width / 2, y: box.y + box.height / 2 }];
-  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: at });
-  await until(page, (s) => document.querySelector(`[data-hold="${s}"]`).classList.contains('held'), state);
-  await until(page, done, undefined, 30000);
-  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
-  await until(page, (s) => !document.querySelector(`[data-hold="${s}"]`).classList.contains('held'), state);
-}
+import { startStudio, startBrowser, keep, until, stopDemonstrating, holdByTouch } from './harness.mjs';
 
 test('HoldToDrive', { timeout: 90000 }, async () => {
   const studio = await startStudio('held', '# taught by holding\n');
